@@ -1,0 +1,185 @@
+//! Configuration and initial state of the loop, validated when the loop is built.
+
+use crate::attitude::Euler;
+use crate::strapdown::update::MAX_ABS_LAT_RAD;
+use crate::strapdown::{Vertical, MAX_SUBSAMPLES};
+use crate::Vec3;
+use serde::{Deserialize, Serialize};
+
+/// Loop configuration. [`Default`] is a 100 Hz navigation IMU, N = 2, table axis z.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct InsConfig {
+    /// Nominal IMU sample rate (Hz), > 0.
+    pub imu_rate_hz: f64,
+    /// Sub-samples per navigation update N, 1 … 5.
+    pub samples_per_update: u8,
+    /// Largest relative deviation of a sample period from nominal, in (0, 0.5].
+    pub period_tolerance: f64,
+    /// Gyro range per axis (rad/s); a larger increment is refused.
+    pub gyro_range_rad_per_s: f64,
+    /// Accelerometer range per axis (m/s²); a larger increment is refused.
+    pub accel_range_m_per_s2: f64,
+    /// Longest sequence gap bridged by repetition, 0 … 16 samples.
+    pub max_gap_fill: u8,
+    /// Table axis U in b (unit within 1e-6; normalised).
+    pub table_axis_b: [f64; 3],
+    /// Vertical channel.
+    pub vertical: Vertical,
+}
+
+impl Default for InsConfig {
+    fn default() -> Self {
+        Self {
+            imu_rate_hz: 100.0,
+            samples_per_update: 2,
+            period_tolerance: 0.01,
+            gyro_range_rad_per_s: 7.0,
+            accel_range_m_per_s2: 160.0,
+            max_gap_fill: 2,
+            table_axis_b: [0.0, 0.0, 1.0],
+            vertical: Vertical::Hold,
+        }
+    }
+}
+
+/// The initial (true or aligned) state.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct InitialState {
+    /// Latitude (rad), |L| ≤ 89.9°.
+    pub lat_rad: f64,
+    /// Longitude (rad).
+    pub lon_rad: f64,
+    /// Height (m).
+    pub height_m: f64,
+    /// Velocity in n, ENU (m/s).
+    pub v_enu_m_per_s: [f64; 3],
+    /// Body attitude, physics.md §1.
+    pub attitude_b: Euler,
+    /// Table angle θ at start (rad).
+    pub table_angle_rad: f64,
+}
+
+/// Which configuration or initial-state field is wrong.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+#[allow(missing_docs)]
+pub enum ConfigField {
+    ImuRateHz,
+    SamplesPerUpdate,
+    PeriodTolerance,
+    GyroRange,
+    AccelRange,
+    MaxGapFill,
+    TableAxis,
+    VerticalTimeConstant,
+    Latitude,
+    Longitude,
+    Height,
+    Velocity,
+    Attitude,
+    TableAngle,
+}
+
+/// What is wrong with it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum ConfigProblem {
+    /// NaN or infinite.
+    NonFinite,
+    /// Outside its documented range.
+    OutOfRange,
+    /// A direction whose length is not 1 within 1e-6 (or zero).
+    NotUnit,
+}
+
+/// A refused configuration: the field and the problem.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct ConfigError {
+    /// The field.
+    pub field: ConfigField,
+    /// The problem.
+    pub problem: ConfigProblem,
+}
+
+fn require(field: ConfigField, value: f64, ok: bool) -> Result<(), ConfigError> {
+    let problem = if !value.is_finite() {
+        ConfigProblem::NonFinite
+    } else if !ok {
+        ConfigProblem::OutOfRange
+    } else {
+        return Ok(());
+    };
+    Err(ConfigError { field, problem })
+}
+
+/// A unit vector from `v`, or why not: within 1e-6 of unit length it is normalised.
+pub(crate) fn unit_axis(v: [f64; 3], field: ConfigField) -> Result<Vec3, ConfigError> {
+    if !v.iter().all(|x| x.is_finite()) {
+        return Err(ConfigError {
+            field,
+            problem: ConfigProblem::NonFinite,
+        });
+    }
+    let u = Vec3::from(v);
+    let n = u.norm();
+    if libm::fabs(n - 1.0) > 1e-6 {
+        return Err(ConfigError {
+            field,
+            problem: ConfigProblem::NotUnit,
+        });
+    }
+    Ok(u / n)
+}
+
+impl InsConfig {
+    /// Checks every field; returns the normalised table axis.
+    pub fn validate(&self) -> Result<Vec3, ConfigError> {
+        use ConfigField as F;
+        require(F::ImuRateHz, self.imu_rate_hz, self.imu_rate_hz > 0.0 && self.imu_rate_hz <= 1e5)?;
+        let n = self.samples_per_update;
+        if n == 0 || usize::from(n) > MAX_SUBSAMPLES {
+            return Err(ConfigError {
+                field: F::SamplesPerUpdate,
+                problem: ConfigProblem::OutOfRange,
+            });
+        }
+        let tol = self.period_tolerance;
+        require(F::PeriodTolerance, tol, tol > 0.0 && tol <= 0.5)?;
+        let g = self.gyro_range_rad_per_s;
+        require(F::GyroRange, g, g > 0.0)?;
+        let a = self.accel_range_m_per_s2;
+        require(F::AccelRange, a, a > 0.0)?;
+        if self.max_gap_fill > 16 {
+            return Err(ConfigError {
+                field: F::MaxGapFill,
+                problem: ConfigProblem::OutOfRange,
+            });
+        }
+        if let Vertical::Damped { time_constant_s } = self.vertical {
+            require(F::VerticalTimeConstant, time_constant_s, time_constant_s > 0.0)?;
+        }
+        unit_axis(self.table_axis_b, F::TableAxis)
+    }
+}
+
+impl InitialState {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        use ConfigField as F;
+        require(F::Latitude, self.lat_rad, libm::fabs(self.lat_rad) <= MAX_ABS_LAT_RAD)?;
+        let pi = core::f64::consts::PI;
+        require(F::Longitude, self.lon_rad, libm::fabs(self.lon_rad) <= pi)?;
+        require(F::Height, self.height_m, libm::fabs(self.height_m) < 1e5)?;
+        for v in self.v_enu_m_per_s {
+            require(F::Velocity, v, libm::fabs(v) < 1e4)?;
+        }
+        let e = self.attitude_b;
+        for x in [e.pitch_rad, e.roll_rad, e.yaw_rad] {
+            require(F::Attitude, x, libm::fabs(x) <= 2.0 * pi)?;
+        }
+        require(F::TableAngle, self.table_angle_rad, true)
+    }
+}

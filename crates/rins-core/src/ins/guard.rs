@@ -1,0 +1,103 @@
+//! Input validation: every sample is checked before it can touch the state.
+
+use super::{InsConfig, InsError, SampleField};
+use crate::sensors::ImuSample;
+
+/// Checks status, finiteness, period and range of one sample, in that order.
+pub fn check_sample(
+    s: &ImuSample,
+    table_angle_rad: f64,
+    cfg: &InsConfig,
+    nominal_dt_s: f64,
+) -> Result<(), InsError> {
+    use SampleField as F;
+    if !s.status.is_ok() {
+        return Err(InsError::SensorFault { status: s.status });
+    }
+    let [tx, ty, tz] = s.dtheta_rad;
+    let [vx, vy, vz] = s.dvel_m_per_s;
+    let fields = [
+        (F::DthetaX, tx),
+        (F::DthetaY, ty),
+        (F::DthetaZ, tz),
+        (F::DvelX, vx),
+        (F::DvelY, vy),
+        (F::DvelZ, vz),
+        (F::Period, s.dt_s),
+        (F::TableAngle, table_angle_rad),
+    ];
+    if let Some((field, _)) = fields.iter().find(|(_, v)| !v.is_finite()) {
+        return Err(InsError::NonFinite { field: *field });
+    }
+    if s.dt_s <= 0.0 {
+        return Err(InsError::BadPeriod { dt_s: s.dt_s });
+    }
+    if libm::fabs(s.dt_s - nominal_dt_s) > cfg.period_tolerance * nominal_dt_s {
+        return Err(InsError::IrregularPeriod {
+            dt_s: s.dt_s,
+            nominal_s: nominal_dt_s,
+        });
+    }
+    let gyro_limit = cfg.gyro_range_rad_per_s * s.dt_s;
+    let accel_limit = cfg.accel_range_m_per_s2 * s.dt_s;
+    let ranged = fields.iter().take(6).enumerate().find_map(|(i, (field, v))| {
+        let limit = if i < 3 { gyro_limit } else { accel_limit };
+        (libm::fabs(*v) > limit).then_some(InsError::OutOfRange {
+            field: *field,
+            value: *v,
+            limit,
+        })
+    });
+    ranged.map_or(Ok(()), Err)
+}
+
+/// What the sequence counter says of a sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SeqVerdict {
+    /// The expected next sample (or the first one).
+    Next,
+    /// `missing` samples were skipped; bridge them.
+    Bridge {
+        /// How many.
+        missing: u32,
+    },
+    /// Refuse the sample.
+    Refuse(InsError),
+}
+
+/// Tracks the wrapping sample counter of accepted samples.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SequenceTracker {
+    last: Option<u32>,
+}
+
+impl SequenceTracker {
+    /// Judges `seq` and, unless it is refused as repeated or out of order, records it.
+    pub fn verdict(&mut self, seq: u32, max_gap_fill: u8) -> SeqVerdict {
+        let Some(last) = self.last else {
+            self.last = Some(seq);
+            return SeqVerdict::Next;
+        };
+        let expected = last.wrapping_add(1);
+        let ahead = seq.wrapping_sub(last);
+        if ahead == 0 {
+            return SeqVerdict::Refuse(InsError::RepeatedSequence { seq });
+        }
+        if ahead > u32::MAX / 2 {
+            return SeqVerdict::Refuse(InsError::OutOfOrder { expected, got: seq });
+        }
+        self.last = Some(seq);
+        let missing = ahead - 1;
+        if missing == 0 {
+            SeqVerdict::Next
+        } else if missing <= u32::from(max_gap_fill) {
+            SeqVerdict::Bridge { missing }
+        } else {
+            SeqVerdict::Refuse(InsError::SequenceGap {
+                expected,
+                got: seq,
+                lost: ahead,
+            })
+        }
+    }
+}

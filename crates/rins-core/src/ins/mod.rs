@@ -1,0 +1,163 @@
+//! The fixed-rate navigation loop.
+//!
+//! [`Ins`] is fed every IMU sample with the table angle. It validates the sample
+//! ([`guard`]), collects N of them, runs the mechanisation (physics.md §4) and returns the
+//! [`Solution`]. Bad input gives a typed [`InsError`] and leaves the navigation state as it
+//! was; the loop never panics.
+//!
+//! Recovery from a skipped sequence number (documented behaviour): a gap of up to
+//! `max_gap_fill` samples is bridged by repeating the sample that follows it (constant rate
+//! and specific force over the gap), counted in [`SolutionStatus::filled_samples`]. A longer
+//! gap is refused with [`InsError::SequenceGap`]; the sample counter resynchronises to it
+//! and the lost time is added to the clock, so the next sample is accepted. A sample refused
+//! for any other reason is simply not integrated, so the one after it arrives one step
+//! ahead and is bridged the same way.
+
+mod config;
+mod error;
+pub mod guard;
+mod solution;
+
+pub use config::{ConfigError, ConfigField, ConfigProblem, InitialState, InsConfig};
+pub use error::{InsError, SampleField};
+pub use solution::{Solution, SolutionStatus};
+
+use crate::attitude::{dcm_from_euler, quat_from_dcm, rodrigues};
+use crate::sensors::ImuSample;
+use crate::strapdown::{Mechanisation, NavState, Subsamples};
+use crate::Vec3;
+use guard::{SeqVerdict, SequenceTracker};
+
+/// What one accepted sample did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Step {
+    /// Collected; the update runs when N samples are in.
+    Pending,
+    /// The update ran; here is the solution at its end.
+    Updated(Solution),
+}
+
+/// The navigation loop object: configuration, mechanisation, sub-sample buffer and
+/// input bookkeeping. No heap; `size_of::<Ins>()` is reported in the README.
+#[derive(Clone, Debug)]
+pub struct Ins {
+    cfg: InsConfig,
+    nominal_dt_s: f64,
+    mech: Mechanisation,
+    subs: Subsamples,
+    seq: SequenceTracker,
+    time_s: f64,
+    updates: u64,
+    table_angle_rad: f64,
+    status: SolutionStatus,
+}
+
+impl Ins {
+    /// Builds the loop from a configuration and an initial state, both validated.
+    pub fn new(mut cfg: InsConfig, init: InitialState) -> Result<Self, ConfigError> {
+        let axis_b = cfg.validate()?;
+        cfg.table_axis_b = [axis_b.x, axis_b.y, axis_b.z];
+        init.validate()?;
+        // C_s^n = C_b^n · C_s^b, with C_s^b = R(U, θ0) (physics.md §1).
+        let c_sn = dcm_from_euler(&init.attitude_b) * rodrigues(&axis_b, init.table_angle_rad);
+        let q = quat_from_dcm(&c_sn);
+        let state = NavState {
+            q_sn: [q.w, q.i, q.j, q.k],
+            v_n_m_per_s: init.v_enu_m_per_s,
+            lat_rad: init.lat_rad,
+            lon_rad: init.lon_rad,
+            height_m: init.height_m,
+        };
+        Ok(Self {
+            nominal_dt_s: 1.0 / cfg.imu_rate_hz,
+            mech: Mechanisation::new(state, cfg.vertical),
+            cfg,
+            subs: Subsamples::default(),
+            seq: SequenceTracker::default(),
+            time_s: 0.0,
+            updates: 0,
+            table_angle_rad: init.table_angle_rad,
+            status: SolutionStatus::default(),
+        })
+    }
+
+    /// Feeds one IMU sample and the table (encoder) angle at its end.
+    ///
+    /// On `Err` nothing of the navigation state changed (see the module doc for how the
+    /// sample counter recovers).
+    pub fn feed(&mut self, sample: &ImuSample, table_angle_rad: f64) -> Result<Step, InsError> {
+        let checked = guard::check_sample(sample, table_angle_rad, &self.cfg, self.nominal_dt_s);
+        if let Err(e) = checked {
+            self.status.rejected_samples = self.status.rejected_samples.saturating_add(1);
+            return Err(e);
+        }
+        let copies = match self.seq.verdict(sample.seq, self.cfg.max_gap_fill) {
+            SeqVerdict::Next => 1,
+            SeqVerdict::Bridge { missing } => {
+                self.status.filled_samples = self.status.filled_samples.saturating_add(missing);
+                missing.saturating_add(1)
+            }
+            SeqVerdict::Refuse(e) => {
+                if let InsError::SequenceGap { lost, .. } = e {
+                    self.status.lost_samples = self.status.lost_samples.saturating_add(lost);
+                    self.time_s += f64::from(lost) * self.nominal_dt_s;
+                }
+                self.status.rejected_samples = self.status.rejected_samples.saturating_add(1);
+                return Err(e);
+            }
+        };
+        self.table_angle_rad = table_angle_rad;
+        let dtheta = Vec3::from(sample.dtheta_rad);
+        let dvel = Vec3::from(sample.dvel_m_per_s);
+        let mut step = Step::Pending;
+        for _ in 0..copies {
+            self.subs.push(dtheta, dvel, sample.dt_s);
+            self.time_s += sample.dt_s;
+            if self.subs.len() >= usize::from(self.cfg.samples_per_update) {
+                let result = self.mech.step(&self.subs.interval());
+                self.subs.clear();
+                match result {
+                    Ok(next) => {
+                        self.mech = next;
+                        self.updates += 1;
+                        step = Step::Updated(self.solution());
+                    }
+                    Err(d) => {
+                        self.status.refused_updates = self.status.refused_updates.saturating_add(1);
+                        return Err(InsError::Diverged(d));
+                    }
+                }
+            }
+        }
+        Ok(step)
+    }
+
+    /// External height (m) for the held and damped vertical channels.
+    pub fn set_height_reference(&mut self, height_m: f64) -> Result<(), InsError> {
+        if !height_m.is_finite() {
+            return Err(InsError::NonFinite {
+                field: SampleField::HeightReference,
+            });
+        }
+        self.mech.set_height_reference(height_m);
+        Ok(())
+    }
+
+    /// The solution at the last update (or the initial state).
+    pub fn solution(&self) -> Solution {
+        Solution {
+            time_s: self.time_s,
+            updates: self.updates,
+            nav: self.mech.state,
+            table_angle_rad: self.table_angle_rad,
+            table_axis_b: self.cfg.table_axis_b,
+            status: self.status,
+        }
+    }
+
+    /// The validated configuration.
+    pub fn config(&self) -> &InsConfig {
+        &self.cfg
+    }
+}

@@ -1,0 +1,20 @@
+//! The discrete two-speed strapdown mechanisation, physics.md §3–§4.
+//!
+//! - [`subsamples`]: the N incremental IMU samples of one update;
+//! - [`coning`]: attitude increment φ with multi-sample coning compensation;
+//! - [`sculling`]: specific-force velocity increment with rotation and sculling terms;
+//! - [`update`]: attitude, velocity and position at the update rate, with Earth and
+//!   transport rates at the mid-interval;
+//! - [`vertical`]: free, held or damped vertical channel.
+
+pub mod coning;
+pub mod sculling;
+pub mod subsamples;
+pub mod update;
+pub mod vertical;
+
+pub use coning::{coning_rotation_vector, MAX_SUBSAMPLES};
+pub use sculling::velocity_increment_s;
+pub use subsamples::{Interval, Subsamples};
+pub use update::{Diverged, Mechanisation, NavState};
+pub use vertical::Vertical;

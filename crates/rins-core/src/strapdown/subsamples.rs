@@ -1,0 +1,79 @@
+//! The sub-samples of one navigation update (physics.md §4: T = N·t_s).
+
+use super::coning::MAX_SUBSAMPLES;
+use crate::Vec3;
+
+/// Fixed-capacity buffer of the gyro and accelerometer increments of one update.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Subsamples {
+    dtheta_rad: [Vec3; MAX_SUBSAMPLES],
+    dvel_m_per_s: [Vec3; MAX_SUBSAMPLES],
+    len: usize,
+    dt_s: f64,
+}
+
+impl Default for Subsamples {
+    fn default() -> Self {
+        Self {
+            dtheta_rad: [Vec3::zeros(); MAX_SUBSAMPLES],
+            dvel_m_per_s: [Vec3::zeros(); MAX_SUBSAMPLES],
+            len: 0,
+            dt_s: 0.0,
+        }
+    }
+}
+
+/// A full interval, ready for the update.
+#[derive(Clone, Copy, Debug)]
+pub struct Interval<'a> {
+    /// Gyro increments Δθ_i (rad).
+    pub dtheta_rad: &'a [Vec3],
+    /// Accelerometer increments Δv_i (m/s).
+    pub dvel_m_per_s: &'a [Vec3],
+    /// T = Σ t_s (s).
+    pub dt_s: f64,
+}
+
+impl Subsamples {
+    /// Number of samples held.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// True when no sample is held.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Appends one sample; returns false (and keeps nothing) when full.
+    pub fn push(&mut self, dtheta_rad: Vec3, dvel_m_per_s: Vec3, dt_s: f64) -> bool {
+        match (
+            self.dtheta_rad.get_mut(self.len),
+            self.dvel_m_per_s.get_mut(self.len),
+        ) {
+            (Some(th), Some(dv)) => {
+                *th = dtheta_rad;
+                *dv = dvel_m_per_s;
+                self.len += 1;
+                self.dt_s += dt_s;
+                true
+            }
+            _ => false,
+        }
+    }
+
+    /// The samples held, as an interval.
+    pub fn interval(&self) -> Interval<'_> {
+        Interval {
+            dtheta_rad: self.dtheta_rad.get(..self.len).unwrap_or(&[]),
+            dvel_m_per_s: self.dvel_m_per_s.get(..self.len).unwrap_or(&[]),
+            dt_s: self.dt_s,
+        }
+    }
+
+    /// Empties the buffer.
+    pub fn clear(&mut self) {
+        self.len = 0;
+        self.dt_s = 0.0;
+    }
+}

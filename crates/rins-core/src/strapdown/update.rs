@@ -1,0 +1,237 @@
+//! One navigation update, physics.md §4 (n = ENU):
+//!
+//! - Earth and transport rates, gravity and Coriolis at the mid-interval, from the
+//!   extrapolated position and velocity;
+//! - `q_k = q(−ω_in^n T) ⊗ q_{k−1} ⊗ q(φ)`, normalised;
+//! - `Δv_sf^n = [I − ½(ω_in^n T)×]·C_s^n(k−1)·Δv_sf^s`,
+//!   `v_k = v_{k−1} + Δv_sf^n + (g^n − (2ω_ie^n + ω_en^n) × v_{k−½})·T`;
+//! - position by the trapezoid `(v_k + v_{k−1})/2`; `L̇ = v_N/(R_M+h)`,
+//!   `λ̇ = v_E/((R_N+h)cosL)`, `ḣ = v_U` (§3).
+
+use super::coning::coning_rotation_vector;
+use super::sculling::velocity_increment_s;
+use super::subsamples::Interval;
+use super::vertical::{damping_gains, Vertical};
+use crate::attitude::{dcm_from_quat, quat_from_rotvec};
+use crate::earth::{radii_m, Earth};
+use crate::{Quat, Vec3};
+use serde::{Deserialize, Serialize};
+
+/// Highest |latitude| (rad) the ENU mechanisation accepts: at the pole tanL and 1/cosL
+/// are singular. 89.9° keeps 1/cosL below 600.
+pub const MAX_ABS_LAT_RAD: f64 = 89.9 * core::f64::consts::PI / 180.0;
+
+/// Attitude, velocity and position of the IMU (sensor) frame.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct NavState {
+    /// `q_s^n` as `[w, x, y, z]`, unit length.
+    pub q_sn: [f64; 4],
+    /// Velocity in n (ENU), m/s.
+    pub v_n_m_per_s: [f64; 3],
+    /// Geodetic latitude L (rad).
+    pub lat_rad: f64,
+    /// Longitude λ (rad).
+    pub lon_rad: f64,
+    /// Ellipsoidal height h (m).
+    pub height_m: f64,
+}
+
+impl NavState {
+    /// `q_s^n` as a quaternion.
+    #[inline]
+    pub fn quat(&self) -> Quat {
+        let [w, x, y, z] = self.q_sn;
+        Quat::new(w, x, y, z)
+    }
+
+    /// Velocity as a vector.
+    #[inline]
+    pub fn v_n(&self) -> Vec3 {
+        Vec3::from(self.v_n_m_per_s)
+    }
+
+    fn is_finite(&self) -> bool {
+        self.q_sn.iter().all(|x| x.is_finite())
+            && self.v_n_m_per_s.iter().all(|x| x.is_finite())
+            && self.lat_rad.is_finite()
+            && self.lon_rad.is_finite()
+            && self.height_m.is_finite()
+    }
+}
+
+/// Why an update was refused; the state is left as it was.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Diverged {
+    /// The new state would hold a NaN or an infinity.
+    NonFinite,
+    /// The new latitude would leave ±[`MAX_ABS_LAT_RAD`] (ENU is singular at the pole).
+    PolarRegion,
+    /// The update interval was empty or not positive.
+    EmptyInterval,
+}
+
+/// The mechanisation: state plus the memory the next update needs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mechanisation {
+    /// The navigation state at the last update.
+    pub state: NavState,
+    /// Velocity change of the last update (extrapolates v to the mid-interval).
+    dv_prev_n: Vec3,
+    /// Length of the last update (s).
+    dt_prev_s: f64,
+    /// Totals of the last interval (for N = 1 coning and sculling).
+    dtheta_prev_rad: Vec3,
+    dvel_prev_m_per_s: Vec3,
+    /// `R_M + h` of the last update, to extrapolate latitude to the mid-interval.
+    rm_h_prev_m: f64,
+    /// Vertical mode, reference height and the damped loop's acceleration state.
+    vertical: Vertical,
+    height_ref_m: f64,
+    vertical_accel_m_per_s2: f64,
+}
+
+impl Mechanisation {
+    /// Starts from `state` with the given vertical mode; the reference height is the
+    /// initial height until [`Self::set_height_reference`] says otherwise.
+    pub fn new(state: NavState, vertical: Vertical) -> Self {
+        let sin_lat = libm::sin(state.lat_rad);
+        Self {
+            state,
+            dv_prev_n: Vec3::zeros(),
+            dt_prev_s: 0.0,
+            dtheta_prev_rad: Vec3::zeros(),
+            dvel_prev_m_per_s: Vec3::zeros(),
+            rm_h_prev_m: radii_m(sin_lat).meridian_m + state.height_m,
+            vertical,
+            height_ref_m: state.height_m,
+            vertical_accel_m_per_s2: 0.0,
+        }
+    }
+
+    /// External height (m) for the held and damped vertical modes.
+    pub fn set_height_reference(&mut self, height_m: f64) {
+        self.height_ref_m = height_m;
+    }
+
+    /// The vertical mode.
+    pub fn vertical(&self) -> Vertical {
+        self.vertical
+    }
+
+    /// Runs one update over `interval` and returns the next mechanisation, or why not.
+    /// `self` is not modified, so a refused update loses nothing.
+    #[inline]
+    pub fn step(&self, interval: &Interval<'_>) -> Result<Self, Diverged> {
+        let t = interval.dt_s;
+        // `!(t > 0)` also refuses a NaN interval.
+        if interval.dtheta_rad.is_empty() || !(t > 0.0) {
+            return Err(Diverged::EmptyInterval);
+        }
+        let s = &self.state;
+        let v0 = s.v_n();
+
+        // Mid-interval extrapolation (physics.md §4): v_{k−½} = v_{k−1} + ½·a_{k−1}·T.
+        let a_prev_scale = if self.dt_prev_s > 0.0 {
+            0.5 * t / self.dt_prev_s
+        } else {
+            0.0
+        };
+        let mut v_mid = v0 + self.dv_prev_n * a_prev_scale;
+        if self.vertical == Vertical::Hold {
+            v_mid.z = 0.0;
+        }
+        let lat_mid = s.lat_rad + 0.5 * t * v_mid.y / self.rm_h_prev_m;
+        let h_mid = s.height_m + 0.5 * t * v_mid.z;
+        let earth = Earth::at(libm::sin(lat_mid), libm::cos(lat_mid), h_mid, &v_mid);
+        let omega_in_t = earth.omega_in_n() * t;
+
+        // Attitude: q_k = q(−ω_in T) ⊗ q_{k−1} ⊗ q(φ).
+        let q0 = s.quat();
+        let phi = coning_rotation_vector(interval.dtheta_rad, &self.dtheta_prev_rad);
+        let q1 = quat_from_rotvec(&(-omega_in_t)) * q0 * quat_from_rotvec(&phi);
+        // One Newton step of 1/|q| (first order in |q|² − 1 ≈ 1e-16) instead of a sqrt.
+        let q1 = q1 * (1.5 - 0.5 * q1.norm_squared());
+
+        // Velocity.
+        let dv_sf_s = velocity_increment_s(
+            interval.dtheta_rad,
+            interval.dvel_m_per_s,
+            &self.dtheta_prev_rad,
+            &self.dvel_prev_m_per_s,
+        );
+        let dv_sf_n0 = dcm_from_quat(&q0) * dv_sf_s;
+        let dv_sf_n = dv_sf_n0 - omega_in_t.cross(&dv_sf_n0) * 0.5;
+        let coriolis = (earth.omega_ie_n * 2.0 + earth.omega_en_n).cross(&v_mid);
+        let mut v1 = v0 + dv_sf_n + (earth.g_n - coriolis) * t;
+
+        // Vertical channel and position.
+        let mut h1;
+        let mut accel_state = self.vertical_accel_m_per_s2;
+        match self.vertical {
+            Vertical::Hold => {
+                v1.z = 0.0;
+                h1 = self.height_ref_m;
+            }
+            Vertical::Free => h1 = s.height_m + 0.5 * t * (v0.z + v1.z),
+            Vertical::Damped { time_constant_s } => {
+                let schuler2 = -earth.g_n.z / earth.rn_h_m;
+                let (k1, k2, k3) = damping_gains(time_constant_s, schuler2);
+                let e = s.height_m - self.height_ref_m;
+                accel_state += k3 * e * t;
+                v1.z -= (k2 * e + accel_state) * t;
+                h1 = s.height_m + 0.5 * t * (v0.z + v1.z) - k1 * e * t;
+            }
+        }
+        let v_avg = (v0 + v1) * 0.5;
+        if self.vertical == Vertical::Hold {
+            h1 = self.height_ref_m;
+        }
+        let lat1 = s.lat_rad + t * v_avg.y / earth.rm_h_m;
+        let lon1 = s.lon_rad + t * v_avg.x / (earth.rn_h_m * earth.cos_lat);
+
+        let next_state = NavState {
+            q_sn: [q1.w, q1.i, q1.j, q1.k],
+            v_n_m_per_s: [v1.x, v1.y, v1.z],
+            lat_rad: lat1,
+            lon_rad: wrap_pi(lon1),
+            height_m: h1,
+        };
+        if !next_state.is_finite() || !accel_state.is_finite() {
+            return Err(Diverged::NonFinite);
+        }
+        if libm::fabs(lat1) > MAX_ABS_LAT_RAD {
+            return Err(Diverged::PolarRegion);
+        }
+        let (dtheta_total, dvel_total) = interval
+            .dtheta_rad
+            .iter()
+            .zip(interval.dvel_m_per_s.iter())
+            .fold((Vec3::zeros(), Vec3::zeros()), |(a, b), (x, y)| (a + x, b + y));
+        Ok(Self {
+            state: next_state,
+            dv_prev_n: v1 - v0,
+            dt_prev_s: t,
+            dtheta_prev_rad: dtheta_total,
+            dvel_prev_m_per_s: dvel_total,
+            rm_h_prev_m: earth.rm_h_m,
+            vertical: self.vertical,
+            height_ref_m: self.height_ref_m,
+            vertical_accel_m_per_s2: accel_state,
+        })
+    }
+}
+
+/// Longitude wrapped to (−π, π].
+#[inline]
+fn wrap_pi(lon_rad: f64) -> f64 {
+    use core::f64::consts::PI;
+    if lon_rad > PI {
+        lon_rad - 2.0 * PI
+    } else if lon_rad <= -PI {
+        lon_rad + 2.0 * PI
+    } else {
+        lon_rad
+    }
+}

@@ -1,0 +1,51 @@
+//! Navigation errors, computed − true (physics.md §1).
+
+use rins_core::attitude::{dcm_from_euler, quat_from_dcm, Euler};
+use rins_core::earth::radii_m;
+use rins_core::ins::Solution;
+
+/// Radians to arc minutes.
+pub const RAD_TO_ARCMIN: f64 = 180.0 * 60.0 / core::f64::consts::PI;
+/// Radians to arc seconds.
+pub const RAD_TO_ARCSEC: f64 = RAD_TO_ARCMIN * 60.0;
+
+/// Errors of one solution against the truth.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct NavError {
+    /// Time (s).
+    pub t_s: f64,
+    /// δL (arcmin).
+    pub dlat_arcmin: f64,
+    /// δλ (arcmin).
+    pub dlon_arcmin: f64,
+    /// Horizontal position error `sqrt((δL·R_M)² + (δλ·R_N·cosL)²)` (m).
+    pub dpos_m: f64,
+    /// Velocity error, ENU (m/s).
+    pub dv_enu_m_per_s: [f64; 3],
+    /// Body attitude error angle, `|rotvec(q_true* ⊗ q_nav)|` (arcsec).
+    pub attitude_arcsec: f64,
+}
+
+/// Errors of `sol` against a static truth at `lat_rad`, `lon_rad` with body attitude `att`.
+pub fn static_error(sol: &Solution, lat_rad: f64, lon_rad: f64, att: &Euler) -> NavError {
+    let dlat = sol.nav.lat_rad - lat_rad;
+    let dlon = rem_pi(sol.nav.lon_rad - lon_rad);
+    let r = radii_m(lat_rad.sin());
+    let dpos = (dlat * r.meridian_m).hypot(dlon * r.prime_vertical_m * lat_rad.cos());
+    let q_true = quat_from_dcm(&dcm_from_euler(att));
+    let dq = q_true.conjugate() * sol.q_bn();
+    let angle = 2.0 * dq.imag().norm().atan2(dq.w.abs());
+    NavError {
+        t_s: sol.time_s,
+        dlat_arcmin: dlat * RAD_TO_ARCMIN,
+        dlon_arcmin: dlon * RAD_TO_ARCMIN,
+        dpos_m: dpos,
+        dv_enu_m_per_s: sol.nav.v_n_m_per_s,
+        attitude_arcsec: angle * RAD_TO_ARCSEC,
+    }
+}
+
+fn rem_pi(x: f64) -> f64 {
+    let two_pi = 2.0 * core::f64::consts::PI;
+    x - two_pi * (x / two_pi).round()
+}

@@ -1,0 +1,5 @@
+//! Synthetic IMUs implementing `rins_core::sensors::ImuSensor`.
+
+mod static_spin;
+
+pub use static_spin::StaticSpinImu;

@@ -1,0 +1,13 @@
+//! # rins-sim — the host simulator of the rins rotary INS
+//!
+//! It feeds the very code that runs on the turntable controller (`rins-core`) with
+//! synthetic IMU data on a PC. So far it has:
+//! - [`imu::StaticSpinImu`]: exact increments (physics.md §5) of a static body on the
+//!   rotating Earth, the IMU turning at a constant rate about a table axis U;
+//! - [`static_run`]: the whole loop over such a run, with its navigation errors.
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+
+pub mod errors;
+pub mod imu;
+pub mod static_run;
