@@ -26,22 +26,43 @@ pub struct NavError {
     pub attitude_arcsec: f64,
 }
 
-/// Errors of `sol` against a static truth at `lat_rad`, `lon_rad` with body attitude `att`.
-pub fn static_error(sol: &Solution, lat_rad: f64, lon_rad: f64, att: &Euler) -> NavError {
-    let dlat = sol.nav.lat_rad - lat_rad;
-    let dlon = rem_pi(sol.nav.lon_rad - lon_rad);
-    let r = radii_m(lat_rad.sin());
-    let dpos = (dlat * r.meridian_m).hypot(dlon * r.prime_vertical_m * lat_rad.cos());
-    let q_true = quat_from_dcm(&dcm_from_euler(att));
-    let dq = q_true.conjugate() * sol.q_bn();
-    let angle = 2.0 * dq.imag().norm().atan2(dq.w.abs());
-    NavError {
-        t_s: sol.time_s,
-        dlat_arcmin: dlat * RAD_TO_ARCMIN,
-        dlon_arcmin: dlon * RAD_TO_ARCMIN,
-        dpos_m: dpos,
-        dv_enu_m_per_s: sol.nav.v_n_m_per_s,
-        attitude_arcsec: angle * RAD_TO_ARCSEC,
+/// A static truth: position and body attitude, with what the error needs precomputed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StaticTruth {
+    lat_rad: f64,
+    lon_rad: f64,
+    q_bn: rins_core::Quat,
+    rm_m: f64,
+    rn_cos_m: f64,
+}
+
+impl StaticTruth {
+    /// The truth at `lat_rad`, `lon_rad` with body attitude `att`.
+    pub fn new(lat_rad: f64, lon_rad: f64, att: &Euler) -> Self {
+        let r = radii_m(lat_rad.sin());
+        Self {
+            lat_rad,
+            lon_rad,
+            q_bn: quat_from_dcm(&dcm_from_euler(att)),
+            rm_m: r.meridian_m,
+            rn_cos_m: r.prime_vertical_m * lat_rad.cos(),
+        }
+    }
+
+    /// Errors of `sol` against this truth (computed − true).
+    pub fn error(&self, sol: &Solution) -> NavError {
+        let dlat = sol.nav.lat_rad - self.lat_rad;
+        let dlon = rem_pi(sol.nav.lon_rad - self.lon_rad);
+        let dq = self.q_bn.conjugate() * sol.q_bn();
+        let angle = 2.0 * dq.imag().norm().atan2(dq.w.abs());
+        NavError {
+            t_s: sol.time_s,
+            dlat_arcmin: dlat * RAD_TO_ARCMIN,
+            dlon_arcmin: dlon * RAD_TO_ARCMIN,
+            dpos_m: (dlat * self.rm_m).hypot(dlon * self.rn_cos_m),
+            dv_enu_m_per_s: sol.nav.v_n_m_per_s,
+            attitude_arcsec: angle * RAD_TO_ARCSEC,
+        }
     }
 }
 

@@ -32,7 +32,12 @@ enum Command {
         #[arg(long, default_value_t = 39.9461, allow_hyphen_values = true)]
         lat_deg: f64,
         /// Table axis in the body frame, "x,y,z" (normalised if within 1e-6 of unit).
-        #[arg(long, value_delimiter = ',', default_value = "0,0,1", allow_hyphen_values = true)]
+        #[arg(
+            long,
+            value_delimiter = ',',
+            default_value = "0,0,1",
+            allow_hyphen_values = true
+        )]
         axis: Vec<f64>,
         /// Table rate in deg/s (0: no rotation).
         #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
@@ -87,13 +92,22 @@ fn main() -> ExitCode {
                     println!("updates              {}", o.updates);
                     println!("final dlat           {:.3e} arcmin", o.last.dlat_arcmin);
                     println!("final dlon           {:.3e} arcmin", o.last.dlon_arcmin);
-                    println!("final dpos           {:.3e} m (max {:.3e} m)", o.last.dpos_m, o.max_dpos_m);
-                    println!("max horizontal dv    {:.3e} m/s", o.max_dv_horizontal_m_per_s);
+                    println!(
+                        "final dpos           {:.3e} m (max {:.3e} m)",
+                        o.last.dpos_m, o.max_dpos_m
+                    );
+                    println!(
+                        "max horizontal dv    {:.3e} m/s",
+                        o.max_dv_horizontal_m_per_s
+                    );
                     println!(
                         "final attitude error {:.3e} arcsec (max {:.3e} arcsec)",
                         o.last.attitude_arcsec, o.max_attitude_arcsec
                     );
-                    println!("wall                 {:.2} s", start.elapsed().as_secs_f64());
+                    println!(
+                        "wall                 {:.2} s",
+                        start.elapsed().as_secs_f64()
+                    );
                     ExitCode::SUCCESS
                 }
                 Err(e) => {

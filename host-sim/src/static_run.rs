@@ -1,6 +1,6 @@
 //! A static navigation run with perfect sensors: the algorithm's error floor.
 
-use crate::errors::{static_error, NavError};
+use crate::errors::{NavError, StaticTruth};
 use crate::imu::StaticSpinImu;
 use rins_core::attitude::Euler;
 use rins_core::ins::{InitialState, Ins, InsConfig, InsError, Step};
@@ -70,8 +70,9 @@ pub fn run_static(run: &StaticRun) -> Result<StaticOutcome, RunError> {
     let rate = run.table_rate_deg_per_s.to_radians();
     let mut imu = StaticSpinImu::new(lat, 0.0, run.attitude_b, axis, rate, 0.0, dt);
     let samples = (run.duration_h * 3600.0 * run.ins.imu_rate_hz).round() as u64;
+    let truth = StaticTruth::new(lat, lon, &run.attitude_b);
     let mut out = StaticOutcome {
-        last: static_error(&ins.solution(), lat, lon, &run.attitude_b),
+        last: truth.error(&ins.solution()),
         max_dpos_m: 0.0,
         max_attitude_arcsec: 0.0,
         max_dv_horizontal_m_per_s: 0.0,
@@ -79,8 +80,11 @@ pub fn run_static(run: &StaticRun) -> Result<StaticOutcome, RunError> {
     };
     for _ in 0..samples {
         let sample = imu.read_sample().unwrap_or_else(|e| match e {});
-        if let Step::Updated(sol) = ins.feed(&sample, imu.table_angle_rad()).map_err(RunError::Ins)? {
-            let e = static_error(&sol, lat, lon, &run.attitude_b);
+        if let Step::Updated(sol) = ins
+            .feed(&sample, imu.table_angle_rad())
+            .map_err(RunError::Ins)?
+        {
+            let e = truth.error(&sol);
             out.max_dpos_m = out.max_dpos_m.max(e.dpos_m);
             out.max_attitude_arcsec = out.max_attitude_arcsec.max(e.attitude_arcsec);
             let [ve, vn, _] = e.dv_enu_m_per_s;

@@ -29,19 +29,24 @@ fn bench_update(c: &mut Criterion) {
         lon_rad: 2.44,
         height_m: 10.0,
     };
-    let mech = Mechanisation::new(state, Vertical::Hold);
+    let mut mech = Mechanisation::new(state, Vertical::Hold);
     let mut subs = Subsamples::default();
     for s in spinning_samples() {
         subs.push(Vec3::from(s.dtheta_rad), Vec3::from(s.dvel_m_per_s), s.dt_s);
     }
     c.bench_function("mechanisation_update_n2", |b| {
-        b.iter(|| black_box(black_box(&mech).step(black_box(&subs.interval()))))
+        // The state evolves from iteration to iteration, as in the loop.
+        b.iter(|| black_box(mech.step(black_box(&subs.interval()))))
     });
 }
 
 fn bench_feed(c: &mut Criterion) {
     let cfg = InsConfig {
-        table_axis_b: [-std::f64::consts::FRAC_1_SQRT_2, 0.0, std::f64::consts::FRAC_1_SQRT_2],
+        table_axis_b: [
+            -std::f64::consts::FRAC_1_SQRT_2,
+            0.0,
+            std::f64::consts::FRAC_1_SQRT_2,
+        ],
         ..InsConfig::default()
     };
     let init = InitialState {

@@ -119,7 +119,13 @@ mod tests {
         for i in 0..=n {
             let t = t1 + h * f64::from(i);
             let c = rins_core::attitude::rodrigues(&axis, -(0.1 + 0.3 * t));
-            let w = if i == 0 || i == n { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
+            let w = if i == 0 || i == n {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
             acc += c * imu.f_b * w;
         }
         acc *= h / 3.0;

@@ -98,7 +98,9 @@ mod tests {
                 for y in [-179.0, -45.0, 0.0, 120.0, 180.0] {
                     let e = deg([p, r, y]);
                     let b = euler_from_dcm(&dcm_from_euler(&e));
-                    let d = |a: f64, b: f64| libm::fabs(libm::remainder(a - b, 2.0 * core::f64::consts::PI));
+                    let d = |a: f64, b: f64| {
+                        libm::fabs(libm::remainder(a - b, 2.0 * core::f64::consts::PI))
+                    };
                     // 1e-12 rad: asin loses digits as pitch nears 90° (≈ ε/cos θp).
                     assert!(d(b.pitch_rad, e.pitch_rad) < 1e-12, "{p} {r} {y}");
                     assert!(d(b.roll_rad, e.roll_rad) < 1e-12, "{p} {r} {y}");

@@ -31,6 +31,20 @@ pub fn quat_from_rotvec(phi_rad: &Vec3) -> Quat {
     )
 }
 
+/// [`quat_from_rotvec`] for the tiny n-frame rotation of one update (|φ| ~ 1e-6 rad):
+/// `[1 − |φ|²/8, φ/2·(1 − |φ|²/24)]`, whose first dropped terms (|φ|⁴/384) are below
+/// 1e-26 for |φ| < 1e-4. Larger angles take the general path.
+#[inline]
+pub fn quat_from_small_rotvec(phi_rad: &Vec3) -> Quat {
+    let x2 = phi_rad.norm_squared();
+    if x2 < 1e-8 {
+        let s = 0.5 - x2 / 48.0;
+        Quat::new(1.0 - x2 / 8.0, s * phi_rad.x, s * phi_rad.y, s * phi_rad.z)
+    } else {
+        quat_from_rotvec(phi_rad)
+    }
+}
+
 /// Rotation vector of a unit quaternion, the inverse of [`quat_from_rotvec`].
 ///
 /// The result has |φ| ≤ π (the quaternion's sign is chosen so that w ≥ 0).
@@ -65,13 +79,24 @@ mod tests {
     }
 
     #[test]
+    fn small_rotation_matches_the_general_form() {
+        for x in [1e-9, 3e-7, 5e-6, 9.9e-5, 2e-4] {
+            let phi = Vec3::new(0.6, -0.8, 0.0) * x;
+            assert!((quat_from_small_rotvec(&phi) - quat_from_rotvec(&phi)).norm() < 1e-17);
+        }
+    }
+
+    #[test]
     fn round_trip_over_angles() {
         for k in 0..200 {
             let a = -3.1 + 6.2 * f64::from(k) / 199.0;
             let phi = Vec3::new(0.3, -0.5, 0.81).normalize() * a;
             let back = rotvec_from_quat(&quat_from_rotvec(&phi));
             // 1e-14 rad: a few ulps of π accumulated over norm, atan2 and the scaling.
-            assert!((back - phi).norm() < 1e-14, "angle {a}: {back:?} vs {phi:?}");
+            assert!(
+                (back - phi).norm() < 1e-14,
+                "angle {a}: {back:?} vs {phi:?}"
+            );
         }
         let tiny = Vec3::new(1e-12, -2e-12, 3e-12);
         assert!((rotvec_from_quat(&quat_from_rotvec(&tiny)) - tiny).norm() < 1e-27);

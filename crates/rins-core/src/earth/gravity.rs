@@ -16,8 +16,15 @@ pub const FREE_AIR_GRADIENT_PER_S2: f64 = -3.086e-6;
 /// good to 1e-7 relative below 10 km.
 #[inline]
 pub fn normal_gravity_m_per_s2(sin_lat: f64, height_m: f64) -> f64 {
-    let s2 = sin_lat * sin_lat;
-    GAMMA_E_M_PER_S2 * (1.0 + SOMIGLIANA_K * s2) / libm::sqrt(1.0 - WGS84_E2 * s2)
+    let inv_w = 1.0 / libm::sqrt(1.0 - WGS84_E2 * sin_lat * sin_lat);
+    gravity_with_inv_w(sin_lat, inv_w, height_m)
+}
+
+/// Somigliana with `inv_w = 1/sqrt(1 − e² sin²L)` already known (it is shared with the
+/// radii of curvature, so the update takes one square root for both).
+#[inline]
+pub(crate) fn gravity_with_inv_w(sin_lat: f64, inv_w: f64, height_m: f64) -> f64 {
+    GAMMA_E_M_PER_S2 * (1.0 + SOMIGLIANA_K * sin_lat * sin_lat) * inv_w
         + FREE_AIR_GRADIENT_PER_S2 * height_m
 }
 

@@ -6,11 +6,13 @@
 mod gravity;
 mod radii;
 mod rates;
+mod sincos;
 mod wgs84;
 
 pub use gravity::{normal_gravity_m_per_s2, FREE_AIR_GRADIENT_PER_S2};
 pub use radii::{radii_m, Radii};
 pub use rates::{omega_en_n, omega_ie_n};
+pub use sincos::{rotate_sin_cos, SinCos};
 pub use wgs84::{WGS84_A_M, WGS84_E2, WGS84_F, WGS84_OMEGA_IE_RAD_PER_S};
 
 use crate::Vec3;
@@ -38,7 +40,8 @@ impl Earth {
     /// Evaluates the model at latitude (from its sine and cosine), height and velocity (ENU).
     #[inline]
     pub fn at(sin_lat: f64, cos_lat: f64, height_m: f64, v_n: &Vec3) -> Self {
-        let radii = radii_m(sin_lat);
+        let inv_w = 1.0 / libm::sqrt(1.0 - WGS84_E2 * sin_lat * sin_lat);
+        let radii = radii::radii_with_inv_w(inv_w);
         let rm_h_m = radii.meridian_m + height_m;
         let rn_h_m = radii.prime_vertical_m + height_m;
         Self {
@@ -48,7 +51,11 @@ impl Earth {
             rn_h_m,
             omega_ie_n: omega_ie_n(sin_lat, cos_lat),
             omega_en_n: omega_en_n(sin_lat, cos_lat, rm_h_m, rn_h_m, v_n),
-            g_n: Vec3::new(0.0, 0.0, -normal_gravity_m_per_s2(sin_lat, height_m)),
+            g_n: Vec3::new(
+                0.0,
+                0.0,
+                -gravity::gravity_with_inv_w(sin_lat, inv_w, height_m),
+            ),
         }
     }
 

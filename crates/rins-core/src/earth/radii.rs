@@ -15,10 +15,15 @@ pub struct Radii {
 /// Radii of curvature at the latitude whose sine is `sin_lat`.
 #[inline]
 pub fn radii_m(sin_lat: f64) -> Radii {
-    let w2 = 1.0 - WGS84_E2 * sin_lat * sin_lat;
-    let rn = WGS84_A_M / libm::sqrt(w2);
+    radii_with_inv_w(1.0 / libm::sqrt(1.0 - WGS84_E2 * sin_lat * sin_lat))
+}
+
+/// The radii from `inv_w = 1/sqrt(1 − e² sin²L)`: `R_N = a·inv_w`, `R_M = R_N(1 − e²)·inv_w²`.
+#[inline]
+pub(crate) fn radii_with_inv_w(inv_w: f64) -> Radii {
+    let rn = WGS84_A_M * inv_w;
     Radii {
-        meridian_m: rn * (1.0 - WGS84_E2) / w2,
+        meridian_m: rn * (1.0 - WGS84_E2) * inv_w * inv_w,
         prime_vertical_m: rn,
     }
 }

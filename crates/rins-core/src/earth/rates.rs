@@ -39,9 +39,21 @@ mod tests {
     #[test]
     fn transport_rate_of_an_eastward_and_northward_motion() {
         // Moving north at v turns n about −east at v/(R_M+h); east about north and up.
-        let w = omega_en_n(0.5, libm::sqrt(0.75), 6.4e6, 6.5e6, &Vec3::new(0.0, 10.0, 0.0));
+        let w = omega_en_n(
+            0.5,
+            libm::sqrt(0.75),
+            6.4e6,
+            6.5e6,
+            &Vec3::new(0.0, 10.0, 0.0),
+        );
         assert!((w - Vec3::new(-10.0 / 6.4e6, 0.0, 0.0)).norm() < 1e-20);
-        let w = omega_en_n(0.5, libm::sqrt(0.75), 6.4e6, 6.5e6, &Vec3::new(10.0, 0.0, 0.0));
+        let w = omega_en_n(
+            0.5,
+            libm::sqrt(0.75),
+            6.4e6,
+            6.5e6,
+            &Vec3::new(10.0, 0.0, 0.0),
+        );
         let tan = 0.5 / libm::sqrt(0.75);
         assert!((w - Vec3::new(0.0, 10.0 / 6.5e6, 10.0 * tan / 6.5e6)).norm() < 1e-20);
     }

@@ -138,7 +138,11 @@ impl InsConfig {
     /// Checks every field; returns the normalised table axis.
     pub fn validate(&self) -> Result<Vec3, ConfigError> {
         use ConfigField as F;
-        require(F::ImuRateHz, self.imu_rate_hz, self.imu_rate_hz > 0.0 && self.imu_rate_hz <= 1e5)?;
+        require(
+            F::ImuRateHz,
+            self.imu_rate_hz,
+            self.imu_rate_hz > 0.0 && self.imu_rate_hz <= 1e5,
+        )?;
         let n = self.samples_per_update;
         if n == 0 || usize::from(n) > MAX_SUBSAMPLES {
             return Err(ConfigError {
@@ -159,7 +163,11 @@ impl InsConfig {
             });
         }
         if let Vertical::Damped { time_constant_s } = self.vertical {
-            require(F::VerticalTimeConstant, time_constant_s, time_constant_s > 0.0)?;
+            require(
+                F::VerticalTimeConstant,
+                time_constant_s,
+                time_constant_s > 0.0,
+            )?;
         }
         unit_axis(self.table_axis_b, F::TableAxis)
     }
@@ -169,7 +177,11 @@ impl InitialState {
     /// Checks every field.
     pub fn validate(&self) -> Result<(), ConfigError> {
         use ConfigField as F;
-        require(F::Latitude, self.lat_rad, libm::fabs(self.lat_rad) <= MAX_ABS_LAT_RAD)?;
+        require(
+            F::Latitude,
+            self.lat_rad,
+            libm::fabs(self.lat_rad) <= MAX_ABS_LAT_RAD,
+        )?;
         let pi = core::f64::consts::PI;
         require(F::Longitude, self.lon_rad, libm::fabs(self.lon_rad) <= pi)?;
         require(F::Height, self.height_m, libm::fabs(self.height_m) < 1e5)?;

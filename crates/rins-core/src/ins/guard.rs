@@ -40,14 +40,18 @@ pub fn check_sample(
     }
     let gyro_limit = cfg.gyro_range_rad_per_s * s.dt_s;
     let accel_limit = cfg.accel_range_m_per_s2 * s.dt_s;
-    let ranged = fields.iter().take(6).enumerate().find_map(|(i, (field, v))| {
-        let limit = if i < 3 { gyro_limit } else { accel_limit };
-        (libm::fabs(*v) > limit).then_some(InsError::OutOfRange {
-            field: *field,
-            value: *v,
-            limit,
-        })
-    });
+    let ranged = fields
+        .iter()
+        .take(6)
+        .enumerate()
+        .find_map(|(i, (field, v))| {
+            let limit = if i < 3 { gyro_limit } else { accel_limit };
+            (libm::fabs(*v) > limit).then_some(InsError::OutOfRange {
+                field: *field,
+                value: *v,
+                limit,
+            })
+        });
     ranged.map_or(Ok(()), Err)
 }
 

@@ -118,8 +118,7 @@ impl Ins {
                 let result = self.mech.step(&self.subs.interval());
                 self.subs.clear();
                 match result {
-                    Ok(next) => {
-                        self.mech = next;
+                    Ok(()) => {
                         self.updates += 1;
                         step = Step::Updated(self.solution());
                     }

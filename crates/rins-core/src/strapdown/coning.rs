@@ -55,6 +55,12 @@ pub(crate) fn weighted_and_last(samples: &[Vec3], previous: &Vec3) -> (Vec3, Vec
 #[inline]
 pub fn coning_rotation_vector(dtheta_rad: &[Vec3], previous_rad: &Vec3) -> Vec3 {
     let total = dtheta_rad.iter().fold(Vec3::zeros(), |a, x| a + x);
+    coning_with_total(&total, dtheta_rad, previous_rad)
+}
+
+/// [`coning_rotation_vector`] with the total Δθ already summed.
+#[inline]
+pub(crate) fn coning_with_total(total: &Vec3, dtheta_rad: &[Vec3], previous_rad: &Vec3) -> Vec3 {
     let (weighted, last) = weighted_and_last(dtheta_rad, previous_rad);
     total + weighted.cross(&last)
 }

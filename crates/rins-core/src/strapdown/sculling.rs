@@ -23,7 +23,27 @@ pub fn velocity_increment_s(
 ) -> Vec3 {
     let dtheta = dtheta_rad.iter().fold(Vec3::zeros(), |a, x| a + x);
     let dvel = dvel_m_per_s.iter().fold(Vec3::zeros(), |a, x| a + x);
-    let theta_x_v = dtheta.cross(&dvel);
+    velocity_with_totals(
+        &dtheta,
+        &dvel,
+        dtheta_rad,
+        dvel_m_per_s,
+        prev_dtheta_rad,
+        prev_dvel_m_per_s,
+    )
+}
+
+/// [`velocity_increment_s`] with the totals Δθ and Δv already summed.
+#[inline]
+pub(crate) fn velocity_with_totals(
+    dtheta: &Vec3,
+    dvel: &Vec3,
+    dtheta_rad: &[Vec3],
+    dvel_m_per_s: &[Vec3],
+    prev_dtheta_rad: &Vec3,
+    prev_dvel_m_per_s: &Vec3,
+) -> Vec3 {
+    let theta_x_v = dtheta.cross(dvel);
     let rotation = theta_x_v * 0.5 + dtheta.cross(&theta_x_v) * (1.0 / 6.0);
     let (w_theta, last_theta) = weighted_and_last(dtheta_rad, prev_dtheta_rad);
     let (w_vel, last_vel) = weighted_and_last(dvel_m_per_s, prev_dvel_m_per_s);
@@ -49,7 +69,13 @@ mod tests {
             let n = 64;
             let step = (b - a) / f64::from(n);
             (0..=n).fold(Vec3::zeros(), |acc, i| {
-                let wgt = if i == 0 || i == n { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
+                let wgt = if i == 0 || i == n {
+                    1.0
+                } else if i % 2 == 1 {
+                    4.0
+                } else {
+                    2.0
+                };
                 acc + rot(a + step * f64::from(i)) * f0 * wgt
             }) * (step / 3.0)
         };
@@ -60,7 +86,9 @@ mod tests {
         // Leading residual is O(T⁴ω³f) ≈ 1.6e-7·0.34·10 ≈ 5e-7·… < 1e-8 m/s here, and the
         // first-order-only form is off by T³ω²f/6 ≈ 4.9e-6 m/s (≥ 100× larger).
         assert!(err < 1e-8, "{err}");
-        let first_order_only = dv[0] + dv[1] + (w * 2.0 * h).cross(&(dv[0] + dv[1])) * 0.5
+        let first_order_only = dv[0]
+            + dv[1]
+            + (w * 2.0 * h).cross(&(dv[0] + dv[1])) * 0.5
             + ((w * h).cross(&dv[1]) + dv[0].cross(&(w * h))) * (2.0 / 3.0);
         assert!((first_order_only - f0 * (2.0 * h)).norm() > 100.0 * err);
     }

@@ -34,6 +34,15 @@ pub struct Interval<'a> {
     pub dt_s: f64,
 }
 
+impl Interval<'_> {
+    /// `(Δθ, Δv) = (ΣΔθ_i, ΣΔv_i)`.
+    #[inline]
+    pub fn totals(&self) -> (Vec3, Vec3) {
+        let sum = |x: &[Vec3]| x.iter().fold(Vec3::zeros(), |a, b| a + b);
+        (sum(self.dtheta_rad), sum(self.dvel_m_per_s))
+    }
+}
+
 impl Subsamples {
     /// Number of samples held.
     pub fn len(&self) -> usize {

@@ -3,17 +3,19 @@
 //! - Earth and transport rates, gravity and Coriolis at the mid-interval, from the
 //!   extrapolated position and velocity;
 //! - `q_k = q(−ω_in^n T) ⊗ q_{k−1} ⊗ q(φ)`, normalised;
-//! - `Δv_sf^n = [I − ½(ω_in^n T)×]·C_s^n(k−1)·Δv_sf^s`,
+//! - `Δv_sf^n = [I − ½(ω_in^n T)×]·C_s^n(k−1)·Δv_sf^s`, plus the second-order terms of
+//!   [`super::frame_rotation`],
 //!   `v_k = v_{k−1} + Δv_sf^n + (g^n − (2ω_ie^n + ω_en^n) × v_{k−½})·T`;
 //! - position by the trapezoid `(v_k + v_{k−1})/2`; `L̇ = v_N/(R_M+h)`,
 //!   `λ̇ = v_E/((R_N+h)cosL)`, `ḣ = v_U` (§3).
 
-use super::coning::coning_rotation_vector;
-use super::sculling::velocity_increment_s;
+use super::coning::coning_with_total;
+use super::frame_rotation::{slope_term_s, to_nav_frame};
+use super::sculling::velocity_with_totals;
 use super::subsamples::Interval;
 use super::vertical::{damping_gains, Vertical};
-use crate::attitude::{dcm_from_quat, quat_from_rotvec};
-use crate::earth::{radii_m, Earth};
+use crate::attitude::{dcm_from_quat, quat_from_rotvec, quat_from_small_rotvec};
+use crate::earth::{radii_m, rotate_sin_cos, Earth, SinCos};
 use crate::{Quat, Vec3};
 use serde::{Deserialize, Serialize};
 
@@ -86,6 +88,8 @@ pub struct Mechanisation {
     dvel_prev_m_per_s: Vec3,
     /// `R_M + h` of the last update, to extrapolate latitude to the mid-interval.
     rm_h_prev_m: f64,
+    /// sin and cos of the state's latitude, carried by angle addition.
+    lat_sc: SinCos,
     /// Vertical mode, reference height and the damped loop's acceleration state.
     vertical: Vertical,
     height_ref_m: f64,
@@ -96,14 +100,15 @@ impl Mechanisation {
     /// Starts from `state` with the given vertical mode; the reference height is the
     /// initial height until [`Self::set_height_reference`] says otherwise.
     pub fn new(state: NavState, vertical: Vertical) -> Self {
-        let sin_lat = libm::sin(state.lat_rad);
+        let lat_sc = SinCos::of(state.lat_rad);
         Self {
+            lat_sc,
             state,
             dv_prev_n: Vec3::zeros(),
             dt_prev_s: 0.0,
             dtheta_prev_rad: Vec3::zeros(),
             dvel_prev_m_per_s: Vec3::zeros(),
-            rm_h_prev_m: radii_m(sin_lat).meridian_m + state.height_m,
+            rm_h_prev_m: radii_m(lat_sc.sin).meridian_m + state.height_m,
             vertical,
             height_ref_m: state.height_m,
             vertical_accel_m_per_s2: 0.0,
@@ -120,13 +125,12 @@ impl Mechanisation {
         self.vertical
     }
 
-    /// Runs one update over `interval` and returns the next mechanisation, or why not.
-    /// `self` is not modified, so a refused update loses nothing.
+    /// Runs one update over `interval`. On `Err` nothing changed: every new value is
+    /// computed into locals, checked, and only then committed.
     #[inline]
-    pub fn step(&self, interval: &Interval<'_>) -> Result<Self, Diverged> {
+    pub fn step(&mut self, interval: &Interval<'_>) -> Result<(), Diverged> {
         let t = interval.dt_s;
-        // `!(t > 0)` also refuses a NaN interval.
-        if interval.dtheta_rad.is_empty() || !(t > 0.0) {
+        if interval.dtheta_rad.is_empty() || !t.is_finite() || t <= 0.0 {
             return Err(Diverged::EmptyInterval);
         }
         let s = &self.state;
@@ -142,84 +146,88 @@ impl Mechanisation {
         if self.vertical == Vertical::Hold {
             v_mid.z = 0.0;
         }
-        let lat_mid = s.lat_rad + 0.5 * t * v_mid.y / self.rm_h_prev_m;
+        // δ ≤ 1e-6 rad: the second-order angle addition is exact to δ³/6 < 1e-18.
+        let d = 0.5 * t * v_mid.y / self.rm_h_prev_m;
+        let (sd, cd) = (d, 1.0 - 0.5 * d * d);
+        let sin_mid = self.lat_sc.sin * cd + self.lat_sc.cos * sd;
+        let cos_mid = self.lat_sc.cos * cd - self.lat_sc.sin * sd;
         let h_mid = s.height_m + 0.5 * t * v_mid.z;
-        let earth = Earth::at(libm::sin(lat_mid), libm::cos(lat_mid), h_mid, &v_mid);
+        let earth = Earth::at(sin_mid, cos_mid, h_mid, &v_mid);
         let omega_in_t = earth.omega_in_n() * t;
 
         // Attitude: q_k = q(−ω_in T) ⊗ q_{k−1} ⊗ q(φ).
         let q0 = s.quat();
-        let phi = coning_rotation_vector(interval.dtheta_rad, &self.dtheta_prev_rad);
-        let q1 = quat_from_rotvec(&(-omega_in_t)) * q0 * quat_from_rotvec(&phi);
+        let (dtheta_total, dvel_total) = interval.totals();
+        let phi = coning_with_total(&dtheta_total, interval.dtheta_rad, &self.dtheta_prev_rad);
+        let q1 = quat_from_small_rotvec(&(-omega_in_t)) * q0 * quat_from_rotvec(&phi);
         // One Newton step of 1/|q| (first order in |q|² − 1 ≈ 1e-16) instead of a sqrt.
         let q1 = q1 * (1.5 - 0.5 * q1.norm_squared());
 
         // Velocity.
-        let dv_sf_s = velocity_increment_s(
+        let dv_sf_s = velocity_with_totals(
+            &dtheta_total,
+            &dvel_total,
             interval.dtheta_rad,
             interval.dvel_m_per_s,
             &self.dtheta_prev_rad,
             &self.dvel_prev_m_per_s,
         );
-        let dv_sf_n0 = dcm_from_quat(&q0) * dv_sf_s;
-        let dv_sf_n = dv_sf_n0 - omega_in_t.cross(&dv_sf_n0) * 0.5;
+        let slope_s = slope_term_s(
+            interval.dtheta_rad,
+            interval.dvel_m_per_s,
+            &dtheta_total,
+            &self.dtheta_prev_rad,
+            &self.dvel_prev_m_per_s,
+        );
+        let dv_sf_n = to_nav_frame(&dcm_from_quat(&q0), &dv_sf_s, &slope_s, &omega_in_t);
         let coriolis = (earth.omega_ie_n * 2.0 + earth.omega_en_n).cross(&v_mid);
         let mut v1 = v0 + dv_sf_n + (earth.g_n - coriolis) * t;
 
         // Vertical channel and position.
-        let mut h1;
         let mut accel_state = self.vertical_accel_m_per_s2;
-        match self.vertical {
+        let h1 = match self.vertical {
             Vertical::Hold => {
                 v1.z = 0.0;
-                h1 = self.height_ref_m;
+                self.height_ref_m
             }
-            Vertical::Free => h1 = s.height_m + 0.5 * t * (v0.z + v1.z),
+            Vertical::Free => s.height_m + 0.5 * t * (v0.z + v1.z),
             Vertical::Damped { time_constant_s } => {
                 let schuler2 = -earth.g_n.z / earth.rn_h_m;
                 let (k1, k2, k3) = damping_gains(time_constant_s, schuler2);
                 let e = s.height_m - self.height_ref_m;
                 accel_state += k3 * e * t;
                 v1.z -= (k2 * e + accel_state) * t;
-                h1 = s.height_m + 0.5 * t * (v0.z + v1.z) - k1 * e * t;
+                s.height_m + 0.5 * t * (v0.z + v1.z) - k1 * e * t
             }
-        }
+        };
         let v_avg = (v0 + v1) * 0.5;
-        if self.vertical == Vertical::Hold {
-            h1 = self.height_ref_m;
-        }
-        let lat1 = s.lat_rad + t * v_avg.y / earth.rm_h_m;
+        let dlat = t * v_avg.y / earth.rm_h_m;
+        let lat1 = s.lat_rad + dlat;
         let lon1 = s.lon_rad + t * v_avg.x / (earth.rn_h_m * earth.cos_lat);
 
-        let next_state = NavState {
+        let next = NavState {
             q_sn: [q1.w, q1.i, q1.j, q1.k],
             v_n_m_per_s: [v1.x, v1.y, v1.z],
             lat_rad: lat1,
             lon_rad: wrap_pi(lon1),
             height_m: h1,
         };
-        if !next_state.is_finite() || !accel_state.is_finite() {
+        if !next.is_finite() || !accel_state.is_finite() {
             return Err(Diverged::NonFinite);
         }
         if libm::fabs(lat1) > MAX_ABS_LAT_RAD {
             return Err(Diverged::PolarRegion);
         }
-        let (dtheta_total, dvel_total) = interval
-            .dtheta_rad
-            .iter()
-            .zip(interval.dvel_m_per_s.iter())
-            .fold((Vec3::zeros(), Vec3::zeros()), |(a, b), (x, y)| (a + x, b + y));
-        Ok(Self {
-            state: next_state,
-            dv_prev_n: v1 - v0,
-            dt_prev_s: t,
-            dtheta_prev_rad: dtheta_total,
-            dvel_prev_m_per_s: dvel_total,
-            rm_h_prev_m: earth.rm_h_m,
-            vertical: self.vertical,
-            height_ref_m: self.height_ref_m,
-            vertical_accel_m_per_s2: accel_state,
-        })
+        // Commit.
+        self.state = next;
+        self.dv_prev_n = v1 - v0;
+        self.dt_prev_s = t;
+        self.dtheta_prev_rad = dtheta_total;
+        self.dvel_prev_m_per_s = dvel_total;
+        self.rm_h_prev_m = earth.rm_h_m;
+        self.lat_sc = rotate_sin_cos(&self.lat_sc, dlat);
+        self.vertical_accel_m_per_s2 = accel_state;
+        Ok(())
     }
 }
 

@@ -1,0 +1,344 @@
+//! Every class of bad input gives its typed error and leaves the navigation state as it was.
+//!
+//! The strongest form of "loses nothing": an `Ins` that is fed a bad sample and then the
+//! good retransmission of it ends bit-identical to a twin that only saw the good one.
+#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use rins_core::ins::{
+    ConfigField, ConfigProblem, InitialState, Ins, InsConfig, InsError, SampleField, Step,
+};
+use rins_core::sensors::{ImuSample, ImuStatus};
+use rins_core::strapdown::{Diverged, Vertical};
+
+/// A static sample at 40° N (increments roughly right; exactness is not needed here).
+fn good(seq: u32) -> ImuSample {
+    ImuSample {
+        dtheta_rad: [0.0, 5.6e-7, 4.7e-7],
+        dvel_m_per_s: [0.0, 0.0, 0.098],
+        dt_s: 0.01,
+        seq,
+        status: ImuStatus::OK,
+    }
+}
+
+fn ins() -> Ins {
+    let init = InitialState {
+        lat_rad: 0.7,
+        ..InitialState::default()
+    };
+    let mut ins = Ins::new(InsConfig::default(), init).unwrap();
+    for k in 0..5 {
+        ins.feed(&good(k), 0.0).unwrap();
+    }
+    ins
+}
+
+/// Feeds `bad` (expecting `want`), then `good(5)`: the result must equal a clean twin's.
+fn refused_and_lossless(bad: ImuSample, angle: f64, want: InsError) {
+    let mut a = ins();
+    let mut b = ins();
+    let before = a.solution();
+    assert_eq!(a.feed(&bad, angle), Err(want));
+    assert_eq!(
+        a.solution().nav,
+        before.nav,
+        "state changed by a refused sample"
+    );
+    let ra = a.feed(&good(5), 0.0).unwrap();
+    let rb = b.feed(&good(5), 0.0).unwrap();
+    match (ra, rb) {
+        (Step::Updated(x), Step::Updated(y)) => {
+            assert_eq!(x.nav, y.nav);
+            assert_eq!(x.time_s, y.time_s);
+            assert_eq!(x.status.rejected_samples, y.status.rejected_samples + 1);
+        }
+        other => panic!("both should update: {other:?}"),
+    }
+}
+
+#[test]
+fn non_finite_increments_period_and_angle() {
+    let fields = [
+        (SampleField::DthetaX, 0),
+        (SampleField::DthetaY, 1),
+        (SampleField::DthetaZ, 2),
+        (SampleField::DvelX, 3),
+        (SampleField::DvelY, 4),
+        (SampleField::DvelZ, 5),
+    ];
+    for (field, i) in fields {
+        for v in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let mut s = good(5);
+            match i {
+                0..=2 => s.dtheta_rad[i] = v,
+                _ => s.dvel_m_per_s[i - 3] = v,
+            }
+            refused_and_lossless(s, 0.0, InsError::NonFinite { field });
+        }
+    }
+    let mut s = good(5);
+    s.dt_s = f64::NAN;
+    refused_and_lossless(
+        s,
+        0.0,
+        InsError::NonFinite {
+            field: SampleField::Period,
+        },
+    );
+    refused_and_lossless(
+        good(5),
+        f64::NAN,
+        InsError::NonFinite {
+            field: SampleField::TableAngle,
+        },
+    );
+}
+
+#[test]
+fn increments_beyond_the_sensor_range() {
+    let cfg = InsConfig::default();
+    let mut s = good(5);
+    s.dtheta_rad[1] = 0.08; // 8 rad/s over 10 ms, range 7 rad/s
+    refused_and_lossless(
+        s,
+        0.0,
+        InsError::OutOfRange {
+            field: SampleField::DthetaY,
+            value: 0.08,
+            limit: cfg.gyro_range_rad_per_s * 0.01,
+        },
+    );
+    let mut s = good(5);
+    s.dvel_m_per_s[2] = -2.0; // 200 m/s² over 10 ms, range 160 m/s²
+    refused_and_lossless(
+        s,
+        0.0,
+        InsError::OutOfRange {
+            field: SampleField::DvelZ,
+            value: -2.0,
+            limit: cfg.accel_range_m_per_s2 * 0.01,
+        },
+    );
+}
+
+#[test]
+fn zero_negative_and_irregular_periods() {
+    for dt in [0.0, -0.01] {
+        let mut s = good(5);
+        s.dt_s = dt;
+        refused_and_lossless(s, 0.0, InsError::BadPeriod { dt_s: dt });
+    }
+    let mut s = good(5);
+    s.dt_s = 0.0102; // 2 % off, tolerance 1 %
+    refused_and_lossless(
+        s,
+        0.0,
+        InsError::IrregularPeriod {
+            dt_s: 0.0102,
+            nominal_s: 0.01,
+        },
+    );
+}
+
+#[test]
+fn sensor_status_faults() {
+    for bit in [
+        ImuStatus::GYRO_FAULT,
+        ImuStatus::ACCEL_FAULT,
+        ImuStatus::SATURATED,
+        ImuStatus::CRC_ERROR,
+        ImuStatus::STALE,
+    ] {
+        let mut s = good(5);
+        s.status = ImuStatus(bit);
+        refused_and_lossless(
+            s,
+            0.0,
+            InsError::SensorFault {
+                status: ImuStatus(bit),
+            },
+        );
+    }
+}
+
+#[test]
+fn repeated_and_out_of_order_sequence_numbers() {
+    refused_and_lossless(good(4), 0.0, InsError::RepeatedSequence { seq: 4 });
+    refused_and_lossless(
+        good(2),
+        0.0,
+        InsError::OutOfOrder {
+            expected: 5,
+            got: 2,
+        },
+    );
+}
+
+#[test]
+fn short_gap_is_bridged_and_flagged() {
+    // Static increments are all equal, so bridging a lost sample by repetition is exact:
+    // the run with sample 5 missing ends identical to the clean run, with one fill counted.
+    let mut a = ins();
+    let mut b = ins();
+    for k in 5..9 {
+        b.feed(&good(k), 0.0).unwrap();
+        if k != 5 {
+            a.feed(&good(k), 0.0).unwrap();
+        }
+    }
+    assert_eq!(a.solution().nav, b.solution().nav);
+    assert_eq!(a.solution().time_s, b.solution().time_s);
+    assert_eq!(a.solution().status.filled_samples, 1);
+    assert!(a.solution().status.is_degraded() && !b.solution().status.is_degraded());
+}
+
+#[test]
+fn long_gap_is_refused_and_the_counter_resynchronises() {
+    let mut a = ins();
+    let before = a.solution();
+    // max_gap_fill = 2: a jump from 4 to 9 loses 5 samples (4 skipped and this one).
+    assert_eq!(
+        a.feed(&good(9), 0.0),
+        Err(InsError::SequenceGap {
+            expected: 5,
+            got: 9,
+            lost: 5
+        })
+    );
+    assert_eq!(a.solution().nav, before.nav);
+    assert_eq!(a.solution().status.lost_samples, 5);
+    // The lost time is on the clock, and the next sample is taken.
+    assert!((a.solution().time_s - (before.time_s + 0.05)).abs() < 1e-15);
+    assert!(a.feed(&good(10), 0.0).is_ok());
+}
+
+#[test]
+fn sequence_counter_wraps() {
+    let init = InitialState {
+        lat_rad: 0.7,
+        ..InitialState::default()
+    };
+    let mut ins = Ins::new(InsConfig::default(), init).unwrap();
+    ins.feed(&good(u32::MAX), 0.0).unwrap();
+    assert!(matches!(ins.feed(&good(0), 0.0), Ok(Step::Updated(_))));
+    assert!(!ins.solution().status.is_degraded());
+}
+
+#[test]
+fn an_update_into_the_pole_is_refused() {
+    // Start at 89.8995° N flying north at 5 km/s: 100 m (0.0009°) in one update crosses 89.9°.
+    let init = InitialState {
+        lat_rad: 89.8995_f64.to_radians(),
+        v_enu_m_per_s: [0.0, 5000.0, 0.0],
+        ..InitialState::default()
+    };
+    let mut ins = Ins::new(InsConfig::default(), init).unwrap();
+    let before = ins.solution();
+    ins.feed(&good(0), 0.0).unwrap();
+    assert_eq!(
+        ins.feed(&good(1), 0.0),
+        Err(InsError::Diverged(Diverged::PolarRegion))
+    );
+    assert_eq!(ins.solution().nav, before.nav);
+    assert_eq!(ins.solution().status.refused_updates, 1);
+}
+
+#[test]
+fn invalid_configurations_name_their_field() {
+    let init = InitialState::default();
+    let cases: [(InsConfig, ConfigField, ConfigProblem); 9] = [
+        (
+            InsConfig {
+                imu_rate_hz: 0.0,
+                ..InsConfig::default()
+            },
+            ConfigField::ImuRateHz,
+            ConfigProblem::OutOfRange,
+        ),
+        (
+            InsConfig {
+                imu_rate_hz: f64::NAN,
+                ..InsConfig::default()
+            },
+            ConfigField::ImuRateHz,
+            ConfigProblem::NonFinite,
+        ),
+        (
+            InsConfig {
+                samples_per_update: 0,
+                ..InsConfig::default()
+            },
+            ConfigField::SamplesPerUpdate,
+            ConfigProblem::OutOfRange,
+        ),
+        (
+            InsConfig {
+                samples_per_update: 6,
+                ..InsConfig::default()
+            },
+            ConfigField::SamplesPerUpdate,
+            ConfigProblem::OutOfRange,
+        ),
+        (
+            InsConfig {
+                period_tolerance: 0.0,
+                ..InsConfig::default()
+            },
+            ConfigField::PeriodTolerance,
+            ConfigProblem::OutOfRange,
+        ),
+        (
+            InsConfig {
+                gyro_range_rad_per_s: -1.0,
+                ..InsConfig::default()
+            },
+            ConfigField::GyroRange,
+            ConfigProblem::OutOfRange,
+        ),
+        (
+            InsConfig {
+                table_axis_b: [0.0, 0.0, 0.0],
+                ..InsConfig::default()
+            },
+            ConfigField::TableAxis,
+            ConfigProblem::NotUnit,
+        ),
+        (
+            InsConfig {
+                table_axis_b: [1.0, 1.0, 0.0],
+                ..InsConfig::default()
+            },
+            ConfigField::TableAxis,
+            ConfigProblem::NotUnit,
+        ),
+        (
+            InsConfig {
+                vertical: Vertical::Damped {
+                    time_constant_s: 0.0,
+                },
+                ..InsConfig::default()
+            },
+            ConfigField::VerticalTimeConstant,
+            ConfigProblem::OutOfRange,
+        ),
+    ];
+    for (cfg, field, problem) in cases {
+        let e = Ins::new(cfg, init).unwrap_err();
+        assert_eq!((e.field, e.problem), (field, problem), "{cfg:?}");
+    }
+    let polar = InitialState {
+        lat_rad: 1.5700,
+        ..InitialState::default()
+    };
+    assert_eq!(
+        Ins::new(InsConfig::default(), polar).unwrap_err().field,
+        ConfigField::Latitude
+    );
+    // An axis within 1e-6 of unit length is accepted and normalised.
+    let near = InsConfig {
+        table_axis_b: [0.0, 0.0, 1.0 + 5e-7],
+        ..InsConfig::default()
+    };
+    let ins = Ins::new(near, init).unwrap();
+    assert_eq!(ins.config().table_axis_b, [0.0, 0.0, 1.0]);
+}

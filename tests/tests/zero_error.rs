@@ -1,0 +1,82 @@
+//! Zero-error runs: perfect sensors, exact increments. Their error floor is the quality of
+//! the mechanisation (physics.md §4, §7), so every mechanisation change meets them first.
+#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
+
+use rins_core::ins::InsConfig;
+use rins_sim::static_run::{run_static, StaticOutcome, StaticRun};
+
+const TILTED: [f64; 3] = [
+    -std::f64::consts::FRAC_1_SQRT_2,
+    0.0,
+    std::f64::consts::FRAC_1_SQRT_2,
+];
+
+fn run(hours: f64, n: u8, axis: [f64; 3], rate_deg_per_s: f64) -> StaticOutcome {
+    run_static(&StaticRun {
+        duration_h: hours,
+        table_rate_deg_per_s: rate_deg_per_s,
+        ins: InsConfig {
+            samples_per_update: n,
+            table_axis_b: axis,
+            ..InsConfig::default()
+        },
+        ..StaticRun::default()
+    })
+    .unwrap()
+}
+
+#[test]
+fn static_72h_at_100hz_is_exact() {
+    // Issue bounds: < 0.05 m and < 0.01″. With exact increments and the n-frame rotation to
+    // second order the update is exact to rounding: measured 9e-17 m/s and 2e-16″. The
+    // velocity bound is the sensitive check: the first-order n-frame rotation alone leaves
+    // 1.4e-9 m/s (a T³ω_ie²g/12 bias), so 1e-12 m/s fails if a term is lost.
+    let o = run(72.0, 2, [0.0, 0.0, 1.0], 0.0);
+    assert_eq!(o.updates, 72 * 3600 * 50);
+    assert!(o.max_dpos_m < 0.05, "{o:?}");
+    assert!(o.max_attitude_arcsec < 0.01, "{o:?}");
+    assert!(o.max_dv_horizontal_m_per_s < 1e-12, "{o:?}");
+    assert!(o.max_attitude_arcsec < 1e-9, "{o:?}");
+}
+
+#[test]
+fn tilted_axis_trap_72h_at_5_deg_per_s() {
+    // physics.md §4: U = (−1, 0, 1)/√2 at 5 °/s. Without the second-order rotation term the
+    // two-sample update leaves a T³ω²f/6 ≈ 0.36 µg bias: measured 3.2 m peak (the "few
+    // metres" of a mature C++ toolbox). With it the velocity error stays below 1.5e-8 m/s,
+    // whose Schuler position amplitude v/ω_s ≈ 1e-5 m. Bound: 1 cm (issue: 1 m, aim: cm),
+    // and the velocity bound 1e-7 m/s (measured 1.6e-8) fails at once if the term is lost
+    // (2e-3 m/s).
+    let o = run(72.0, 2, TILTED, 5.0);
+    assert!(o.max_dpos_m < 0.01, "{o:?}");
+    assert!(o.max_dv_horizontal_m_per_s < 1e-7, "{o:?}");
+    // Body attitude from the encoder stays put: measured ~4e-6″; bound 1e-4″.
+    assert!(o.max_attitude_arcsec < 1e-4, "{o:?}");
+}
+
+#[test]
+fn every_sample_count_while_spinning() {
+    // N = 1 … 5 over 6 h with the tilted spin. Only N = 2's velocity increment is exact to
+    // T⁴ under constant-rate spin (its residual scales as h⁵); the cross-with-last sculling
+    // weights of N = 1, 3, 4, 5 leave a T⁴ term (∝ h⁴, checked in 40-digit arithmetic):
+    // 0.2, 1.0, 3.4, ~8 nm/s² at 100 Hz, a Schuler position amplitude ∇·R/g of 0.1 to 6 mm.
+    // Measured peaks: 0.45, 0.3, 1.6, 5.3, 11.9 mm. Bounds: twice the measured peak, which
+    // is still 250× below the 3 m that the trap costs without the second-order terms.
+    let bounds_m = [1e-3, 1e-3, 4e-3, 1.1e-2, 2.4e-2];
+    for (n, bound) in (1..=5).zip(bounds_m) {
+        let o = run(6.0, n, TILTED, 5.0);
+        assert!(o.max_dpos_m < bound, "N = {n}: {o:?}");
+    }
+}
+
+#[test]
+fn static_is_exact_for_every_sample_count() {
+    // No rotation: with the n-frame terms to second order the update is exact to rounding
+    // for N ≥ 2 (measured ≤ 1e-13 m/s); N = 1 estimates the force slope from the previous
+    // interval and keeps a 5e-9 m/s Schuler ripple. Bounds 10× the measured values.
+    let bounds = [5e-8, 1e-12, 1e-12, 1e-12, 1e-12];
+    for (n, bound) in (1..=5).zip(bounds) {
+        let o = run(6.0, n, [0.0, 0.0, 1.0], 0.0);
+        assert!(o.max_dv_horizontal_m_per_s < bound, "N = {n}: {o:?}");
+    }
+}
