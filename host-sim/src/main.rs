@@ -31,7 +31,7 @@ enum Command {
         /// Latitude in degrees.
         #[arg(long, default_value_t = 39.9461, allow_hyphen_values = true)]
         lat_deg: f64,
-        /// Table axis in the body frame, "x,y,z" (normalised if within 1e-6 of unit).
+        /// Table axis in the body frame, "x,y,z": a unit vector (within 1e-6, then normalised).
         #[arg(
             long,
             value_delimiter = ',',
@@ -62,13 +62,6 @@ fn main() -> ExitCode {
                     eprintln!("error: --axis takes three numbers x,y,z");
                     return ExitCode::from(2);
                 }
-            };
-            let norm = axis_b.iter().map(|x| x * x).sum::<f64>().sqrt();
-            let axis_b = if (norm - 1.0).abs() > 1e-6 && norm > 0.0 {
-                eprintln!("note: --axis of length {norm} normalised");
-                axis_b.map(|x| x / norm)
-            } else {
-                axis_b
             };
             let run = StaticRun {
                 lat_deg,
