@@ -9,6 +9,7 @@
 //! | [`earth`] | §2 WGS-84 radii, rates and normal gravity |
 //! | [`strapdown`] | §3–§4 the discrete two-speed mechanisation |
 //! | [`sensors`], [`motor`] | the hardware seams: IMU and turntable |
+//! | [`modulation`] | §6 the optimal axis and constant residuals (issue 3, in progress) |
 //! | [`ins`] | the fixed-rate loop that validates input and runs §4 every N samples |
 //!
 //! Frames: n is ENU, b is RFU, s is the IMU frame riding on the table
@@ -33,6 +34,7 @@
 pub mod attitude;
 pub mod earth;
 pub mod ins;
+pub mod modulation;
 pub mod motor;
 pub mod sensors;
 pub mod strapdown;
