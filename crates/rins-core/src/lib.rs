@@ -9,7 +9,8 @@
 //! | [`earth`] | §2 WGS-84 radii, rates and normal gravity |
 //! | [`strapdown`] | §3–§4 the discrete two-speed mechanisation |
 //! | [`sensors`], [`motor`] | the hardware seams: IMU and turntable |
-//! | [`modulation`] | §6 the optimal axis and constant residuals (issue 3, in progress) |
+//! | [`turntable`] | §5 rotation schedules, the trapezoidal profile, the table controller |
+//! | [`modulation`] | §6 the optimal axis, cycle averages of C_s^b, residuals, scale factor |
 //! | [`ins`] | the fixed-rate loop that validates input and runs §4 every N samples |
 //!
 //! Frames: n is ENU, b is RFU, s is the IMU frame riding on the table
@@ -38,6 +39,7 @@ pub mod modulation;
 pub mod motor;
 pub mod sensors;
 pub mod strapdown;
+pub mod turntable;
 
 /// The public face in one import.
 pub mod prelude {
@@ -53,6 +55,9 @@ pub mod prelude {
     pub use crate::motor::{MotorDriver, MotorFault, MotorStatus, TableCommand};
     pub use crate::sensors::{ImuSample, ImuSensor, ImuStatus};
     pub use crate::strapdown::{NavState, Vertical};
+    pub use crate::turntable::{
+        ControllerConfig, Schedule, Segment, TableController, TableFault, TableMode,
+    };
 }
 
 /// Vector type used throughout the core (f64, 3 components).

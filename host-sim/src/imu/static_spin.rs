@@ -25,6 +25,8 @@ pub struct StaticSpinImu {
     f_b: Vec3,
     dt_s: f64,
     k: u64,
+    /// Constant centripetal Δv of accelerometers off the axis, per sample (s frame).
+    dv_lever_s: Vec3,
 }
 
 impl StaticSpinImu {
@@ -52,7 +54,17 @@ impl StaticSpinImu {
             f_b: c_nb * Vec3::new(0.0, 0.0, g),
             dt_s,
             k: 0,
+            dv_lever_s: Vec3::zeros(),
         }
+    }
+
+    /// Puts the accelerometers at `r_s_m` (in s, m) from the table axis: at constant rate they
+    /// also sense the centripetal `θ̇²·U×(U×r)` (physics.md §5), constant in s.
+    pub fn with_lever_arm(mut self, r_s_m: [f64; 3]) -> Self {
+        let u = &self.axis_b;
+        let w = self.rate_rad_per_s;
+        self.dv_lever_s = u.cross(&u.cross(&Vec3::from(r_s_m))) * (w * w * self.dt_s);
+        self
     }
 
     /// True table angle θ (rad) at the end of the last sample read.
@@ -86,7 +98,7 @@ impl ImuSensor for StaticSpinImu {
         let theta_m = self.angle_at((self.k as f64 + 0.5) * self.dt_s);
         let dtheta = self.integrate(&self.omega_ib_b, theta_m)
             + self.axis_b * (self.rate_rad_per_s * self.dt_s);
-        let dvel = self.integrate(&self.f_b, theta_m);
+        let dvel = self.integrate(&self.f_b, theta_m) + self.dv_lever_s;
         let seq = self.k as u32;
         self.k += 1;
         Ok(ImuSample {

@@ -26,6 +26,10 @@ pub struct InsConfig {
     pub table_axis_b: [f64; 3],
     /// Vertical channel.
     pub vertical: Vertical,
+    /// Lever arm r of the accelerometers from the table axis, in s (m), |r| ≤ 10 m. When
+    /// non-zero its size effect is compensated from the encoder rate ([`super::lever_arm`]).
+    #[serde(default)]
+    pub lever_arm_s_m: [f64; 3],
 }
 
 impl Default for InsConfig {
@@ -39,6 +43,7 @@ impl Default for InsConfig {
             max_gap_fill: 2,
             table_axis_b: [0.0, 0.0, 1.0],
             vertical: Vertical::Hold,
+            lever_arm_s_m: [0.0; 3],
         }
     }
 }
@@ -59,6 +64,10 @@ pub struct InitialState {
     pub attitude_b: Euler,
     /// Table angle θ at start (rad).
     pub table_angle_rad: f64,
+    /// Table rate θ̇ at start (rad/s): 0 when the table starts from rest. Only the lever-arm
+    /// compensation uses it (its θ̈ term needs the rate before the first sample).
+    #[serde(default)]
+    pub table_rate_rad_per_s: f64,
 }
 
 /// Which configuration or initial-state field is wrong.
@@ -74,12 +83,14 @@ pub enum ConfigField {
     MaxGapFill,
     TableAxis,
     VerticalTimeConstant,
+    LeverArm,
     Latitude,
     Longitude,
     Height,
     Velocity,
     Attitude,
     TableAngle,
+    TableRate,
 }
 
 /// What is wrong with it.
@@ -169,6 +180,9 @@ impl InsConfig {
                 time_constant_s > 0.0,
             )?;
         }
+        let r = self.lever_arm_s_m;
+        let r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+        require(F::LeverArm, r2, r2 <= 100.0)?;
         unit_axis(self.table_axis_b, F::TableAxis)
     }
 }
@@ -192,6 +206,8 @@ impl InitialState {
         for x in [e.pitch_rad, e.roll_rad, e.yaw_rad] {
             require(F::Attitude, x, libm::fabs(x) <= 2.0 * pi)?;
         }
+        let w = self.table_rate_rad_per_s;
+        require(F::TableRate, w, libm::fabs(w) <= 100.0)?;
         require(F::TableAngle, self.table_angle_rad, true)
     }
 }

@@ -16,8 +16,10 @@
 mod config;
 mod error;
 pub mod guard;
+mod lever_arm;
 mod solution;
 
+pub(crate) use config::unit_axis;
 pub use config::{ConfigError, ConfigField, ConfigProblem, InitialState, InsConfig};
 pub use error::{InsError, SampleField};
 pub use solution::{Solution, SolutionStatus};
@@ -50,6 +52,8 @@ pub struct Ins {
     time_s: f64,
     updates: u64,
     table_angle_rad: f64,
+    /// Mean table rate over the last sample (rad/s), for the lever-arm compensation.
+    table_rate_rad_per_s: f64,
     status: SolutionStatus,
 }
 
@@ -78,6 +82,7 @@ impl Ins {
             time_s: 0.0,
             updates: 0,
             table_angle_rad: init.table_angle_rad,
+            table_rate_rad_per_s: init.table_rate_rad_per_s,
             status: SolutionStatus::default(),
         })
     }
@@ -107,9 +112,21 @@ impl Ins {
                 return Err(e);
             }
         };
-        self.table_angle_rad = table_angle_rad;
         let dtheta = Vec3::from(sample.dtheta_rad);
-        let dvel = Vec3::from(sample.dvel_m_per_s);
+        let mut dvel = Vec3::from(sample.dvel_m_per_s);
+        let r_s = Vec3::from(self.cfg.lever_arm_s_m);
+        if r_s != Vec3::zeros() {
+            dvel -= lever_arm::size_effect_dv(
+                &Vec3::from(self.cfg.table_axis_b),
+                &r_s,
+                self.table_angle_rad,
+                table_angle_rad,
+                sample.dt_s,
+                copies,
+                &mut self.table_rate_rad_per_s,
+            );
+        }
+        self.table_angle_rad = table_angle_rad;
         let mut step = Step::Pending;
         for _ in 0..copies {
             self.subs.push(dtheta, dvel, sample.dt_s);

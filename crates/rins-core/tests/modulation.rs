@@ -1,0 +1,190 @@
+//! Modulation analysis: cycle averages of C_s^b, residuals along the optimal axis, and the
+//! scale-factor terms of continuous and reversing rotation (physics.md §6, issue 3 §4).
+
+use core::f64::consts::{PI, TAU};
+
+use proptest::prelude::*;
+use rins_core::attitude::rodrigues;
+use rins_core::modulation::{
+    optimal_axis, scale_factor_attitude_b, scale_factor_drift_b, CycleAverage, OptimalAxis,
+    Residuals, SensorErrors,
+};
+use rins_core::turntable::angle::wrap_pi;
+use rins_core::turntable::{Profile, ProfileGenerator, Schedule};
+use rins_core::{Mat3, Vec3};
+
+const DEG: f64 = PI / 180.0;
+const DEG_PER_H: f64 = DEG / 3600.0;
+const UG: f64 = 9.80665e-6;
+
+fn unit() -> impl Strategy<Value = Vec3> {
+    (-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0).prop_filter_map("non-zero", |(x, y, z)| {
+        Vec3::new(x, y, z).try_normalize(0.1)
+    })
+}
+
+fn arr(v: &Vec3) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// Continuous rotation: ⟨C_s^b⟩ = UUᵀ to 1e-12 (issue 3), both from the analysis and
+    /// from the generator's own ticks over one revolution (here exactly M ticks long, so the
+    /// tick mean is a sum over the M-th roots of unity: zero up to rounding, ~M·1e-16).
+    #[test]
+    fn continuous_cycle_average_is_u_ut(u in unit(), m in 50u32..2000, sign in any::<bool>()) {
+        let dt = 0.01;
+        let w = if sign { 1.0 } else { -1.0 } * TAU / (f64::from(m) * dt);
+        let s = Schedule::continuous(arr(&u), w, 0.7).unwrap();
+        let uut = s.axis_b() * s.axis_b().transpose();
+        let p = Profile::new(&s);
+        let avg = CycleAverage::of(&p).c_sb_mean(&s.axis_b());
+        prop_assert!((avg - uut).abs().max() < 1e-12, "analysis {}", (avg - uut).abs().max());
+        let mut g = ProfileGenerator::new(p.clone(), dt);
+        while g.time_s() < p.prologue_s() { g.next_setpoint(); }
+        let mut sum = Mat3::zeros();
+        for _ in 0..m {
+            sum += rodrigues(&s.axis_b(), g.next_setpoint().angle_rad);
+        }
+        let ticks = sum / f64::from(m);
+        prop_assert!((ticks - uut).abs().max() < 1e-12, "ticks {}", (ticks - uut).abs().max());
+    }
+
+    /// Along the optimal axis the residual drift and bias are below 1e-12 of the input, and
+    /// ε×∇ is perpendicular to both.
+    #[test]
+    fn optimal_axis_nulls_residuals(e in unit(), b in unit(), w in 0.01f64..1.0) {
+        let drift_s = e * 0.005 * DEG_PER_H;
+        let bias_s = b * 50.0 * UG;
+        prop_assume!(e.cross(&b).norm() > 1e-3);
+        let OptimalAxis::Unique { axis } = optimal_axis(&drift_s, &bias_s) else {
+            return Err(TestCaseError::fail("not unique"));
+        };
+        prop_assert!(axis.dot(&e).abs() < 1e-12 && axis.dot(&b).abs() < 1e-12);
+        let s = Schedule::continuous(arr(&axis), w, 0.5).unwrap();
+        let r = Residuals::of(&s, &SensorErrors { drift_s, bias_s, gyro_matrix_s: Mat3::zeros() });
+        prop_assert!(r.drift_b.norm() < 1e-12 * drift_s.norm());
+        prop_assert!(r.bias_b.norm() < 1e-12 * bias_s.norm());
+    }
+
+    /// Scale factor under continuous rotation: ⟨θ̇C_s^b⟩MU = U(UᵀMU)θ̇ (physics.md §6), for any
+    /// axis and error matrix; under reversing it averages to zero over the ± pair.
+    #[test]
+    fn scale_factor_drift(u in unit(), k in proptest::array::uniform9(-10e-6f64..10e-6), w in 0.01f64..0.5) {
+        let m = Mat3::from_row_slice(&k);
+        let s = Schedule::continuous(arr(&u), w, 0.5).unwrap();
+        let errs = SensorErrors { drift_s: Vec3::zeros(), bias_s: Vec3::zeros(), gyro_matrix_s: m };
+        let got = Residuals::of(&s, &errs).rate_drift_b;
+        let want = scale_factor_drift_b(&s.axis_b(), &m, w);
+        prop_assert!((got - want).norm() <= 1e-12 * (m * s.axis_b()).norm() * w);
+        let rev = Schedule::reversing(arr(&u), w, 0.5).unwrap();
+        let got = Residuals::of(&rev, &errs).rate_drift_b;
+        prop_assert!(got.norm() <= 1e-12 * (m * s.axis_b()).norm() * w);
+    }
+}
+
+#[test]
+fn z_axis_keeps_all_of_the_z_drift_and_no_rotation_keeps_everything() {
+    let drift_s = Vec3::new(0.005, 0.005, 0.005) * DEG_PER_H;
+    let errs = SensorErrors {
+        drift_s,
+        bias_s: Vec3::new(50.0, 50.0, 50.0) * UG,
+        gyro_matrix_s: Mat3::zeros(),
+    };
+    let z = Residuals::of(
+        &Schedule::continuous([0.0, 0.0, 1.0], 5.0 * DEG, 1.0).unwrap(),
+        &errs,
+    );
+    assert!((z.drift_b - Vec3::new(0.0, 0.0, drift_s.z)).norm() < 1e-12 * drift_s.norm());
+    let none = Residuals::of(&Schedule::none([0.0, 0.0, 1.0]).unwrap(), &errs);
+    assert!((none.drift_b - drift_s).norm() < 1e-15 * drift_s.norm());
+}
+
+/// Four-position indexing: the quadrature over dwell, acceleration and cruise phases agrees
+/// with a brute-force tick mean at 10 kHz (left Riemann sum over one cycle; the profile has
+/// kinks in θ̈, so that sum converges as dt²: ~1e-9 here), and tends to UUᵀ as the dwell
+/// grows, off by at most the fraction of the cycle spent moving.
+#[test]
+fn indexing_average_by_quadrature_matches_ticks() {
+    let u = Vec3::new(-1.0, 0.0, 1.0).normalize();
+    let uut = u * u.transpose();
+    for dwell in [5.0, 50.0, 500.0] {
+        let s = Schedule::four_position(arr(&u), 10.0 * DEG, 4.0 * DEG, dwell).unwrap();
+        let p = Profile::new(&s);
+        let avg = CycleAverage::of(&p).c_sb_mean(&u);
+        let dt = 1e-4;
+        let mut g = ProfileGenerator::new(p.clone(), dt);
+        let n = (p.cycle_s() / dt).round() as u64;
+        let mut sum = Mat3::zeros();
+        for _ in 0..n {
+            sum += rodrigues(&u, g.next_setpoint().angle_rad);
+        }
+        let ticks = sum / n as f64;
+        let agree = (avg - ticks).abs().max();
+        assert!(agree < 1e-7, "dwell {dwell}: quadrature vs ticks {agree:e}");
+        let moving = 1.0 - 4.0 * dwell / p.cycle_s();
+        let off = (avg - uut).abs().max();
+        assert!(
+            off <= moving,
+            "dwell {dwell}: |C̄ − UUᵀ| = {off} > moving fraction {moving}"
+        );
+    }
+}
+
+/// Integrates the first-order b-frame scale-factor attitude error `Σ C_s^b(θ_mid)·M·U·Δθ`
+/// along 72 h of profile ticks at 20 Hz; returns (max |δφ|, final δφ, unwrapped θ).
+fn scale_factor_attitude_72h(s: &Schedule, m: &Mat3) -> (f64, Vec3, f64) {
+    let u = s.axis_b();
+    let mu = m * u;
+    let mut g = ProfileGenerator::new(Profile::new(s), 0.05);
+    let mut prev = g.next_setpoint().angle_rad;
+    let (mut theta, mut phi, mut worst) = (0.0, Vec3::zeros(), 0.0f64);
+    for _ in 0..(72 * 3600 * 20) {
+        let a = g.next_setpoint().angle_rad;
+        let d = wrap_pi(a - prev);
+        phi += rodrigues(&u, theta + 0.5 * d) * mu * d;
+        theta += d;
+        prev = a;
+        worst = worst.max(phi.norm());
+    }
+    (worst, phi, theta)
+}
+
+#[test]
+fn reversing_bounds_the_scale_factor_attitude_error_continuous_grows_it() {
+    let u = Vec3::new(-1.0, 0.0, 1.0).normalize();
+    let k = 5e-6;
+    let m = Mat3::identity() * k;
+    // Reversing at 1 °/s: δφ = k·θ·U with θ ∈ [0, 2π], so |δφ| ≤ 2πk = 31.4 µrad (6.5″) all
+    // 72 h. Midpoint-rule slack 1e-3 relative.
+    let rev = Schedule::reversing(arr(&u), DEG, DEG).unwrap();
+    let (worst, last, theta) = scale_factor_attitude_72h(&rev, &m);
+    assert!(worst <= TAU * k * (1.0 + 1e-3), "reversing max {worst:e}");
+    assert!(
+        worst >= 0.99 * TAU * k,
+        "reversing reaches its bound: {worst:e}"
+    );
+    assert!((last - scale_factor_attitude_b(&u, &m, theta)).norm() < 1e-12);
+    // Continuous at 1 °/s: k·θ̇·t along U (3.3 mrad = 11′ after 72 h); 1e-6 relative covers
+    // the spin-up (1 s of 259 200 s) and rounding.
+    let cont = Schedule::continuous(arr(&u), DEG, DEG).unwrap();
+    let (_, last, theta) = scale_factor_attitude_72h(&cont, &m);
+    let want = u * (k * DEG * (72.0 * 3600.0 - 0.5));
+    assert!(
+        (last - want).norm() < 1e-6 * want.norm(),
+        "continuous {last:?} vs {want:?}"
+    );
+    assert!((last - scale_factor_attitude_b(&u, &m, theta)).norm() < 1e-9 * want.norm());
+    // Anisotropic δK: reversing is still bounded by max over θ ∈ [0, 2π] of the closed form.
+    let m = Mat3::from_diagonal(&Vec3::new(3e-6, -5e-6, 7e-6));
+    let bound = (0..=3600)
+        .map(|i| scale_factor_attitude_b(&u, &m, f64::from(i) * TAU / 3600.0).norm())
+        .fold(0.0, f64::max);
+    let (worst, _, _) = scale_factor_attitude_72h(&rev, &m);
+    assert!(
+        worst <= bound * (1.0 + 1e-3),
+        "anisotropic reversing {worst:e} > {bound:e}"
+    );
+}
