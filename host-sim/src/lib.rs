@@ -8,6 +8,15 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+pub mod design;
 pub mod errors;
 pub mod imu;
+pub mod output;
+pub mod paper;
+pub mod plot;
+pub mod rig;
+pub mod run;
+pub mod scenario;
 pub mod static_run;
+pub mod table;
+pub mod truth;

@@ -1,21 +1,90 @@
 //! `rins-sim`: command-line front end of the host simulator.
 #![forbid(unsafe_code)]
 
-use clap::{Parser, Subcommand};
-use rins_core::ins::InsConfig;
-use rins_sim::static_run::{run_static, StaticRun};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// Host simulator of the rins rotary INS.
+use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+use rins_core::ins::InsConfig;
+use rins_sim::static_run::{run_static, StaticRun};
+use rins_sim::{design, output, paper, run, scenario};
+
+/// Host simulator of the rins rotary INS: synthetic IMU and turntable around the same
+/// navigation core the firmware runs.
+///
+/// Start with `rins-sim scenarios` to list the built-in cases, `rins-sim run NAME --out DIR`
+/// to run one, or `rins-sim paper --out DIR` to reproduce the paper's §3.
 #[derive(Parser, Debug)]
-#[command(version, about, long_about = None)]
+#[command(version, about, long_about)]
 struct Cli {
+    /// No progress bar.
+    #[arg(long, global = true)]
+    quiet: bool,
     #[command(subcommand)]
     command: Command,
 }
 
 #[derive(Subcommand, Debug)]
 enum Command {
+    /// Run one scenario (a TOML file or a built-in name); writes summary.json, errors.csv and
+    /// PNG plots into DIR.
+    Run {
+        /// Scenario file, or the name of a built-in (see `rins-sim scenarios`).
+        scenario: String,
+        /// Output directory (created).
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Run every experiment of the paper's §3 in parallel and compare with the paper and with
+    /// the first-order predictions (paper.md, paper.json, comparison plots).
+    Paper {
+        /// Output directory (created).
+        #[arg(long)]
+        out: PathBuf,
+        /// Simulated hours per case (the paper: 72).
+        #[arg(long, default_value_t = 72.0)]
+        hours: f64,
+    },
+    /// The optimal table axis for a drift and a bias, and the residual of every preset scheme.
+    DesignAxis {
+        /// Gyro drift x,y,z (deg/h).
+        #[arg(
+            long,
+            value_delimiter = ',',
+            allow_hyphen_values = true,
+            required = true
+        )]
+        drift_deg_per_h: Vec<f64>,
+        /// Accelerometer bias x,y,z (µg).
+        #[arg(
+            long,
+            value_delimiter = ',',
+            allow_hyphen_values = true,
+            required = true
+        )]
+        bias_ug: Vec<f64>,
+        /// Gyro scale-factor error x,y,z (ppm).
+        #[arg(
+            long,
+            value_delimiter = ',',
+            allow_hyphen_values = true,
+            default_value = "0,0,0"
+        )]
+        scale_factor_ppm: Vec<f64>,
+        /// Table rate (deg/s).
+        #[arg(long, default_value_t = 5.0)]
+        rate_deg_per_s: f64,
+        /// JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// List the built-in scenarios.
+    Scenarios {
+        /// JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
     /// Static navigation with perfect sensors (the algorithm's error floor); prints the
     /// final errors.
     Static {
@@ -45,9 +114,134 @@ enum Command {
     },
 }
 
+fn bar(quiet: bool, msg: &str) -> Option<ProgressBar> {
+    if quiet {
+        return None;
+    }
+    let b = ProgressBar::new(0);
+    b.set_style(
+        ProgressStyle::with_template(
+            "{msg} [{elapsed_precise}] {wide_bar} {percent:>3}% eta {eta}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    b.set_message(msg.to_string());
+    Some(b)
+}
+
+fn three(v: &[f64], what: &str) -> Result<[f64; 3], ExitCode> {
+    match v {
+        [x, y, z] => Ok([*x, *y, *z]),
+        _ => {
+            eprintln!("error: {what} takes three numbers x,y,z");
+            Err(ExitCode::from(2))
+        }
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
+        Command::Run { scenario, out } => {
+            let sc = match scenario::load(&scenario) {
+                Ok(s) => s,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let pb = bar(cli.quiet, &sc.file.name);
+            let mut progress = |done: u64, total: u64| {
+                if let Some(b) = &pb {
+                    b.set_length(total);
+                    b.set_position(done);
+                }
+            };
+            let result = run::run(&sc, &mut progress);
+            if let Some(b) = pb {
+                b.finish_and_clear();
+            }
+            match result {
+                Ok(o) => {
+                    if let Err(e) = output::write_run(&out, &o) {
+                        eprintln!("error: writing {}: {e}", out.display());
+                        return ExitCode::FAILURE;
+                    }
+                    let s = &o.summary;
+                    println!(
+                        "{}: {} h, {} updates in {:.2} s; final dlat {:.4} arcmin, dlon {:.4} arcmin, dpos {:.1} m; max dpos {:.1} m -> {}",
+                        s.name,
+                        s.duration_s / 3600.0,
+                        s.steps,
+                        s.wall_s,
+                        s.final_.dlat_arcmin,
+                        s.final_.dlon_arcmin,
+                        s.final_.dpos_m,
+                        s.max_abs.dpos_m,
+                        out.display()
+                    );
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(2)
+                }
+            }
+        }
+        Command::Paper { out, hours } => match paper::run_paper(&out, hours, cli.quiet) {
+            Ok(report) => {
+                print!("{report}");
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::FAILURE
+            }
+        },
+        Command::DesignAxis {
+            drift_deg_per_h,
+            bias_ug,
+            scale_factor_ppm,
+            rate_deg_per_s,
+            json,
+        } => {
+            let (d, b, k) = match (
+                three(&drift_deg_per_h, "--drift-deg-per-h"),
+                three(&bias_ug, "--bias-ug"),
+                three(&scale_factor_ppm, "--scale-factor-ppm"),
+            ) {
+                (Ok(d), Ok(b), Ok(k)) => (d, b, k),
+                (Err(e), _, _) | (_, Err(e), _) | (_, _, Err(e)) => return e,
+            };
+            match design::design_axis(d, b, k, rate_deg_per_s) {
+                Ok(r) => {
+                    if json {
+                        println!("{}", serde_json::to_string_pretty(&r).unwrap_or_default());
+                    } else {
+                        print!("{}", design::table(&r));
+                    }
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(2)
+                }
+            }
+        }
+        Command::Scenarios { json } => {
+            let list = scenario::builtin::list();
+            if json {
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&list).unwrap_or_default()
+                );
+            } else {
+                for s in list {
+                    println!("{:28} {}", s.name, s.description);
+                }
+            }
+            ExitCode::SUCCESS
+        }
         Command::Static {
             hours,
             rate_hz,

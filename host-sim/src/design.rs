@@ -1,0 +1,157 @@
+//! `rins-sim design-axis`: the optimal axis for a drift and a bias (physics.md §6) and the
+//! residual of each sensor error for every preset scheme about it, from the core's
+//! modulation analysis.
+
+use core::f64::consts::PI;
+
+use nalgebra::{Matrix3, Vector3};
+use rins_core::modulation::{optimal_axis, OptimalAxis, Residuals, SensorErrors};
+use rins_core::turntable::Schedule;
+use serde::Serialize;
+
+const DEG: f64 = PI / 180.0;
+const DEG_PER_H: f64 = DEG / 3600.0;
+const UG: f64 = 9.80665e-6;
+
+/// The residual of one scheme.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SchemeResidual {
+    /// Scheme name.
+    pub scheme: String,
+    /// Axis used.
+    pub axis: [f64; 3],
+    /// Constant drift left in b (deg/h).
+    pub drift_deg_per_h: [f64; 3],
+    /// Constant bias left in b (µg).
+    pub bias_ug: [f64; 3],
+    /// Rate-driven (scale-factor) drift in b (deg/h).
+    pub scale_factor_drift_deg_per_h: [f64; 3],
+    /// Its norm (deg/h): drift + scale-factor drift.
+    pub total_drift_deg_per_h: f64,
+}
+
+/// The whole answer.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DesignReport {
+    /// `unique`, `family` or `any`.
+    pub kind: String,
+    /// The optimal axis (`unique`), or the family member at ψ = 0.
+    pub axis: [f64; 3],
+    /// For a family: the normal of the plane of solutions.
+    pub family_normal: Option<[f64; 3]>,
+    /// For a family: members every 30° of ψ.
+    pub family_members: Vec<[f64; 3]>,
+    /// Residuals of every preset about the axis, and of continuous rotation about z.
+    pub residuals: Vec<SchemeResidual>,
+}
+
+fn arr(v: &Vector3<f64>) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
+
+/// Computes the report; refuses non-finite input or a non-positive rate.
+pub fn design_axis(
+    drift_deg_per_h: [f64; 3],
+    bias_ug: [f64; 3],
+    scale_factor_ppm: [f64; 3],
+    rate_deg_per_s: f64,
+) -> Result<DesignReport, String> {
+    let all = drift_deg_per_h
+        .iter()
+        .chain(&bias_ug)
+        .chain(&scale_factor_ppm);
+    if !all.clone().all(|x| x.is_finite()) {
+        return Err("every component must be finite".into());
+    }
+    if !(rate_deg_per_s.is_finite() && rate_deg_per_s > 0.0) {
+        return Err("--rate-deg-per-s must be > 0".into());
+    }
+    let eps = Vector3::from(drift_deg_per_h) * DEG_PER_H;
+    let nabla = Vector3::from(bias_ug) * UG;
+    let opt = optimal_axis(&eps, &nabla);
+    let axis = opt.member(0.0);
+    let (kind, normal, members) = match opt {
+        OptimalAxis::Unique { .. } => ("unique", None, vec![]),
+        OptimalAxis::Family { normal } => (
+            "family",
+            Some(arr(&normal)),
+            (0..6)
+                .map(|k| arr(&opt.member(f64::from(k) * 30.0 * DEG)))
+                .collect(),
+        ),
+        OptimalAxis::Any => ("any", None, vec![]),
+    };
+    let errors = SensorErrors {
+        drift_s: eps,
+        bias_s: nabla,
+        gyro_matrix_s: Matrix3::from_diagonal(&Vector3::from(scale_factor_ppm)) * 1e-6,
+    };
+    let w = rate_deg_per_s * DEG;
+    let a = 5.0 * DEG;
+    let u = arr(&axis);
+    let z = [0.0, 0.0, 1.0];
+    let schemes: Vec<(&str, [f64; 3], Result<Schedule, _>)> = vec![
+        ("none", u, Schedule::none(u)),
+        ("continuous", u, Schedule::continuous(u, w, a)),
+        ("reversing", u, Schedule::reversing(u, w, a)),
+        ("four-position", u, Schedule::four_position(u, w, a, 60.0)),
+        ("eight-position", u, Schedule::eight_position(u, w, a, 60.0)),
+        ("continuous about z", z, Schedule::continuous(z, w, a)),
+    ];
+    let mut residuals = Vec::new();
+    for (name, ax, s) in schemes {
+        let s = s.map_err(|e| format!("{name}: {e:?}"))?;
+        let r = Residuals::of(&s, &errors);
+        residuals.push(SchemeResidual {
+            scheme: name.to_string(),
+            axis: ax,
+            drift_deg_per_h: arr(&(r.drift_b / DEG_PER_H)),
+            bias_ug: arr(&(r.bias_b / UG)),
+            scale_factor_drift_deg_per_h: arr(&(r.rate_drift_b / DEG_PER_H)),
+            total_drift_deg_per_h: ((r.drift_b + r.rate_drift_b) / DEG_PER_H).norm(),
+        });
+    }
+    Ok(DesignReport {
+        kind: kind.to_string(),
+        axis: u,
+        family_normal: normal,
+        family_members: members,
+        residuals,
+    })
+}
+
+/// A plain-text table of the report.
+pub fn table(r: &DesignReport) -> String {
+    use std::fmt::Write as _;
+    let v = |a: &[f64; 3]| format!("({:+.4}, {:+.4}, {:+.4})", a[0], a[1], a[2]);
+    let e = |a: &[f64; 3]| format!("({:+.2e}, {:+.2e}, {:+.2e})", a[0], a[1], a[2]);
+    let mut s = String::new();
+    let _ = writeln!(s, "optimal axis ({}): {}", r.kind, v(&r.axis));
+    if let Some(n) = &r.family_normal {
+        let _ = writeln!(
+            s,
+            "every unit U perpendicular to {} works; members every 30°:",
+            v(n)
+        );
+        for m in &r.family_members {
+            let _ = writeln!(s, "  {}", v(m));
+        }
+    }
+    let _ = writeln!(
+        s,
+        "\n{:20} {:28} {:34} {:34} {:34}",
+        "scheme", "axis", "drift left (deg/h)", "bias left (ug)", "scale-factor drift (deg/h)"
+    );
+    for x in &r.residuals {
+        let _ = writeln!(
+            s,
+            "{:20} {:28} {:34} {:34} {:34}",
+            x.scheme,
+            v(&x.axis),
+            e(&x.drift_deg_per_h),
+            e(&x.bias_ug),
+            e(&x.scale_factor_drift_deg_per_h)
+        );
+    }
+    s
+}

@@ -1,0 +1,141 @@
+//! The IMU error model, every term in the sensor frame s (issue 4 §1).
+//!
+//! For each sample of length h, with true increments (Δθ, Δv):
+//! 1. installation error: the triad is rotated by δ from the table's s frame, so it
+//!    measures `R(δ)ᵀ·x`;
+//! 2. `x' = (I + M)·x + b·h + noise`: M is scale factor (diagonal) plus misalignment and
+//!    non-orthogonality (off-diagonal); b the constant bias plus a first-order Gauss–Markov
+//!    bias (σ, τ: `b_{k+1} = e^{−h/τ}b_k + σ√(1 − e^{−2h/τ})·n`) plus a random walk
+//!    (`b_{k+1} = b_k + q√h·n`); noise the angle / velocity random walk `N√h·n`;
+//! 3. quantisation to the LSB with the remainder carried to the next sample (so nothing is
+//!    lost over time).
+//!
+//! Random numbers are ChaCha8 from the scenario's seed: the same seed gives the same bits.
+
+use nalgebra::{Matrix3, Vector3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::StandardNormal;
+
+type Vec3 = Vector3<f64>;
+type Mat3 = Matrix3<f64>;
+
+/// One sensor triad's errors, SI units (rad, rad/s, m/s, m/s², …) in s.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct TriadErrors {
+    /// Constant bias (rad/s or m/s²).
+    pub bias: Vec3,
+    /// I + this multiplies the input: scale factor on the diagonal, misalignment off it.
+    pub matrix: Mat3,
+    /// White noise density: angle random walk (rad/√s) or velocity random walk (m/s/√s).
+    pub random_walk: Vec3,
+    /// Gauss–Markov bias instability σ (rad/s or m/s²).
+    pub gm_sigma: Vec3,
+    /// Gauss–Markov correlation time (s).
+    pub gm_tau_s: f64,
+    /// Bias random walk (rad/s/√s or m/s²/√s).
+    pub bias_walk: Vec3,
+    /// Quantisation LSB of the increment (rad or m/s); 0 is none.
+    pub lsb: f64,
+}
+
+impl TriadErrors {
+    fn is_zero(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
+/// Errors of the whole IMU.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct ImuErrors {
+    /// Gyro triad.
+    pub gyro: TriadErrors,
+    /// Accelerometer triad.
+    pub accel: TriadErrors,
+    /// Installation error of the IMU on the table, a small rotation (rad).
+    pub installation_rad: Vec3,
+}
+
+/// State of one triad's stochastic terms.
+#[derive(Clone, Debug, Default)]
+struct TriadState {
+    gm: Vec3,
+    walk: Vec3,
+    carry: Vec3,
+}
+
+/// The error model with its random state.
+#[derive(Clone, Debug)]
+pub struct ErrorModel {
+    e: ImuErrors,
+    install_t: Option<Mat3>,
+    gyro: TriadState,
+    accel: TriadState,
+    rng: ChaCha8Rng,
+    perfect: bool,
+}
+
+fn normal3(rng: &mut ChaCha8Rng) -> Vec3 {
+    Vec3::new(
+        rng.sample(StandardNormal),
+        rng.sample(StandardNormal),
+        rng.sample(StandardNormal),
+    )
+}
+
+impl ErrorModel {
+    /// The model for `e`, its random numbers from `seed`.
+    pub fn new(e: ImuErrors, seed: u64) -> Self {
+        let install_t = (e.installation_rad != Vec3::zeros()).then(|| {
+            rins_core::attitude::dcm_from_quat(&rins_core::attitude::quat_from_rotvec(
+                &e.installation_rad,
+            ))
+            .transpose()
+        });
+        Self {
+            perfect: e.gyro.is_zero() && e.accel.is_zero() && install_t.is_none(),
+            e,
+            install_t,
+            gyro: TriadState::default(),
+            accel: TriadState::default(),
+            rng: ChaCha8Rng::seed_from_u64(seed),
+        }
+    }
+
+    /// The measured (Δθ, Δv) of a sample of length `h_s` from the true ones.
+    pub fn apply(&mut self, dtheta: Vec3, dvel: Vec3, h_s: f64) -> (Vec3, Vec3) {
+        if self.perfect {
+            return (dtheta, dvel);
+        }
+        let (dtheta, dvel) = match &self.install_t {
+            Some(c) => (c * dtheta, c * dvel),
+            None => (dtheta, dvel),
+        };
+        let g = triad(&self.e.gyro, &mut self.gyro, &mut self.rng, dtheta, h_s);
+        let a = triad(&self.e.accel, &mut self.accel, &mut self.rng, dvel, h_s);
+        (g, a)
+    }
+}
+
+fn triad(e: &TriadErrors, st: &mut TriadState, rng: &mut ChaCha8Rng, x: Vec3, h: f64) -> Vec3 {
+    let mut y = x + e.matrix * x + e.bias * h;
+    if e.random_walk != Vec3::zeros() {
+        y += normal3(rng).component_mul(&e.random_walk) * h.sqrt();
+    }
+    if e.gm_sigma != Vec3::zeros() && e.gm_tau_s > 0.0 {
+        let phi = (-h / e.gm_tau_s).exp();
+        st.gm = st.gm * phi + normal3(rng).component_mul(&e.gm_sigma) * (1.0 - phi * phi).sqrt();
+        y += st.gm * h;
+    }
+    if e.bias_walk != Vec3::zeros() {
+        st.walk += normal3(rng).component_mul(&e.bias_walk) * h.sqrt();
+        y += st.walk * h;
+    }
+    if e.lsb > 0.0 {
+        let want = y + st.carry;
+        let q = want.map(|v| (v / e.lsb).round() * e.lsb);
+        st.carry = want - q;
+        y = q;
+    }
+    y
+}

@@ -1,0 +1,190 @@
+//! True increments of an IMU riding a turntable on a moving body (physics.md §5).
+//!
+//! Over one sample `[t0, t0 + h]` the table turns as `θ(τ) = θ0 + θ̇0·τ + ½θ̈τ²` (one servo
+//! tick of constant acceleration). With `C_b^s = R(U, −θ)`:
+//! `Δθ = ∫C_b^s·ω_ib^b dt + (θ(h) − θ0)·U`, `Δv = ∫C_b^s·f^b dt + Δv_lever`, where
+//! `Δv_lever = θ̈h·U×r + (∫θ̇²dτ)·U×(U×r)` is the size effect of accelerometers at r (in s).
+//! The integrals use 4-point Gauss–Legendre quadrature about the mid-sample angle
+//! `θm`: `θ(τ) = θm + φ(u)`, `φ = θ̇m·u + ½θ̈u²`, with cos φ, sin φ from their Taylor series
+//! while |φ| ≤ 0.05 rad (truncation below 1e-18). The quadrature is exact for polynomials of
+//! degree 7: for the table term its error is `(θ̇h)⁸/8!`-small (1e-28 at 5 °/s and 100 Hz),
+//! and for ship motion of period ≥ 2 s `(2πh/T)⁸/8!`-small. A static body evaluates the truth
+//! once, not at the nodes.
+
+use nalgebra::Vector3;
+
+use crate::table::TickMotion;
+use crate::truth::Trajectory;
+
+type Vec3 = Vector3<f64>;
+
+/// Gauss–Legendre, 4 points on [−1, 1].
+const GL4: [(f64, f64); 4] = [
+    (-0.861_136_311_594_052_6, 0.347_854_845_137_453_9),
+    (-0.339_981_043_584_856_3, 0.652_145_154_862_546_1),
+    (0.339_981_043_584_856_3, 0.652_145_154_862_546_1),
+    (0.861_136_311_594_052_6, 0.347_854_845_137_453_9),
+];
+
+/// (cos φ, sin φ): Taylor while small, libm otherwise.
+#[inline]
+fn cos_sin_small(phi: f64) -> (f64, f64) {
+    if phi.abs() > 0.05 {
+        let (s, c) = phi.sin_cos();
+        return (c, s);
+    }
+    let p2 = phi * phi;
+    let c = 1.0 - p2 / 2.0 * (1.0 - p2 / 12.0 * (1.0 - p2 / 30.0 * (1.0 - p2 / 56.0)));
+    let s = phi * (1.0 - p2 / 6.0 * (1.0 - p2 / 20.0 * (1.0 - p2 / 42.0 * (1.0 - p2 / 72.0))));
+    (c, s)
+}
+
+/// `C_b^s(θ)·x = cos θ·x + (1 − cos θ)·U(U·x) − sin θ·U×x`.
+#[inline]
+fn c_bs_times(u: &Vec3, c: f64, s: f64, x: &Vec3) -> Vec3 {
+    x * c + u * ((1.0 - c) * u.dot(x)) - u.cross(x) * s
+}
+
+/// Exact-to-rounding increments over one sample.
+#[derive(Clone, Debug)]
+pub struct Synth {
+    axis: Vec3,
+    lever_s_m: Vec3,
+}
+
+impl Synth {
+    /// Table axis U (unit, in b and s) and accelerometer lever arm r (in s, m).
+    pub fn new(axis: Vec3, lever_s_m: Vec3) -> Self {
+        Self { axis, lever_s_m }
+    }
+
+    /// True (Δθ, Δv) in s over `[t0_s, t0_s + h_s]` with the table moving as `m`.
+    pub fn increments(
+        &self,
+        traj: &Trajectory,
+        t0_s: f64,
+        h_s: f64,
+        m: &TickMotion,
+    ) -> (Vec3, Vec3) {
+        let u = &self.axis;
+        let a = m.accel_rad_per_s2;
+        let half = 0.5 * h_s;
+        let theta_m = m.theta0_rad + half * (m.rate0_rad_per_s + 0.5 * a * half);
+        let rate_m = m.rate0_rad_per_s + a * half;
+        let (sm, cm) = theta_m.sin_cos();
+        let node = |x: f64| {
+            let uu = half * x;
+            let (cp, sp) = cos_sin_small(uu * (rate_m + 0.5 * a * uu));
+            (cm * cp - sm * sp, sm * cp + cm * sp)
+        };
+        let (mut dth, mut dv);
+        if traj.is_static() {
+            let b = traj.at(t0_s);
+            let (sc, ss) = if (rate_m * half).abs() <= 0.01 && (a * half * half).abs() <= 1e-4 {
+                // ∫e^{iφ(u)}du over [−H, H], φ = ωu + ½au², by moments of u: the odd terms
+                // vanish; kept to (ωH)⁶ and (aH²)²; the dropped terms are below 1e-18 relative.
+                let (x2, y) = ((rate_m * half).powi(2), a * half * half);
+                let re = 2.0 * half * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0)))
+                    - 2.0 * half * y * y / 40.0 * (1.0 - 5.0 * x2 / 14.0);
+                let im = 2.0 * half * y / 6.0 * (1.0 - 3.0 * x2 / 10.0 * (1.0 - 5.0 * x2 / 84.0));
+                // e^{iθm}·(re + i·im).
+                (cm * re - sm * im, sm * re + cm * im)
+            } else {
+                let (mut sc, mut ss) = (0.0, 0.0);
+                for (x, w) in GL4 {
+                    let (c, s) = node(x);
+                    sc += w * c;
+                    ss += w * s;
+                }
+                (half * sc, half * ss)
+            };
+            let int = |x: &Vec3| x * sc + u * ((h_s - sc) * u.dot(x)) - u.cross(x) * ss;
+            dth = int(&b.omega_ib_b);
+            dv = int(&b.f_b);
+        } else {
+            dth = Vec3::zeros();
+            dv = Vec3::zeros();
+            for (x, w) in GL4 {
+                let (c, s) = node(x);
+                let b = traj.at(t0_s + half * (1.0 + x));
+                dth += c_bs_times(u, c, s, &b.omega_ib_b) * w;
+                dv += c_bs_times(u, c, s, &b.f_b) * w;
+            }
+            dth *= half;
+            dv *= half;
+        }
+        let w0 = m.rate0_rad_per_s;
+        dth += u * (h_s * (w0 + 0.5 * a * h_s));
+        if self.lever_s_m != Vec3::zeros() {
+            let u_x_r = u.cross(&self.lever_s_m);
+            let int_w2 = h_s * (w0 * w0 + w0 * a * h_s + a * a * h_s * h_s / 3.0);
+            dv += u_x_r * (a * h_s) + u.cross(&u_x_r) * int_w2;
+        }
+        (dth, dv)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rins_core::attitude::{rodrigues, Euler};
+
+    #[test]
+    fn matches_fine_simpson_with_acceleration() {
+        let u = Vec3::new(-1.0, 0.0, 1.0).normalize();
+        let traj = Trajectory::fixed(0.7, 0.0, 0.0, Euler::default());
+        let synth = Synth::new(u, Vec3::zeros());
+        let m = TickMotion {
+            theta0_rad: 1.3,
+            rate0_rad_per_s: 0.4,
+            accel_rad_per_s2: 2.0,
+        };
+        let h = 0.01;
+        let (_, dv) = synth.increments(&traj, 0.0, h, &m);
+        let b = traj.at(0.0);
+        let n = 2000;
+        let step = h / f64::from(n);
+        let mut acc = Vec3::zeros();
+        for i in 0..=n {
+            let t = step * f64::from(i);
+            let th = m.theta0_rad + m.rate0_rad_per_s * t + 0.5 * m.accel_rad_per_s2 * t * t;
+            let w = if i == 0 || i == n {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
+            acc += rodrigues(&u, -th) * b.f_b * w;
+        }
+        acc *= step / 3.0;
+        assert!((dv - acc).norm() < 1e-15, "{:e}", (dv - acc).norm());
+        // The moment series (small ωh, ah²) against the quadrature: same to rounding.
+        let slow = TickMotion {
+            rate0_rad_per_s: 0.09,
+            accel_rad_per_s2: 0.5,
+            ..m
+        };
+        let (_, dv_series) = synth.increments(&traj, 0.0, h, &slow);
+        let mut acc = Vec3::zeros();
+        for i in 0..=n {
+            let t = step * f64::from(i);
+            let th =
+                slow.theta0_rad + slow.rate0_rad_per_s * t + 0.5 * slow.accel_rad_per_s2 * t * t;
+            let w = if i == 0 || i == n {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
+            acc += rodrigues(&u, -th) * b.f_b * w;
+        }
+        acc *= step / 3.0;
+        assert!(
+            (dv_series - acc).norm() < 2e-16 * acc.norm() * 10.0,
+            "{:e}",
+            (dv_series - acc).norm()
+        );
+    }
+}

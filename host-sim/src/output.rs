@@ -1,0 +1,56 @@
+//! Writing a run's outputs: `summary.json`, `errors.csv`, plots. Every file is written under
+//! a temporary name and renamed into place, and the summary last, so an interrupted or failed
+//! run never leaves a half-written file (nor a summary without its CSV).
+
+use std::fmt::Write as _;
+use std::fs;
+use std::io;
+use std::path::{Path, PathBuf};
+
+use crate::run::{Row, RunOutput};
+
+/// Writes `bytes` to `path` through `path.tmp` and a rename.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
+    let mut tmp = path.as_os_str().to_owned();
+    tmp.push(".tmp");
+    let tmp = PathBuf::from(tmp);
+    fs::write(&tmp, bytes)?;
+    fs::rename(&tmp, path)
+}
+
+/// The CSV header.
+pub const CSV_HEADER: &str = "t_s,dlat_arcmin,dlon_arcmin,dpos_m,dve_m_per_s,dvn_m_per_s,dvu_m_per_s,dpitch_arcsec,droll_arcsec,dyaw_arcsec,table_angle_deg";
+
+/// `errors.csv` text (shortest round-trip formatting of each f64).
+pub fn csv(rows: &[Row]) -> String {
+    let mut s = String::with_capacity(rows.len() * 160);
+    s.push_str(CSV_HEADER);
+    s.push('\n');
+    for r in rows {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{},{}",
+            r.t_s,
+            r.dlat_arcmin,
+            r.dlon_arcmin,
+            r.dpos_m,
+            r.dve_m_per_s,
+            r.dvn_m_per_s,
+            r.dvu_m_per_s,
+            r.dpitch_arcsec,
+            r.droll_arcsec,
+            r.dyaw_arcsec,
+            r.table_angle_deg
+        );
+    }
+    s
+}
+
+/// Writes `errors.csv`, the plots and `summary.json` (last) into `dir`.
+pub fn write_run(dir: &Path, out: &RunOutput) -> io::Result<()> {
+    fs::create_dir_all(dir)?;
+    write_atomic(&dir.join("errors.csv"), csv(&out.rows).as_bytes())?;
+    crate::plot::run_plots(dir, &out.summary.name, &out.rows).map_err(io::Error::other)?;
+    let json = serde_json::to_string_pretty(&out.summary).map_err(io::Error::other)?;
+    write_atomic(&dir.join("summary.json"), json.as_bytes())
+}

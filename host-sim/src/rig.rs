@@ -1,0 +1,119 @@
+//! The simulated hardware: a turntable and the IMU riding on it, over one truth trajectory.
+//!
+//! [`Rig`] implements `ImuSensor`; its table ([`Rig::table_mut`]) implements `MotorDriver`.
+//! The loop alternates, as on the target: the controller ticks (commands the servo for the
+//! next tick), the IMU delivers the samples of that tick, the encoder is read at each
+//! sample's end for the navigation loop.
+
+use core::convert::Infallible;
+
+use nalgebra::Vector3;
+use rins_core::sensors::{ImuSample, ImuSensor, ImuStatus};
+
+use crate::imu::{ErrorModel, Synth};
+use crate::table::{SimTable, TickMotion};
+use crate::truth::Trajectory;
+
+type Vec3 = Vector3<f64>;
+
+/// Table, IMU and truth together.
+#[derive(Clone, Debug)]
+pub struct Rig {
+    traj: Trajectory,
+    table: SimTable,
+    synth: Synth,
+    errors: ErrorModel,
+    dt_s: f64,
+    samples_per_tick: u32,
+    k: u64,
+}
+
+impl Rig {
+    /// A rig sampling every `dt_s`, with `samples_per_tick` IMU samples per servo tick.
+    pub fn new(
+        traj: Trajectory,
+        table: SimTable,
+        synth: Synth,
+        errors: ErrorModel,
+        dt_s: f64,
+        samples_per_tick: u32,
+    ) -> Self {
+        Self {
+            traj,
+            table,
+            synth,
+            errors,
+            dt_s,
+            samples_per_tick: samples_per_tick.max(1),
+            k: 0,
+        }
+    }
+
+    /// The table, as a `MotorDriver`.
+    pub fn table_mut(&mut self) -> &mut SimTable {
+        &mut self.table
+    }
+
+    /// The table.
+    pub fn table(&self) -> &SimTable {
+        &self.table
+    }
+
+    /// The truth trajectory.
+    pub fn trajectory(&self) -> &Trajectory {
+        &self.traj
+    }
+
+    /// Time at the end of the last sample (s).
+    pub fn time_s(&self) -> f64 {
+        self.k as f64 * self.dt_s
+    }
+
+    /// The next sample is the first of a servo tick.
+    pub fn at_tick_start(&self) -> bool {
+        self.k % u64::from(self.samples_per_tick) == 0
+    }
+
+    /// Samples delivered so far.
+    pub fn samples(&self) -> u64 {
+        self.k
+    }
+
+    /// The next sample, without the `ImuSensor` wrapping.
+    pub fn next_increments(&mut self) -> (Vec3, Vec3) {
+        let spt = u64::from(self.samples_per_tick);
+        let j = (self.k % spt) as f64;
+        let m = self.table.motion();
+        let tau = j * self.dt_s;
+        let a = m.accel_rad_per_s2;
+        let sub = TickMotion {
+            theta0_rad: m.theta0_rad + tau * (m.rate0_rad_per_s + 0.5 * a * tau),
+            rate0_rad_per_s: m.rate0_rad_per_s + a * tau,
+            accel_rad_per_s2: a,
+        };
+        let t0 = self.k as f64 * self.dt_s;
+        let (dth, dv) = self.synth.increments(&self.traj, t0, self.dt_s, &sub);
+        let out = self.errors.apply(dth, dv, self.dt_s);
+        self.k += 1;
+        if self.k % spt == 0 {
+            self.table.advance();
+        }
+        out
+    }
+}
+
+impl ImuSensor for Rig {
+    type Error = Infallible;
+
+    fn read_sample(&mut self) -> Result<ImuSample, Infallible> {
+        let seq = self.k as u32;
+        let (dth, dv) = self.next_increments();
+        Ok(ImuSample {
+            dtheta_rad: [dth.x, dth.y, dth.z],
+            dvel_m_per_s: [dv.x, dv.y, dv.z],
+            dt_s: self.dt_s,
+            seq,
+            status: ImuStatus::OK,
+        })
+    }
+}

@@ -1,0 +1,298 @@
+//! One scenario, the whole loop: controller → table → IMU → `Ins`, with the errors of every
+//! update against the truth.
+
+use std::time::Instant;
+
+use rins_core::attitude::Euler;
+use rins_core::earth::radii_m;
+use rins_core::ins::{InitialState, Ins, InsConfig, Solution, Step};
+use rins_core::motor::MotorDriver;
+use rins_core::sensors::ImuSensor;
+use rins_core::strapdown::Vertical;
+use rins_core::turntable::{ControllerConfig, TableController, TableFault};
+use serde::Serialize;
+
+use crate::errors::{RAD_TO_ARCMIN, RAD_TO_ARCSEC};
+use crate::imu::{ErrorModel, Synth};
+use crate::rig::Rig;
+use crate::scenario::Scenario;
+use crate::table::{SimTable, TableParams};
+use crate::truth::BodyTruth;
+
+/// One row of `errors.csv`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Row {
+    /// Time (s).
+    pub t_s: f64,
+    /// δL (arcmin).
+    pub dlat_arcmin: f64,
+    /// δλ (arcmin).
+    pub dlon_arcmin: f64,
+    /// Horizontal position error (m).
+    pub dpos_m: f64,
+    /// Velocity error east (m/s).
+    pub dve_m_per_s: f64,
+    /// Velocity error north (m/s).
+    pub dvn_m_per_s: f64,
+    /// Velocity error up (m/s).
+    pub dvu_m_per_s: f64,
+    /// Body pitch error (arcsec).
+    pub dpitch_arcsec: f64,
+    /// Body roll error (arcsec).
+    pub droll_arcsec: f64,
+    /// Body yaw error (arcsec).
+    pub dyaw_arcsec: f64,
+    /// Encoder angle (deg).
+    pub table_angle_deg: f64,
+}
+
+/// Position errors (the `final` and `max_abs` of the summary).
+#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize)]
+pub struct PositionErrors {
+    /// δL (arcmin).
+    pub dlat_arcmin: f64,
+    /// δλ (arcmin).
+    pub dlon_arcmin: f64,
+    /// Horizontal position error (m).
+    pub dpos_m: f64,
+}
+
+/// What the loop counted.
+#[derive(Clone, Debug, PartialEq, Default, Serialize)]
+pub struct Counters {
+    /// IMU samples refused by the loop, by error kind.
+    pub refused_samples: u64,
+    /// Samples bridged over short gaps.
+    pub filled_samples: u32,
+    /// Table faults detected (time s, fault).
+    pub table_faults: Vec<(f64, TableFault)>,
+    /// Last loop error, if any.
+    pub last_error: Option<String>,
+}
+
+/// `summary.json`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Summary {
+    /// Scenario name.
+    pub name: String,
+    /// Its description.
+    pub description: String,
+    /// Where it came from.
+    pub source: String,
+    /// Simulated time (s).
+    pub duration_s: f64,
+    /// IMU rate (Hz).
+    pub imu_rate_hz: f64,
+    /// N.
+    pub samples_per_update: u8,
+    /// Seed.
+    pub seed: u64,
+    /// Navigation updates run.
+    pub steps: u64,
+    /// IMU samples simulated.
+    pub samples: u64,
+    /// Wall time of the run (s); the only field that differs between identical runs.
+    pub wall_s: f64,
+    /// Errors at the end.
+    #[serde(rename = "final")]
+    pub final_: PositionErrors,
+    /// Largest absolute errors over every update.
+    pub max_abs: PositionErrors,
+    /// Loop and table events.
+    pub counters: Counters,
+}
+
+/// A finished run.
+#[derive(Clone, Debug)]
+pub struct RunOutput {
+    /// The summary.
+    pub summary: Summary,
+    /// One row per `csv_interval_s`, first and last update included.
+    pub rows: Vec<Row>,
+}
+
+/// Why a run could not start.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RunError {
+    /// The loop refused its configuration.
+    Config(String),
+}
+
+impl std::fmt::Display for RunError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Config(s) => write!(f, "configuration refused: {s}"),
+        }
+    }
+}
+
+fn position_errors(sol: &Solution, t: &BodyTruth, rm: f64, rn_cos: f64) -> PositionErrors {
+    let dlat = sol.nav.lat_rad - t.lat_rad;
+    let tau = core::f64::consts::TAU;
+    let mut dlon = sol.nav.lon_rad - t.lon_rad;
+    dlon -= tau * (dlon / tau).round();
+    PositionErrors {
+        dlat_arcmin: dlat * RAD_TO_ARCMIN,
+        dlon_arcmin: dlon * RAD_TO_ARCMIN,
+        dpos_m: (dlat * rm).hypot(dlon * rn_cos),
+    }
+}
+
+fn wrap_deg_arcsec(d_rad: f64) -> f64 {
+    let pi = core::f64::consts::PI;
+    let w = d_rad - 2.0 * pi * (d_rad / (2.0 * pi)).round();
+    w * RAD_TO_ARCSEC
+}
+
+fn row(sol: &Solution, t: &BodyTruth, e: &PositionErrors) -> Row {
+    let att: Euler = sol.attitude_b();
+    let v = sol.nav.v_n_m_per_s;
+    Row {
+        t_s: sol.time_s,
+        dlat_arcmin: e.dlat_arcmin,
+        dlon_arcmin: e.dlon_arcmin,
+        dpos_m: e.dpos_m,
+        dve_m_per_s: v[0] - t.v_enu_m_per_s.x,
+        dvn_m_per_s: v[1] - t.v_enu_m_per_s.y,
+        dvu_m_per_s: v[2] - t.v_enu_m_per_s.z,
+        dpitch_arcsec: wrap_deg_arcsec(att.pitch_rad - t.attitude.pitch_rad),
+        droll_arcsec: wrap_deg_arcsec(att.roll_rad - t.attitude.roll_rad),
+        dyaw_arcsec: wrap_deg_arcsec(att.yaw_rad - t.attitude.yaw_rad),
+        table_angle_deg: sol.table_angle_rad.to_degrees(),
+    }
+}
+
+/// Runs `sc`; `progress(done, total)` is called every 65 536 samples.
+pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutput, RunError> {
+    let start = Instant::now();
+    let f = &sc.file;
+    let dt = 1.0 / f.imu_rate_hz;
+    let total = (sc.duration_s * f.imu_rate_hz).round() as u64;
+    let ts = &sc.table;
+    let mut table = SimTable::new(
+        TableParams {
+            dt_s: 1.0 / ts.control_rate_hz,
+            max_rate_rad_per_s: ts.max_rate_rad_per_s,
+            max_accel_rad_per_s2: ts.max_accel_rad_per_s2,
+            bandwidth_hz: ts.bandwidth_hz,
+            encoder_bits: ts.encoder_bits,
+            encoder_error_rad: ts.encoder_error_rad,
+            start_angle_rad: ts.start_angle_rad,
+        },
+        ts.faults.clone(),
+    );
+    let axis = ts.schedule.axis_b();
+    let truth0 = sc.trajectory.at(0.0);
+    let mut angle = table.encoder_angle_rad().unwrap_or(0.0);
+    let init = InitialState {
+        lat_rad: truth0.lat_rad,
+        lon_rad: truth0.lon_rad,
+        height_m: truth0.height_m,
+        v_enu_m_per_s: truth0.v_enu_m_per_s.into(),
+        attitude_b: truth0.attitude,
+        table_angle_rad: angle,
+        table_rate_rad_per_s: 0.0,
+    };
+    let cfg = InsConfig {
+        imu_rate_hz: f.imu_rate_hz,
+        samples_per_update: f.samples_per_update,
+        table_axis_b: axis.into(),
+        vertical: sc.vertical,
+        lever_arm_s_m: if f.nav.compensate_lever_arm {
+            sc.lever_arm_s_m
+        } else {
+            [0.0; 3]
+        },
+        ..InsConfig::default()
+    };
+    let mut ins = Ins::new(cfg, init).map_err(|e| RunError::Config(format!("{e:?}")))?;
+    let mut ctl = TableController::new(
+        &ts.schedule,
+        ControllerConfig {
+            control_rate_hz: ts.control_rate_hz,
+            ..ControllerConfig::default()
+        },
+    )
+    .map_err(|e| RunError::Config(format!("{e:?}")))?;
+    let synth = Synth::new(axis, sc.lever_arm_s_m.into());
+    let errors = ErrorModel::new(sc.errors, f.seed);
+    let mut rig = Rig::new(sc.trajectory, table, synth, errors, dt, ts.samples_per_tick);
+    let moving = !sc.trajectory.is_static();
+    let needs_height = !matches!(sc.vertical, Vertical::Free);
+    // Radii at the true latitude for the position error (re-evaluated when moving).
+    let r0 = radii_m(truth0.lat_rad.sin());
+    let (mut rm, mut rn_cos) = (r0.meridian_m, r0.prime_vertical_m * truth0.lat_rad.cos());
+    let mut counters = Counters::default();
+    let mut rows = Vec::new();
+    let mut next_row_s = 0.0;
+    let mut max_abs = PositionErrors::default();
+    let mut last = None;
+    rows.push(row(&ins.solution(), &truth0, &PositionErrors::default()));
+    next_row_s += f.csv_interval_s;
+    for k in 0..total {
+        if rig.at_tick_start() {
+            let rep = ctl.tick(rig.table_mut());
+            if let Some(fault) = rep.new_fault {
+                counters.table_faults.push((rig.time_s(), fault));
+            }
+        }
+        let sample = rig.read_sample().unwrap_or_else(|e| match e {});
+        if let Ok(a) = rig.table_mut().encoder_angle_rad() {
+            angle = a;
+        }
+        match ins.feed(&sample, angle) {
+            Ok(Step::Updated(sol)) => {
+                let truth = if moving {
+                    let t = sc.trajectory.at(sol.time_s);
+                    let r = radii_m(t.lat_rad.sin());
+                    rm = r.meridian_m;
+                    rn_cos = r.prime_vertical_m * t.lat_rad.cos();
+                    if needs_height {
+                        let _ = ins.set_height_reference(t.height_m);
+                    }
+                    t
+                } else {
+                    truth0
+                };
+                let e = position_errors(&sol, &truth, rm, rn_cos);
+                max_abs.dlat_arcmin = max_abs.dlat_arcmin.max(e.dlat_arcmin.abs());
+                max_abs.dlon_arcmin = max_abs.dlon_arcmin.max(e.dlon_arcmin.abs());
+                max_abs.dpos_m = max_abs.dpos_m.max(e.dpos_m);
+                if sol.time_s >= next_row_s - 0.5 * dt || k + 1 == total {
+                    rows.push(row(&sol, &truth, &e));
+                    next_row_s += f.csv_interval_s;
+                }
+                last = Some((sol, e));
+            }
+            Ok(Step::Pending) => {}
+            Err(e) => {
+                counters.refused_samples += 1;
+                counters.last_error = Some(format!("{e:?}"));
+            }
+        }
+        if k & 0xffff == 0 {
+            progress(k, total);
+        }
+    }
+    progress(total, total);
+    let (sol, fin) = last.map_or((ins.solution(), PositionErrors::default()), |x| x);
+    counters.filled_samples = sol.status.filled_samples;
+    Ok(RunOutput {
+        summary: Summary {
+            name: f.name.clone(),
+            description: f.description.clone(),
+            source: sc.source.clone(),
+            duration_s: sc.duration_s,
+            imu_rate_hz: f.imu_rate_hz,
+            samples_per_update: f.samples_per_update,
+            seed: f.seed,
+            steps: sol.updates,
+            samples: total,
+            wall_s: start.elapsed().as_secs_f64(),
+            final_: fin,
+            max_abs,
+            counters,
+        },
+        rows,
+    })
+}

@@ -1,0 +1,64 @@
+//! Scenarios: TOML files (or built-ins) parsed, validated and resolved into SI units.
+//!
+//! Every refusal is a [`ScenarioError`] naming the file, line and key: syntax errors,
+//! unknown keys, wrong types and missing keys come from the TOML parser with its span;
+//! out-of-range values and non-unit axes from [`resolve`], which finds the key's line.
+
+pub mod builtin;
+mod error;
+pub mod file;
+mod resolve;
+
+pub use error::ScenarioError;
+pub use file::ScenarioFile;
+pub use resolve::{Scenario, TableSetup};
+
+use error::{key_on_line, line_of, table_at};
+
+/// Parses and validates scenario text `src` read from `file` (for messages).
+pub fn parse(src: &str, file: &str) -> Result<Scenario, ScenarioError> {
+    let raw: ScenarioFile = toml::from_str(src).map_err(|e| {
+        let line = e.span().map_or(1, |s| line_of(src, s.start));
+        let msg = e.message().trim().to_string();
+        // `missing field `x``/`unknown field `x``: the key is in the message; else the line's.
+        let quoted = msg.split('`').nth(1).map(str::to_string);
+        let on_line = key_on_line(src, line);
+        let key = if msg.starts_with("missing field") || msg.starts_with("unknown field") {
+            quoted.or(on_line)
+        } else {
+            on_line.or(quoted)
+        }
+        .unwrap_or_default();
+        let key = match table_at(src, line) {
+            Some(t) if !key.is_empty() && !key.contains('.') => format!("{t}.{key}"),
+            Some(t) if key.is_empty() => t,
+            _ => key,
+        };
+        ScenarioError {
+            file: file.to_string(),
+            line,
+            key,
+            message: msg,
+        }
+    })?;
+    resolve::resolve(raw, src, file)
+}
+
+/// Loads a scenario: a path to a TOML file, or the name of a built-in.
+pub fn load(path_or_name: &str) -> Result<Scenario, ScenarioError> {
+    if let Some(src) = builtin::source(path_or_name) {
+        return parse(src, &format!("builtin:{path_or_name}"));
+    }
+    match std::fs::read_to_string(path_or_name) {
+        Ok(src) => parse(&src, path_or_name),
+        Err(e) => Err(ScenarioError {
+            file: path_or_name.to_string(),
+            line: 0,
+            key: String::new(),
+            message: format!(
+                "cannot read it ({e}); built-in scenarios: {}",
+                builtin::names().join(", ")
+            ),
+        }),
+    }
+}

@@ -1,0 +1,485 @@
+//! Validation and resolution of a parsed file into the simulation's inputs (SI units).
+
+use core::f64::consts::PI;
+
+use nalgebra::{Matrix3, Vector3};
+use rins_core::attitude::Euler;
+use rins_core::strapdown::Vertical;
+use rins_core::turntable::{Schedule, ScheduleError, ScheduleField, Segment};
+
+use super::error::{line_of_key, ScenarioError};
+use super::file::{Gyro, ScenarioFile, SchemeName, Sine, TrajectoryKind, VerticalName};
+use crate::imu::{ImuErrors, TriadErrors};
+use crate::table::ScriptedFault;
+use crate::truth::{Motion, ShipMotion, Trajectory};
+
+const DEG: f64 = PI / 180.0;
+const ARCSEC: f64 = DEG / 3600.0;
+const UG: f64 = 9.80665e-6;
+
+/// The turntable part of a scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TableSetup {
+    /// The validated schedule (axis included).
+    pub schedule: Schedule,
+    /// Servo tick rate (Hz).
+    pub control_rate_hz: f64,
+    /// IMU samples per servo tick.
+    pub samples_per_tick: u32,
+    /// Servo bandwidth (Hz).
+    pub bandwidth_hz: f64,
+    /// Rate limit of the drive (rad/s): 2× the schedule's, at least 10 °/s.
+    pub max_rate_rad_per_s: f64,
+    /// Acceleration limit of the drive (rad/s²): 4× the schedule's, at least 10 °/s².
+    pub max_accel_rad_per_s2: f64,
+    /// Encoder bits per turn (0 ideal).
+    pub encoder_bits: u8,
+    /// Once-per-turn encoder error (rad).
+    pub encoder_error_rad: f64,
+    /// Power-on angle (rad).
+    pub start_angle_rad: f64,
+    /// Scripted faults.
+    pub faults: Vec<ScriptedFault>,
+}
+
+/// A validated scenario.
+#[derive(Clone, Debug)]
+pub struct Scenario {
+    /// As written.
+    pub file: ScenarioFile,
+    /// Where it came from (for messages).
+    pub source: String,
+    /// Duration (s).
+    pub duration_s: f64,
+    /// Initial position.
+    pub lat_rad: f64,
+    /// Initial longitude.
+    pub lon_rad: f64,
+    /// Truth trajectory.
+    pub trajectory: Trajectory,
+    /// IMU errors in s.
+    pub errors: ImuErrors,
+    /// Accelerometer lever arm in s (m).
+    pub lever_arm_s_m: [f64; 3],
+    /// Turntable.
+    pub table: TableSetup,
+    /// Vertical channel.
+    pub vertical: Vertical,
+}
+
+struct Ctx<'a> {
+    src: &'a str,
+    file: &'a str,
+}
+
+impl Ctx<'_> {
+    fn err(&self, table: Option<&str>, key: &str, message: String) -> ScenarioError {
+        ScenarioError {
+            file: self.file.to_string(),
+            line: line_of_key(self.src, table, key),
+            key: table.map_or_else(|| key.to_string(), |t| format!("{t}.{key}")),
+            message,
+        }
+    }
+
+    fn check(
+        &self,
+        ok: bool,
+        table: Option<&str>,
+        key: &str,
+        why: &str,
+    ) -> Result<(), ScenarioError> {
+        if ok {
+            Ok(())
+        } else {
+            Err(self.err(table, key, why.to_string()))
+        }
+    }
+
+    fn finite(&self, v: &[f64], table: Option<&str>, key: &str) -> Result<(), ScenarioError> {
+        self.check(
+            v.iter().all(|x| x.is_finite()),
+            table,
+            key,
+            "must be finite",
+        )
+    }
+}
+
+fn diag(v: [f64; 3], scale: f64) -> Matrix3<f64> {
+    Matrix3::from_diagonal(&Vector3::from(v)) * scale
+}
+
+/// Off-diagonal `[xy, xz, yx, yz, zx, zy]` into a matrix.
+fn off_diag(m: [f64; 6], scale: f64) -> Matrix3<f64> {
+    let [xy, xz, yx, yz, zx, zy] = m.map(|x| x * scale);
+    Matrix3::new(0.0, xy, xz, yx, 0.0, yz, zx, zy, 0.0)
+}
+
+fn motion(s: Sine) -> Motion {
+    Motion {
+        amplitude: s[0],
+        period_s: s[1],
+    }
+}
+
+fn gyro_errors(g: &Gyro, ctx: &Ctx) -> Result<TriadErrors, ScenarioError> {
+    let t = Some("gyro");
+    ctx.finite(&g.drift_deg_per_h, t, "drift_deg_per_h")?;
+    ctx.finite(&g.scale_factor_ppm, t, "scale_factor_ppm")?;
+    ctx.finite(&g.misalignment_arcsec, t, "misalignment_arcsec")?;
+    for (k, v) in [
+        ("arw_deg_per_sqrt_h", g.arw_deg_per_sqrt_h),
+        ("bias_instability_deg_per_h", g.bias_instability_deg_per_h),
+        (
+            "rate_random_walk_deg_per_h_per_sqrt_h",
+            g.rate_random_walk_deg_per_h_per_sqrt_h,
+        ),
+    ] {
+        ctx.check(
+            v.iter().all(|x| x.is_finite() && *x >= 0.0),
+            t,
+            k,
+            "must be finite and ≥ 0",
+        )?;
+    }
+    let gm = g.bias_instability_deg_per_h.iter().any(|x| *x > 0.0);
+    ctx.check(
+        !gm || (g.bias_correlation_s.is_finite() && g.bias_correlation_s > 0.0),
+        t,
+        "bias_correlation_s",
+        "must be > 0 when bias_instability_deg_per_h is set",
+    )?;
+    let q = g.quantisation_arcsec;
+    ctx.check(
+        q.is_finite() && q >= 0.0,
+        t,
+        "quantisation_arcsec",
+        "must be finite and ≥ 0",
+    )?;
+    let deg_per_h = DEG / 3600.0;
+    Ok(TriadErrors {
+        bias: Vector3::from(g.drift_deg_per_h) * deg_per_h,
+        matrix: diag(g.scale_factor_ppm, 1e-6) + off_diag(g.misalignment_arcsec, ARCSEC),
+        random_walk: Vector3::from(g.arw_deg_per_sqrt_h) * (DEG / 60.0),
+        gm_sigma: Vector3::from(g.bias_instability_deg_per_h) * deg_per_h,
+        gm_tau_s: g.bias_correlation_s,
+        bias_walk: Vector3::from(g.rate_random_walk_deg_per_h_per_sqrt_h) * (deg_per_h / 60.0),
+        lsb: q * ARCSEC,
+    })
+}
+
+fn schedule_error(e: ScheduleError, f: &ScenarioFile, ctx: &Ctx) -> ScenarioError {
+    let seq = f.table.scheme == SchemeName::Sequence;
+    let key = match (e.field, seq) {
+        (ScheduleField::Axis, _) => "axis",
+        (ScheduleField::Segments, _) => "sequence",
+        (ScheduleField::Rate, false) => "rate_deg_per_s",
+        (ScheduleField::Accel, false) => "accel_deg_per_s2",
+        (ScheduleField::DwellTime, false) => "dwell_s",
+        (ScheduleField::Angle, _) | (_, true) => "sequence",
+    };
+    let what = match e.problem {
+        rins_core::turntable::ScheduleProblem::NonFinite => "must be finite",
+        rins_core::turntable::ScheduleProblem::NotPositive => "must be non-zero and positive",
+        rins_core::turntable::ScheduleProblem::Negative => "must be ≥ 0",
+        rins_core::turntable::ScheduleProblem::TooLarge => "is too large",
+        rins_core::turntable::ScheduleProblem::NotUnit => "must be a unit vector (within 1e-6)",
+        rins_core::turntable::ScheduleProblem::Empty => "needs at least one step",
+        rins_core::turntable::ScheduleProblem::OverCapacity => "has too many steps (at most 32)",
+        rins_core::turntable::ScheduleProblem::ContinuousNotLast => {
+            "`continuous` must be the last step"
+        }
+        rins_core::turntable::ScheduleProblem::ZeroCycle => "lasts no time",
+    };
+    let msg = match e.segment {
+        Some(i) if seq => format!("step {} ({:?}): {what}", i + 1, e.field),
+        _ => what.to_string(),
+    };
+    ctx.err(Some("table"), key, msg)
+}
+
+fn build_schedule(f: &ScenarioFile, ctx: &Ctx) -> Result<Schedule, ScenarioError> {
+    let t = &f.table;
+    let axis = t.axis;
+    ctx.finite(&axis, Some("table"), "axis")?;
+    let n = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
+    ctx.check(
+        (n - 1.0).abs() <= 1e-6,
+        Some("table"),
+        "axis",
+        &format!("must be a unit vector within 1e-6 (its length is {n})"),
+    )?;
+    let (w, a) = (t.rate_deg_per_s * DEG, t.accel_deg_per_s2 * DEG);
+    let s = match t.scheme {
+        SchemeName::None => Schedule::none(axis),
+        SchemeName::Continuous => Schedule::continuous(axis, w, a),
+        SchemeName::Reversing => Schedule::reversing(axis, w, a),
+        SchemeName::FourPosition => Schedule::four_position(axis, w, a, t.dwell_s),
+        SchemeName::EightPosition => Schedule::eight_position(axis, w, a, t.dwell_s),
+        SchemeName::Sequence => {
+            let mut segs = Vec::new();
+            for (i, st) in t.sequence.iter().enumerate() {
+                let rate = st.rate_deg_per_s.unwrap_or(t.rate_deg_per_s) * DEG;
+                let accel = st.accel_deg_per_s2.unwrap_or(t.accel_deg_per_s2) * DEG;
+                let seg = match (st.rotate_deg, st.dwell_s, st.continuous) {
+                    (Some(r), None, false) => Segment::Rotate {
+                        angle_rad: r * DEG,
+                        rate_rad_per_s: rate,
+                        accel_rad_per_s2: accel,
+                    },
+                    (None, Some(d), false) => Segment::Dwell { time_s: d },
+                    (None, None, true) => Segment::Continuous {
+                        rate_rad_per_s: rate,
+                        accel_rad_per_s2: accel,
+                    },
+                    _ => return Err(ctx.err(
+                        Some("table"),
+                        "sequence",
+                        format!(
+                            "step {}: give exactly one of rotate_deg, dwell_s, continuous = true",
+                            i + 1
+                        ),
+                    )),
+                };
+                segs.push(seg);
+            }
+            Schedule::new(axis, &segs)
+        }
+    };
+    s.map_err(|e| schedule_error(e, f, ctx))
+}
+
+/// Validates `f` (read from `src` in `file`) and resolves it.
+pub(crate) fn resolve(f: ScenarioFile, src: &str, file: &str) -> Result<Scenario, ScenarioError> {
+    let ctx = Ctx { src, file };
+    let d = f.duration_h;
+    ctx.check(
+        d.is_finite() && d > 0.0 && d <= 1000.0,
+        None,
+        "duration_h",
+        "must be in (0, 1000]",
+    )?;
+    let r = f.imu_rate_hz;
+    ctx.check(
+        r.is_finite() && r > 0.0 && r <= 10_000.0,
+        None,
+        "imu_rate_hz",
+        "must be in (0, 10000]",
+    )?;
+    ctx.check(
+        (1..=5).contains(&f.samples_per_update),
+        None,
+        "samples_per_update",
+        "must be 1 … 5",
+    )?;
+    let c = f.csv_interval_s;
+    ctx.check(
+        c.is_finite() && c > 0.0,
+        None,
+        "csv_interval_s",
+        "must be > 0",
+    )?;
+    let s = Some("site");
+    let lat = f.site.lat_deg;
+    ctx.check(
+        lat.is_finite() && lat.abs() <= 89.9,
+        s,
+        "lat_deg",
+        "must be within ±89.9",
+    )?;
+    let lon = f.site.lon_deg;
+    ctx.check(
+        lon.is_finite() && lon.abs() <= 180.0,
+        s,
+        "lon_deg",
+        "must be within ±180",
+    )?;
+    let h = f.site.height_m;
+    ctx.check(
+        h.is_finite() && h.abs() < 1e5,
+        s,
+        "height_m",
+        "must be within ±100 km",
+    )?;
+    let at = Some("attitude");
+    let p = f.attitude.pitch_deg;
+    ctx.check(
+        p.is_finite() && p.abs() < 90.0,
+        at,
+        "pitch_deg",
+        "must be within ±90",
+    )?;
+    ctx.finite(&[f.attitude.roll_deg], at, "roll_deg")?;
+    ctx.finite(&[f.attitude.yaw_deg], at, "yaw_deg")?;
+    let attitude = Euler {
+        pitch_rad: p * DEG,
+        roll_rad: f.attitude.roll_deg * DEG,
+        yaw_rad: f.attitude.yaw_deg * DEG,
+    };
+    let tr = &f.trajectory;
+    let tt = Some("trajectory");
+    for (k, sine) in [
+        ("roll", tr.roll),
+        ("pitch", tr.pitch),
+        ("yaw", tr.yaw),
+        ("heave", tr.heave),
+        ("sway", tr.sway),
+        ("surge", tr.surge),
+    ] {
+        ctx.finite(&sine, tt, k)?;
+        ctx.check(
+            sine[0] == 0.0 || sine[1] >= 2.0,
+            tt,
+            k,
+            "needs [amplitude, period_s] with a period ≥ 2 s",
+        )?;
+    }
+    let v = tr.speed_m_per_s;
+    ctx.check(
+        v.is_finite() && (0.0..=50.0).contains(&v),
+        tt,
+        "speed_m_per_s",
+        "must be in [0, 50]",
+    )?;
+    let (lat_rad, lon_rad) = (lat * DEG, lon * DEG);
+    let trajectory = match tr.kind {
+        TrajectoryKind::Static => Trajectory::fixed(lat_rad, lon_rad, h, attitude),
+        TrajectoryKind::Ship => Trajectory::ship(
+            lat_rad,
+            lon_rad,
+            h,
+            attitude,
+            ShipMotion {
+                roll: motion(tr.roll),
+                pitch: motion(tr.pitch),
+                yaw: motion(tr.yaw),
+                heave: motion(tr.heave),
+                sway: motion(tr.sway),
+                surge: motion(tr.surge),
+                speed_m_per_s: v,
+            },
+        ),
+    };
+    let gyro = gyro_errors(&f.gyro, &ctx)?;
+    let a = &f.accel;
+    let ac = Some("accel");
+    ctx.finite(&a.bias_ug, ac, "bias_ug")?;
+    ctx.finite(&a.scale_factor_ppm, ac, "scale_factor_ppm")?;
+    ctx.finite(&a.misalignment_arcsec, ac, "misalignment_arcsec")?;
+    for (k, v) in [
+        ("vrw_ug_per_sqrt_hz", a.vrw_ug_per_sqrt_hz),
+        ("bias_instability_ug", a.bias_instability_ug),
+    ] {
+        ctx.check(
+            v.iter().all(|x| x.is_finite() && *x >= 0.0),
+            ac,
+            k,
+            "must be finite and ≥ 0",
+        )?;
+    }
+    let gm = a.bias_instability_ug.iter().any(|x| *x > 0.0);
+    ctx.check(
+        !gm || (a.bias_correlation_s.is_finite() && a.bias_correlation_s > 0.0),
+        ac,
+        "bias_correlation_s",
+        "must be > 0 when bias_instability_ug is set",
+    )?;
+    let q = a.quantisation_m_per_s;
+    ctx.check(
+        q.is_finite() && q >= 0.0,
+        ac,
+        "quantisation_m_per_s",
+        "must be finite and ≥ 0",
+    )?;
+    ctx.finite(&a.lever_arm_m, ac, "lever_arm_m")?;
+    ctx.check(
+        a.lever_arm_m.iter().map(|x| x * x).sum::<f64>() <= 100.0,
+        ac,
+        "lever_arm_m",
+        "must be within 10 m",
+    )?;
+    let accel = TriadErrors {
+        bias: Vector3::from(a.bias_ug) * UG,
+        matrix: diag(a.scale_factor_ppm, 1e-6) + off_diag(a.misalignment_arcsec, ARCSEC),
+        random_walk: Vector3::from(a.vrw_ug_per_sqrt_hz) * UG,
+        gm_sigma: Vector3::from(a.bias_instability_ug) * UG,
+        gm_tau_s: a.bias_correlation_s,
+        bias_walk: Vector3::zeros(),
+        lsb: q,
+    };
+    ctx.finite(
+        &f.imu.installation_arcsec,
+        Some("imu"),
+        "installation_arcsec",
+    )?;
+    let schedule = build_schedule(&f, &ctx)?;
+    let t = &f.table;
+    let tb = Some("table");
+    let control = t.control_rate_hz.unwrap_or(r);
+    let ratio = r / control;
+    ctx.check(
+        control.is_finite()
+            && control > 0.0
+            && ratio >= 1.0
+            && (ratio - ratio.round()).abs() < 1e-9,
+        tb,
+        "control_rate_hz",
+        "must divide imu_rate_hz",
+    )?;
+    let bw = t.servo_bandwidth_hz;
+    ctx.check(
+        bw.is_finite() && bw > 0.0 && bw <= control / 10.0,
+        tb,
+        "servo_bandwidth_hz",
+        "must be in (0, control_rate_hz/10]",
+    )?;
+    ctx.check(t.encoder_bits <= 31, tb, "encoder_bits", "must be 0 … 31")?;
+    ctx.finite(&[t.encoder_error_arcsec], tb, "encoder_error_arcsec")?;
+    ctx.finite(&[t.start_angle_deg], tb, "start_angle_deg")?;
+    let nav = &f.nav;
+    let tau = nav.damping_time_constant_s;
+    let vertical = match nav.vertical {
+        VerticalName::Hold => Vertical::Hold,
+        VerticalName::Free => Vertical::Free,
+        VerticalName::Damped => {
+            ctx.check(
+                tau.is_finite() && tau > 0.0,
+                Some("nav"),
+                "damping_time_constant_s",
+                "must be > 0",
+            )?;
+            Vertical::Damped {
+                time_constant_s: tau,
+            }
+        }
+    };
+    let table = TableSetup {
+        max_rate_rad_per_s: (2.0 * schedule.max_rate_rad_per_s()).max(10.0 * DEG),
+        max_accel_rad_per_s2: (4.0 * t.accel_deg_per_s2 * DEG).max(10.0 * DEG),
+        schedule,
+        control_rate_hz: control,
+        samples_per_tick: ratio.round() as u32,
+        bandwidth_hz: bw,
+        encoder_bits: t.encoder_bits,
+        encoder_error_rad: t.encoder_error_arcsec * ARCSEC,
+        start_angle_rad: t.start_angle_deg * DEG,
+        faults: t.faults.clone(),
+    };
+    Ok(Scenario {
+        source: file.to_string(),
+        duration_s: d * 3600.0,
+        lat_rad,
+        lon_rad,
+        trajectory,
+        errors: ImuErrors {
+            gyro,
+            accel,
+            installation_rad: Vector3::from(f.imu.installation_arcsec) * ARCSEC,
+        },
+        lever_arm_s_m: a.lever_arm_m,
+        table,
+        vertical,
+        file: f,
+    })
+}

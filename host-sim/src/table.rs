@@ -1,0 +1,293 @@
+//! A simulated turntable implementing `MotorDriver` (issue 4 §2).
+//!
+//! The drive is a rate- and acceleration-limited servo: on each tick it applies the constant
+//! acceleration `a = a_ff + k_p·(θ_c − θ) + k_d·(θ̇_c − θ̇)`, clamped to the limits, with the
+//! command's rate as feed-forward; `a_ff` is the change of the commanded rate between
+//! commands. Gains place a critically damped pair at the configured bandwidth. Over the tick
+//! the true motion is exactly `θ(τ) = θ0 + θ̇0·τ + ½aτ²`, which the IMU integrates. The
+//! encoder quantises the true angle to its resolution and may add a once-per-turn error.
+//! Faults can be scripted at given times.
+
+use core::f64::consts::TAU;
+
+use rins_core::motor::{MotorDriver, MotorFault, MotorStatus, TableCommand};
+use rins_core::turntable::angle::{wrap_pi, wrap_two_pi};
+
+/// A scripted table fault.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum ScriptedFault {
+    /// The table stops dead (mechanical jam) from `at_s` on.
+    Stall {
+        /// Time (s).
+        at_s: f64,
+    },
+    /// The encoder reading jumps by `by_deg` from `at_s` on.
+    EncoderJump {
+        /// Time (s).
+        at_s: f64,
+        /// Size of the jump (deg).
+        by_deg: f64,
+    },
+    /// The driver reports a fault and stops driving from `at_s` on.
+    DriverFault {
+        /// Time (s).
+        at_s: f64,
+    },
+    /// The encoder stops answering from `at_s` on.
+    DeadEncoder {
+        /// Time (s).
+        at_s: f64,
+    },
+    /// The drive runs away at `rate_deg_per_s` from `at_s` on.
+    Runaway {
+        /// Time (s).
+        at_s: f64,
+        /// Rate (deg/s).
+        rate_deg_per_s: f64,
+    },
+}
+
+impl ScriptedFault {
+    fn at_s(&self) -> f64 {
+        match *self {
+            Self::Stall { at_s }
+            | Self::EncoderJump { at_s, .. }
+            | Self::DriverFault { at_s }
+            | Self::DeadEncoder { at_s }
+            | Self::Runaway { at_s, .. } => at_s,
+        }
+    }
+}
+
+/// Servo and encoder parameters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TableParams {
+    /// Tick of the servo (s): one command per tick.
+    pub dt_s: f64,
+    /// Rate limit (rad/s).
+    pub max_rate_rad_per_s: f64,
+    /// Acceleration limit (rad/s²).
+    pub max_accel_rad_per_s2: f64,
+    /// Closed-loop bandwidth (Hz).
+    pub bandwidth_hz: f64,
+    /// Encoder resolution (bits per turn); 0 is an ideal encoder.
+    pub encoder_bits: u8,
+    /// Once-per-turn encoder error amplitude (rad).
+    pub encoder_error_rad: f64,
+    /// Angle at power-on (rad).
+    pub start_angle_rad: f64,
+}
+
+/// The table's true motion over one tick.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct TickMotion {
+    /// Angle at the start (rad, unwrapped).
+    pub theta0_rad: f64,
+    /// Rate at the start (rad/s).
+    pub rate0_rad_per_s: f64,
+    /// Constant acceleration over the tick (rad/s²).
+    pub accel_rad_per_s2: f64,
+}
+
+/// The simulated turntable.
+#[derive(Clone, Debug)]
+pub struct SimTable {
+    p: TableParams,
+    kp: f64,
+    kd: f64,
+    theta: f64,
+    rate: f64,
+    motion: TickMotion,
+    last_cmd_rate: Option<f64>,
+    time_s: f64,
+    faults: Vec<ScriptedFault>,
+    driver_fault: bool,
+}
+
+/// Error of a simulated bus call (the dead encoder).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BusError;
+
+impl SimTable {
+    /// A table at rest at `p.start_angle_rad` with scripted `faults`.
+    pub fn new(p: TableParams, faults: Vec<ScriptedFault>) -> Self {
+        let wn = TAU * p.bandwidth_hz;
+        Self {
+            kp: wn * wn,
+            kd: 2.0 * wn,
+            theta: p.start_angle_rad,
+            rate: 0.0,
+            motion: TickMotion {
+                theta0_rad: p.start_angle_rad,
+                ..TickMotion::default()
+            },
+            last_cmd_rate: None,
+            time_s: 0.0,
+            faults,
+            driver_fault: false,
+            p,
+        }
+    }
+
+    fn active(&self, pred: impl Fn(&ScriptedFault) -> bool) -> Option<ScriptedFault> {
+        self.faults
+            .iter()
+            .copied()
+            .find(|f| pred(f) && self.time_s >= f.at_s())
+    }
+
+    /// The motion over the present tick (set by the last command).
+    pub fn motion(&self) -> TickMotion {
+        self.motion
+    }
+
+    /// True angle (rad, unwrapped) and rate now.
+    pub fn state(&self) -> (f64, f64) {
+        (self.theta, self.rate)
+    }
+
+    /// Ends the tick: the table moves along [`Self::motion`] for `dt_s`.
+    pub fn advance(&mut self) {
+        let (a, h) = (self.motion.accel_rad_per_s2, self.p.dt_s);
+        // Kept in [0, 2π): an unbounded angle would lose the low bits of each step (at 72 h
+        // and 5 °/s, ulp(θ)/Δθ ≈ 4e-9: a spurious 7e-5 °/h rotation about U).
+        self.theta = wrap_two_pi(self.theta + h * (self.rate + 0.5 * a * h));
+        self.rate += a * h;
+        self.time_s += h;
+        self.motion = TickMotion {
+            theta0_rad: self.theta,
+            rate0_rad_per_s: self.rate,
+            accel_rad_per_s2: 0.0,
+        };
+        self.hold_still_if_stalled();
+    }
+
+    fn hold_still_if_stalled(&mut self) {
+        if self
+            .active(|f| matches!(f, ScriptedFault::Stall { .. }))
+            .is_some()
+        {
+            self.rate = 0.0;
+            self.motion.rate0_rad_per_s = 0.0;
+            self.motion.accel_rad_per_s2 = 0.0;
+        }
+    }
+
+    /// What the encoder reads now (rad in [0, 2π)), before faults.
+    pub fn encoder_reading_rad(&self) -> f64 {
+        let mut a = wrap_two_pi(self.theta);
+        if self.p.encoder_error_rad != 0.0 {
+            a = wrap_two_pi(a + self.p.encoder_error_rad * a.sin());
+        }
+        if self.p.encoder_bits > 0 {
+            let lsb = TAU / f64::from(1u32 << self.p.encoder_bits.min(31));
+            a = wrap_two_pi((a / lsb).round() * lsb);
+        }
+        a
+    }
+
+    fn servo_accel(&self, target: f64, target_rate: f64) -> f64 {
+        let ff = match self.last_cmd_rate {
+            Some(prev) => (target_rate - prev) / self.p.dt_s,
+            None => 0.0,
+        };
+        let e = wrap_pi(target - wrap_two_pi(self.theta));
+        let mut a = ff + self.kp * e + self.kd * (target_rate - self.rate);
+        let amax = self.p.max_accel_rad_per_s2;
+        a = a.clamp(-amax, amax);
+        // Keep the rate at the end of the tick within the limit.
+        let wmax = self.p.max_rate_rad_per_s;
+        let h = self.p.dt_s;
+        if (self.rate + a * h).abs() > wmax {
+            a = ((self.rate + a * h).clamp(-wmax, wmax) - self.rate) / h;
+        }
+        a
+    }
+}
+
+impl MotorDriver for SimTable {
+    type Error = BusError;
+
+    fn command(&mut self, cmd: TableCommand) -> Result<(), BusError> {
+        if let Some(ScriptedFault::Runaway { rate_deg_per_s, .. }) =
+            self.active(|f| matches!(f, ScriptedFault::Runaway { .. }))
+        {
+            self.rate = rate_deg_per_s.to_radians();
+            self.motion.rate0_rad_per_s = self.rate;
+            self.motion.accel_rad_per_s2 = 0.0;
+            return Ok(());
+        }
+        if self
+            .active(|f| matches!(f, ScriptedFault::DriverFault { .. }))
+            .is_some()
+        {
+            self.driver_fault = true;
+        }
+        let a = match cmd {
+            _ if self.driver_fault => {
+                // Drive off: the table coasts to rest at the acceleration limit.
+                let amax = self.p.max_accel_rad_per_s2;
+                (-self.rate / self.p.dt_s).clamp(-amax, amax)
+            }
+            TableCommand::Position {
+                angle_rad,
+                rate_rad_per_s,
+            } => {
+                let a = self.servo_accel(angle_rad, rate_rad_per_s);
+                self.last_cmd_rate = Some(rate_rad_per_s);
+                a
+            }
+            TableCommand::Rate {
+                rate_rad_per_s,
+                accel_rad_per_s2,
+            } => {
+                let h = self.p.dt_s;
+                let amax = self.p.max_accel_rad_per_s2;
+                (accel_rad_per_s2 + (rate_rad_per_s - self.rate) / h).clamp(-amax, amax)
+            }
+            TableCommand::Hold | TableCommand::Stop => {
+                self.last_cmd_rate = None;
+                let amax = self.p.max_accel_rad_per_s2;
+                (-self.rate / self.p.dt_s).clamp(-amax, amax)
+            }
+        };
+        self.motion = TickMotion {
+            theta0_rad: self.theta,
+            rate0_rad_per_s: self.rate,
+            accel_rad_per_s2: a,
+        };
+        self.hold_still_if_stalled();
+        Ok(())
+    }
+
+    fn encoder_angle_rad(&mut self) -> Result<f64, BusError> {
+        if self
+            .active(|f| matches!(f, ScriptedFault::DeadEncoder { .. }))
+            .is_some()
+        {
+            return Err(BusError);
+        }
+        let jump = match self.active(|f| matches!(f, ScriptedFault::EncoderJump { .. })) {
+            Some(ScriptedFault::EncoderJump { by_deg, .. }) => by_deg.to_radians(),
+            _ => 0.0,
+        };
+        Ok(wrap_two_pi(self.encoder_reading_rad() + jump))
+    }
+
+    fn status(&mut self) -> Result<MotorStatus, BusError> {
+        let dead = self
+            .active(|f| matches!(f, ScriptedFault::DeadEncoder { .. }))
+            .is_some();
+        Ok(MotorStatus {
+            fault: if self.driver_fault {
+                Some(MotorFault::Driver)
+            } else if dead {
+                Some(MotorFault::Encoder)
+            } else {
+                None
+            },
+            enabled: !self.driver_fault,
+        })
+    }
+}
