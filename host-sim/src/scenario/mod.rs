@@ -20,16 +20,26 @@ pub fn parse(src: &str, file: &str) -> Result<Scenario, ScenarioError> {
     let raw: ScenarioFile = toml::from_str(src).map_err(|e| {
         let line = e.span().map_or(1, |s| line_of(src, s.start));
         let msg = e.message().trim().to_string();
-        // `missing field `x``/`unknown field `x``: the key is in the message; else the line's.
-        let quoted = msg.split('`').nth(1).map(str::to_string);
-        let on_line = key_on_line(src, line);
-        let key = if msg.starts_with("missing field") || msg.starts_with("unknown field") {
-            quoted.or(on_line)
-        } else {
-            on_line.or(quoted)
-        }
-        .unwrap_or_default();
+        // `missing field `x``/`unknown field `x``: the key is in the message; otherwise the
+        // key assigned on that line, or the header being written there.
+        let field = msg.starts_with("missing field") || msg.starts_with("unknown field");
+        let quoted = msg.split('`').nth(1).filter(|_| field).map(str::to_string);
+        let text = src.lines().nth(line.saturating_sub(1)).unwrap_or("").trim();
+        let (key, in_header) = match (quoted, key_on_line(src, line)) {
+            (Some(q), _) => (q, false),
+            (None, Some(k)) if !text.starts_with('[') => (k, false),
+            _ => (
+                text.trim_start_matches('[')
+                    .split(']')
+                    .next()
+                    .unwrap_or("")
+                    .trim()
+                    .to_string(),
+                text.starts_with('['),
+            ),
+        };
         let key = match table_at(src, line) {
+            _ if in_header => key,
             Some(t) if !key.is_empty() && !key.contains('.') => format!("{t}.{key}"),
             Some(t) if key.is_empty() => t,
             _ => key,

@@ -233,14 +233,16 @@ fn build_schedule(f: &ScenarioFile, ctx: &Ctx) -> Result<Schedule, ScenarioError
                         rate_rad_per_s: rate,
                         accel_rad_per_s2: accel,
                     },
-                    _ => return Err(ctx.err(
-                        Some("table"),
-                        "sequence",
-                        format!(
+                    _ => {
+                        return Err(ctx.err(
+                            Some("table"),
+                            "sequence",
+                            format!(
                             "step {}: give exactly one of rotate_deg, dwell_s, continuous = true",
                             i + 1
                         ),
-                    )),
+                        ))
+                    }
                 };
                 segs.push(seg);
             }

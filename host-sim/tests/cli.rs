@@ -1,0 +1,173 @@
+//! The command line: bad input exits 2 with a message naming file, line and key; a failed
+//! run leaves no summary; the listing commands work.
+#![allow(missing_docs, clippy::unwrap_used)]
+
+use std::process::Command;
+
+fn rins_sim(args: &[&str]) -> (i32, String, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_rins-sim"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("rins-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn bad_scenarios_exit_2_naming_file_line_and_key() {
+    let dir = tmp("bad");
+    let good = include_str!("../scenarios/paper-3.3-optimal-axis.toml");
+    let cases = [
+        (
+            "unknown",
+            good.replace("seed = 1", "seed = 1\ncolour = \"red\""),
+            "colour",
+        ),
+        ("type", good.replace("seed = 1", "seed = \"one\""), "seed"),
+        (
+            "range",
+            good.replace("lat_deg = 39.9461", "lat_deg = 91.0"),
+            "site.lat_deg",
+        ),
+        (
+            "axis",
+            good.replace("0.7071067811865476]", "0.8]"),
+            "table.axis",
+        ),
+        ("syntax", good.replace("[table]", "[table"), "table"),
+    ];
+    for (name, text, key) in cases {
+        let path = dir.join(format!("{name}.toml"));
+        std::fs::write(&path, &text).unwrap();
+        let out = dir.join(name);
+        let (code, _, err) = rins_sim(&[
+            "--quiet",
+            "run",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 2, "{name}: {err}");
+        let file = path.to_str().unwrap();
+        assert!(err.starts_with(&format!("error: {file}:")), "{name}: {err}");
+        assert!(err.contains(&format!("key `{key}`")), "{name}: {err}");
+        assert!(
+            !out.join("summary.json").exists(),
+            "{name}: summary written"
+        );
+    }
+    let (code, _, err) = rins_sim(&["run", "no-such-scenario", "--out", dir.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("built-in scenarios: paper-3.1-no-rotation"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_short_run_writes_every_output() {
+    let dir = tmp("run");
+    let src = include_str!("../scenarios/paper-3.2-z-axis.toml")
+        .replace("duration_h = 72.0", "duration_h = 0.1");
+    let path = dir.join("short.toml");
+    std::fs::write(&path, src).unwrap();
+    let out = dir.join("out");
+    let (code, stdout, err) = rins_sim(&[
+        "--quiet",
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("paper-3.2-z-axis"), "{stdout}");
+    for f in [
+        "summary.json",
+        "errors.csv",
+        "position.png",
+        "attitude.png",
+        "velocity.png",
+    ] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    let leftovers: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().contains("tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    for k in ["name", "duration_s", "imu_rate_hz", "steps", "wall_s"] {
+        assert!(summary.get(k).is_some(), "{k}");
+    }
+    for k in ["dlat_arcmin", "dlon_arcmin", "dpos_m"] {
+        assert!(
+            summary["final"][k].is_f64() && summary["max_abs"][k].is_f64(),
+            "{k}"
+        );
+    }
+    let csv = std::fs::read_to_string(out.join("errors.csv")).unwrap();
+    assert!(csv.starts_with("t_s,dlat_arcmin,dlon_arcmin,dpos_m,"));
+    // 6 minutes at one row per 60 s: the start, six rows.
+    assert_eq!(csv.lines().count(), 1 + 7, "{csv}");
+}
+
+#[test]
+fn listing_and_design_commands() {
+    let (code, out, _) = rins_sim(&["scenarios", "--json"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|s| s["name"] == "ship-moored"));
+    let (code, out, _) = rins_sim(&[
+        "design-axis",
+        "--drift-deg-per-h",
+        "0.003,0.004,0.005",
+        "--bias-ug",
+        "50,-20,35",
+        "--json",
+    ]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["kind"], "unique");
+    let cont = &v["residuals"][1];
+    assert_eq!(cont["scheme"], "continuous");
+    let left: f64 = cont["drift_deg_per_h"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap().abs())
+        .sum();
+    assert!(left < 1e-15, "{cont}");
+    let (code, out, _) = rins_sim(&[
+        "design-axis",
+        "--drift-deg-per-h",
+        "0.005,0.005,0.005",
+        "--bias-ug",
+        "50,50,50",
+    ]);
+    assert_eq!(code, 0);
+    assert!(out.contains("family"), "{out}");
+    let (code, _, err) = rins_sim(&[
+        "design-axis",
+        "--drift-deg-per-h",
+        "1,2",
+        "--bias-ug",
+        "1,1,1",
+    ]);
+    assert_eq!(code, 2, "{err}");
+}
