@@ -26,6 +26,8 @@ pub struct Rig {
     dt_s: f64,
     samples_per_tick: u32,
     k: u64,
+    /// Sample index within the servo tick (k mod samples_per_tick).
+    j: u32,
 }
 
 impl Rig {
@@ -46,6 +48,7 @@ impl Rig {
             dt_s,
             samples_per_tick: samples_per_tick.max(1),
             k: 0,
+            j: 0,
         }
     }
 
@@ -71,7 +74,7 @@ impl Rig {
 
     /// The next sample is the first of a servo tick.
     pub fn at_tick_start(&self) -> bool {
-        self.k % u64::from(self.samples_per_tick) == 0
+        self.j == 0
     }
 
     /// Samples delivered so far.
@@ -81,10 +84,8 @@ impl Rig {
 
     /// The next sample, without the `ImuSensor` wrapping.
     pub fn next_increments(&mut self) -> (Vec3, Vec3) {
-        let spt = u64::from(self.samples_per_tick);
-        let j = (self.k % spt) as f64;
         let m = self.table.motion();
-        let tau = j * self.dt_s;
+        let tau = f64::from(self.j) * self.dt_s;
         let a = m.accel_rad_per_s2;
         let sub = TickMotion {
             theta0_rad: m.theta0_rad + tau * (m.rate0_rad_per_s + 0.5 * a * tau),
@@ -95,7 +96,9 @@ impl Rig {
         let (dth, dv) = self.synth.increments(&self.traj, t0, self.dt_s, &sub);
         let out = self.errors.apply(dth, dv, self.dt_s);
         self.k += 1;
-        if self.k % spt == 0 {
+        self.j += 1;
+        if self.j == self.samples_per_tick {
+            self.j = 0;
             self.table.advance();
         }
         out

@@ -130,11 +130,13 @@ fn position_errors(sol: &Solution, t: &BodyTruth, rm: f64, rn_cos: f64) -> Posit
     let dlat = sol.nav.lat_rad - t.lat_rad;
     let tau = core::f64::consts::TAU;
     let mut dlon = sol.nav.lon_rad - t.lon_rad;
-    dlon -= tau * (dlon / tau).round();
+    if dlon.abs() > core::f64::consts::PI {
+        dlon -= tau * (dlon / tau).round();
+    }
     PositionErrors {
         dlat_arcmin: dlat * RAD_TO_ARCMIN,
         dlon_arcmin: dlon * RAD_TO_ARCMIN,
-        dpos_m: (dlat * rm).hypot(dlon * rn_cos),
+        dpos_m: ((dlat * rm).powi(2) + (dlon * rn_cos).powi(2)).sqrt(),
     }
 }
 
@@ -214,7 +216,7 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
         },
     )
     .map_err(|e| RunError::Config(format!("{e:?}")))?;
-    let synth = Synth::new(axis, sc.lever_arm_s_m.into());
+    let synth = Synth::new(axis, sc.lever_arm_s_m.into(), &sc.trajectory);
     let errors = ErrorModel::new(sc.errors, f.seed);
     let mut rig = Rig::new(sc.trajectory, table, synth, errors, dt, ts.samples_per_tick);
     let moving = !sc.trajectory.is_static();

@@ -96,6 +96,7 @@ pub struct SimTable {
     p: TableParams,
     kp: f64,
     kd: f64,
+    inv_dt: f64,
     theta: f64,
     rate: f64,
     motion: TickMotion,
@@ -116,6 +117,7 @@ impl SimTable {
         Self {
             kp: wn * wn,
             kd: 2.0 * wn,
+            inv_dt: 1.0 / p.dt_s,
             theta: p.start_angle_rad,
             rate: 0.0,
             motion: TickMotion {
@@ -189,7 +191,7 @@ impl SimTable {
 
     fn servo_accel(&self, target: f64, target_rate: f64) -> f64 {
         let ff = match self.last_cmd_rate {
-            Some(prev) => (target_rate - prev) / self.p.dt_s,
+            Some(prev) => (target_rate - prev) * self.inv_dt,
             None => 0.0,
         };
         let e = wrap_pi(target - wrap_two_pi(self.theta));
@@ -200,7 +202,7 @@ impl SimTable {
         let wmax = self.p.max_rate_rad_per_s;
         let h = self.p.dt_s;
         if (self.rate + a * h).abs() > wmax {
-            a = ((self.rate + a * h).clamp(-wmax, wmax) - self.rate) / h;
+            a = ((self.rate + a * h).clamp(-wmax, wmax) - self.rate) * self.inv_dt;
         }
         a
     }
@@ -228,7 +230,7 @@ impl MotorDriver for SimTable {
             _ if self.driver_fault => {
                 // Drive off: the table coasts to rest at the acceleration limit.
                 let amax = self.p.max_accel_rad_per_s2;
-                (-self.rate / self.p.dt_s).clamp(-amax, amax)
+                (-self.rate * self.inv_dt).clamp(-amax, amax)
             }
             TableCommand::Position {
                 angle_rad,
@@ -242,14 +244,13 @@ impl MotorDriver for SimTable {
                 rate_rad_per_s,
                 accel_rad_per_s2,
             } => {
-                let h = self.p.dt_s;
                 let amax = self.p.max_accel_rad_per_s2;
-                (accel_rad_per_s2 + (rate_rad_per_s - self.rate) / h).clamp(-amax, amax)
+                (accel_rad_per_s2 + (rate_rad_per_s - self.rate) * self.inv_dt).clamp(-amax, amax)
             }
             TableCommand::Hold | TableCommand::Stop => {
                 self.last_cmd_rate = None;
                 let amax = self.p.max_accel_rad_per_s2;
-                (-self.rate / self.p.dt_s).clamp(-amax, amax)
+                (-self.rate * self.inv_dt).clamp(-amax, amax)
             }
         };
         self.motion = TickMotion {

@@ -43,6 +43,27 @@ impl TriadErrors {
     fn is_zero(&self) -> bool {
         *self == Self::default()
     }
+
+    fn terms(&self) -> Terms {
+        let z = Vec3::zeros();
+        Terms {
+            matrix: self.matrix != Mat3::zeros(),
+            white: self.random_walk != z,
+            gm: self.gm_sigma != z && self.gm_tau_s > 0.0,
+            walk: self.bias_walk != z,
+            quantised: self.lsb > 0.0,
+        }
+    }
+}
+
+/// Which terms of a triad are on (decided once, not per sample).
+#[derive(Clone, Copy, Debug, Default)]
+struct Terms {
+    matrix: bool,
+    white: bool,
+    gm: bool,
+    walk: bool,
+    quantised: bool,
 }
 
 /// Errors of the whole IMU.
@@ -59,6 +80,7 @@ pub struct ImuErrors {
 /// State of one triad's stochastic terms.
 #[derive(Clone, Debug, Default)]
 struct TriadState {
+    terms: Terms,
     gm: Vec3,
     walk: Vec3,
     carry: Vec3,
@@ -96,8 +118,14 @@ impl ErrorModel {
             perfect: e.gyro.is_zero() && e.accel.is_zero() && install_t.is_none(),
             e,
             install_t,
-            gyro: TriadState::default(),
-            accel: TriadState::default(),
+            gyro: TriadState {
+                terms: e.gyro.terms(),
+                ..TriadState::default()
+            },
+            accel: TriadState {
+                terms: e.accel.terms(),
+                ..TriadState::default()
+            },
             rng: ChaCha8Rng::seed_from_u64(seed),
         }
     }
@@ -118,20 +146,24 @@ impl ErrorModel {
 }
 
 fn triad(e: &TriadErrors, st: &mut TriadState, rng: &mut ChaCha8Rng, x: Vec3, h: f64) -> Vec3 {
-    let mut y = x + e.matrix * x + e.bias * h;
-    if e.random_walk != Vec3::zeros() {
+    let t = st.terms;
+    let mut y = x + e.bias * h;
+    if t.matrix {
+        y += e.matrix * x;
+    }
+    if t.white {
         y += normal3(rng).component_mul(&e.random_walk) * h.sqrt();
     }
-    if e.gm_sigma != Vec3::zeros() && e.gm_tau_s > 0.0 {
+    if t.gm {
         let phi = (-h / e.gm_tau_s).exp();
         st.gm = st.gm * phi + normal3(rng).component_mul(&e.gm_sigma) * (1.0 - phi * phi).sqrt();
         y += st.gm * h;
     }
-    if e.bias_walk != Vec3::zeros() {
+    if t.walk {
         st.walk += normal3(rng).component_mul(&e.bias_walk) * h.sqrt();
         y += st.walk * h;
     }
-    if e.lsb > 0.0 {
+    if t.quantised {
         let want = y + st.carry;
         let q = want.map(|v| (v / e.lsb).round() * e.lsb);
         st.carry = want - q;

@@ -26,6 +26,16 @@ const GL4: [(f64, f64); 4] = [
     (0.861_136_311_594_052_6, 0.347_854_845_137_453_9),
 ];
 
+// Reciprocals of the series' denominators (multiplying is exact enough and much faster
+// than dividing: these run once per sample).
+const C6: f64 = 1.0 / 6.0;
+const C20: f64 = 1.0 / 20.0;
+const C42: f64 = 1.0 / 42.0;
+const C40: f64 = 1.0 / 40.0;
+const C5_14: f64 = 5.0 / 14.0;
+const C3_10: f64 = 3.0 / 10.0;
+const C5_84: f64 = 5.0 / 84.0;
+
 /// (cos φ, sin φ): Taylor while small, libm otherwise.
 #[inline]
 fn cos_sin_small(phi: f64) -> (f64, f64) {
@@ -50,12 +60,23 @@ fn c_bs_times(u: &Vec3, c: f64, s: f64, x: &Vec3) -> Vec3 {
 pub struct Synth {
     axis: Vec3,
     lever_s_m: Vec3,
+    /// Static body: (x, U·x, U×x) of ω_ib^b and f^b, constant.
+    fixed: Option<[(Vec3, f64, Vec3); 2]>,
 }
 
 impl Synth {
-    /// Table axis U (unit, in b and s) and accelerometer lever arm r (in s, m).
-    pub fn new(axis: Vec3, lever_s_m: Vec3) -> Self {
-        Self { axis, lever_s_m }
+    /// Table axis U (unit, in b and s), accelerometer lever arm r (in s, m), for `traj`.
+    pub fn new(axis: Vec3, lever_s_m: Vec3, traj: &Trajectory) -> Self {
+        let fixed = traj.is_static().then(|| {
+            let b = traj.at(0.0);
+            let terms = |x: Vec3| (x, axis.dot(&x), axis.cross(&x));
+            [terms(b.omega_ib_b), terms(b.f_b)]
+        });
+        Self {
+            axis,
+            lever_s_m,
+            fixed,
+        }
     }
 
     /// True (Δθ, Δv) in s over `[t0_s, t0_s + h_s]` with the table moving as `m`.
@@ -78,15 +99,15 @@ impl Synth {
             (cm * cp - sm * sp, sm * cp + cm * sp)
         };
         let (mut dth, mut dv);
-        if traj.is_static() {
-            let b = traj.at(t0_s);
+        if let Some([w, f]) = &self.fixed {
             let (sc, ss) = if (rate_m * half).abs() <= 0.01 && (a * half * half).abs() <= 1e-4 {
                 // ∫e^{iφ(u)}du over [−H, H], φ = ωu + ½au², by moments of u: the odd terms
                 // vanish; kept to (ωH)⁶ and (aH²)²; the dropped terms are below 1e-18 relative.
                 let (x2, y) = ((rate_m * half).powi(2), a * half * half);
-                let re = 2.0 * half * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0)))
-                    - 2.0 * half * y * y / 40.0 * (1.0 - 5.0 * x2 / 14.0);
-                let im = 2.0 * half * y / 6.0 * (1.0 - 3.0 * x2 / 10.0 * (1.0 - 5.0 * x2 / 84.0));
+                let h2 = 2.0 * half;
+                let re = h2 * (1.0 - x2 * C6 * (1.0 - x2 * C20 * (1.0 - x2 * C42)))
+                    - h2 * y * y * C40 * (1.0 - x2 * C5_14);
+                let im = h2 * y * C6 * (1.0 - x2 * C3_10 * (1.0 - x2 * C5_84));
                 // e^{iθm}·(re + i·im).
                 (cm * re - sm * im, sm * re + cm * im)
             } else {
@@ -98,9 +119,9 @@ impl Synth {
                 }
                 (half * sc, half * ss)
             };
-            let int = |x: &Vec3| x * sc + u * ((h_s - sc) * u.dot(x)) - u.cross(x) * ss;
-            dth = int(&b.omega_ib_b);
-            dv = int(&b.f_b);
+            let int = |(x, ux, uxx): &(Vec3, f64, Vec3)| x * sc + u * ((h_s - sc) * ux) - uxx * ss;
+            dth = int(w);
+            dv = int(f);
         } else {
             dth = Vec3::zeros();
             dv = Vec3::zeros();
@@ -133,7 +154,7 @@ mod tests {
     fn matches_fine_simpson_with_acceleration() {
         let u = Vec3::new(-1.0, 0.0, 1.0).normalize();
         let traj = Trajectory::fixed(0.7, 0.0, 0.0, Euler::default());
-        let synth = Synth::new(u, Vec3::zeros());
+        let synth = Synth::new(u, Vec3::zeros(), &traj);
         let m = TickMotion {
             theta0_rad: 1.3,
             rate0_rad_per_s: 0.4,

@@ -209,19 +209,24 @@ impl Profile {
     /// The setpoint at time `t_s` ≥ 0 from the start (stateless; see [`ProfileGenerator`]
     /// for the fixed-rate form).
     pub fn at(&self, t_s: f64) -> Setpoint {
-        self.eval(t_s, &mut 0)
+        self.eval(t_s, &mut 0, &mut 0.0)
     }
 
-    /// Evaluates at `t_s`, starting the piece search at `*hint` and leaving the piece used
-    /// there.
-    fn eval(&self, t_s: f64, hint: &mut usize) -> Setpoint {
+    /// Evaluates at `t_s`, starting the piece search at `*hint` and the cycle count at
+    /// `*cycle`, and leaving the ones used there (a fixed-rate caller then needs no division).
+    fn eval(&self, t_s: f64, hint: &mut usize, cycle: &mut f64) -> Setpoint {
         let t_s = if t_s > 0.0 { t_s } else { 0.0 };
         let (range, tin, base) = if t_s < self.prologue_s {
             (0..self.repeat_from, t_s, 0.0)
         } else {
             let tr = t_s - self.prologue_s;
-            let n = libm::floor(tr / self.cycle_s);
-            let tin = (tr - n * self.cycle_s).clamp(0.0, self.cycle_s);
+            let mut n = *cycle;
+            let mut tin = tr - n * self.cycle_s;
+            if !(0.0..self.cycle_s).contains(&tin) {
+                n = libm::floor(tr / self.cycle_s);
+                tin = (tr - n * self.cycle_s).clamp(0.0, self.cycle_s);
+            }
+            *cycle = n;
             let base = if self.cycle_net_rad == 0.0 {
                 0.0
             } else {
@@ -265,6 +270,7 @@ pub struct ProfileGenerator {
     dt_s: f64,
     tick: u64,
     hint: usize,
+    cycle: f64,
 }
 
 impl ProfileGenerator {
@@ -275,6 +281,7 @@ impl ProfileGenerator {
             dt_s,
             tick: 0,
             hint: 0,
+            cycle: 0.0,
         }
     }
 
@@ -285,7 +292,7 @@ impl ProfileGenerator {
         #[allow(clippy::cast_precision_loss)]
         let t = self.tick as f64 * self.dt_s;
         self.tick = self.tick.wrapping_add(1);
-        self.profile.eval(t, &mut self.hint)
+        self.profile.eval(t, &mut self.hint, &mut self.cycle)
     }
 
     /// Ticks done so far.
