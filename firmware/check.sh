@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# Everything CI needs for the firmware, in order:
+#   fmt, clippy -D warnings (target, both boards; host lib and tests), host tests (drivers with
+#   embedded-hal-mock, telemetry crate, host reference run), release builds of both boards,
+#   the QEMU self-check (exit 0), bit-identical final solution QEMU vs host, the telemetry
+#   capture decoded and checked, the bench (instructions per update and tick), the footprint
+#   against footprint.toml (+10 % fails).
+# Needs: rustup target thumbv7em-none-eabihf, qemu-system-arm, llvm-size (all on the CI image
+# once .ci/run installed them).
+set -euo pipefail
+cd "$(dirname "$0")"
+HOST=x86_64-unknown-linux-gnu
+ELF=target/thumbv7em-none-eabihf/release/rins-firmware
+BENCH=target/thumbv7em-none-eabihf/release/bench
+OUT=target/check
+mkdir -p "$OUT"
+# The telemetry crate (crates/rins-telemetry) is a member of the host workspace: its fmt,
+# clippy and tests run with the workspace's in scripts/test-all.
+
+echo "== rustfmt"
+cargo fmt -- --check
+
+echo "== clippy -D warnings: target (qemu, board-h743), host (lib and tests)"
+cargo clippy --release -- -D warnings
+cargo clippy --release --no-default-features --features board-h743 -- -D warnings
+cargo clippy --target "$HOST" --lib --tests -- -D warnings
+
+echo "== host tests (drivers on embedded-hal-mock, host reference run)"
+cargo test --target "$HOST" --lib --tests
+
+echo "== release builds"
+cargo build --release
+cargo build --release --no-default-features --features board-h743 --target-dir target/h743
+
+echo "== QEMU self-check (mps2-an500, 10 min of simulated time)"
+RINS_TELEMETRY_OUT="$OUT/telemetry.bin" scripts/qemu-run.sh "$ELF" >"$OUT/defmt.bin" 2>"$OUT/qemu.log" || {
+  rc=$?; cat "$OUT/qemu.log"; echo "QEMU self-check failed (exit $rc)"; exit 1; }
+cat "$OUT/qemu.log"
+grep -qx 'RINS-CHECK pass' "$OUT/qemu.log"
+
+echo "== QEMU final solution = host run (bit for bit)"
+cargo test --target "$HOST" --test same_numbers -- --nocapture 2>/dev/null | grep '^RINS-FINAL' >"$OUT/host-final.txt"
+grep '^RINS-FINAL' "$OUT/qemu.log" >"$OUT/qemu-final.txt"
+if ! diff "$OUT/qemu-final.txt" "$OUT/host-final.txt"; then
+  echo "QEMU and host final solutions differ"; exit 1
+fi
+echo "identical: $(cut -c1-60 "$OUT/host-final.txt")…"
+
+echo "== telemetry capture decoded on the host"
+RINS_TELEMETRY_CAPTURE="$OUT/telemetry.bin" cargo test --target "$HOST" --test telemetry_capture -- --nocapture 2>&1 |
+  grep -E 'frames decoded|test result'
+
+echo "== bench (QEMU -icount shift=0: instructions)"
+RINS_TELEMETRY_OUT="$OUT/bench-uart.bin" scripts/qemu-run.sh "$BENCH" >/dev/null 2>"$OUT/bench.log" || {
+  cat "$OUT/bench.log"; echo "bench failed"; exit 1; }
+cat "$OUT/bench.log"
+upd=$(sed -n 's/^RINS-BENCH update_n2=\([0-9]*\)/\1/p' "$OUT/bench.log")
+[ "$upd" -le 3000 ] || { echo "update_n2 = $upd instructions > 3000"; exit 1; }
+echo "instructions per N=2 update: $upd (target <= 3000)"
+
+echo "== footprint (footprint.toml, +10 % fails)"
+scripts/footprint.sh "$ELF" "$OUT/qemu.log" "$OUT/bench.log"
+echo "firmware check: all passed"

@@ -1,0 +1,139 @@
+//! The QEMU scenario: 10 minutes at rest at the paper's site, the IMU turning at 5 °/s about
+//! the tilted axis U = (−1, 0, 1)/√2, with a few faults injected to show the loop carries on.
+
+use core::f64::consts::FRAC_1_SQRT_2;
+use rins_core::attitude::Euler;
+use rins_core::ins::{InitialState, Ins, InsConfig};
+use rins_core::turntable::{ControllerConfig, Schedule, TableController};
+
+use crate::drivers::encoder::EncoderConfig;
+use crate::drivers::imu::ImuConfig;
+use crate::sim::imu::ImuFault;
+use crate::sim::truth::StaticSpin;
+
+/// IMU output rate (Hz). Set at build time with `RINS_IMU_RATE_HZ` (a divisor of 2000 up
+/// to 1000; default 200).
+pub const IMU_RATE_HZ: u32 = parse_rate(option_env!("RINS_IMU_RATE_HZ"));
+/// Table control rate (Hz).
+pub const CONTROL_RATE_HZ: u32 = 100;
+/// Sub-samples per navigation update.
+pub const SAMPLES_PER_UPDATE: u8 = 2;
+/// Simulated duration (s).
+pub const DURATION_S: u32 = 600;
+/// IMU samples in the run.
+pub const TOTAL_SAMPLES: u32 = DURATION_S * IMU_RATE_HZ;
+/// A solution and a status frame every this many samples (1 s).
+pub const TELEMETRY_EVERY_SAMPLES: u32 = IMU_RATE_HZ;
+/// Latitude, longitude (deg) and height (m) of the site.
+pub const SITE_DEG_DEG_M: (f64, f64, f64) = (39.9461, 140.0, 0.0);
+/// Table rate (deg/s).
+pub const TABLE_RATE_DEG_PER_S: f64 = 5.0;
+/// Samples whose IMU frame is corrupted in the run (a CRC error, then a status fault).
+pub const IMU_FAULTS: [(u32, ImuFault); 2] = [
+    (TOTAL_SAMPLES / 4, ImuFault::BitFlip),
+    (TOTAL_SAMPLES / 2, ImuFault::GyroFault),
+];
+/// The sample whose task is made to overrun its period once (busy for 1.5 periods).
+pub const OVERRUN_AT_SAMPLE: u32 = 3 * TOTAL_SAMPLES / 4;
+
+// Evaluated at compile time only: a bad value fails the build, never the target.
+#[allow(clippy::indexing_slicing)]
+const fn parse_rate(s: Option<&str>) -> u32 {
+    let Some(s) = s else { return 200 };
+    let b = s.as_bytes();
+    let mut i = 0;
+    let mut v: u32 = 0;
+    while i < b.len() {
+        let d = b[i];
+        assert!(d.is_ascii_digit(), "RINS_IMU_RATE_HZ: not a number");
+        v = v * 10 + (d - b'0') as u32;
+        i += 1;
+    }
+    assert!(
+        v >= 10 && v <= 1000 && 2000 % v == 0 && v % CONTROL_RATE_HZ == 0,
+        "RINS_IMU_RATE_HZ: a divisor of 2000, a multiple of 100, at most 1000"
+    );
+    v
+}
+
+/// Table axis U in b.
+pub const TABLE_AXIS_B: [f64; 3] = [-FRAC_1_SQRT_2, 0.0, FRAC_1_SQRT_2];
+
+/// Body attitude: pitch 1°, roll −2°, yaw 30°.
+pub fn attitude_b() -> Euler {
+    Euler {
+        pitch_rad: 1f64.to_radians(),
+        roll_rad: (-2f64).to_radians(),
+        yaw_rad: 30f64.to_radians(),
+    }
+}
+
+/// Table rate (rad/s).
+pub fn table_rate_rad_per_s() -> f64 {
+    TABLE_RATE_DEG_PER_S.to_radians()
+}
+
+/// The loop's configuration.
+pub fn ins_config() -> InsConfig {
+    InsConfig {
+        imu_rate_hz: f64::from(IMU_RATE_HZ),
+        samples_per_update: SAMPLES_PER_UPDATE,
+        table_axis_b: TABLE_AXIS_B,
+        ..InsConfig::default()
+    }
+}
+
+/// The true (and initial) state; the table starts at angle 0 already turning.
+pub fn initial_state() -> InitialState {
+    let (lat, lon, h) = SITE_DEG_DEG_M;
+    InitialState {
+        lat_rad: lat.to_radians(),
+        lon_rad: lon.to_radians(),
+        height_m: h,
+        attitude_b: attitude_b(),
+        table_angle_rad: 0.0,
+        table_rate_rad_per_s: table_rate_rad_per_s(),
+        ..InitialState::default()
+    }
+}
+
+/// The navigation loop, or `None` if the core refuses the configuration (it does not).
+pub fn ins() -> Option<Ins> {
+    Ins::new(ins_config(), initial_state()).ok()
+}
+
+/// The truth.
+pub fn truth() -> StaticSpin {
+    let init = initial_state();
+    StaticSpin::new(
+        init.lat_rad,
+        init.height_m,
+        &init.attitude_b,
+        TABLE_AXIS_B,
+        table_rate_rad_per_s(),
+        init.table_angle_rad,
+        1.0 / f64::from(IMU_RATE_HZ),
+    )
+}
+
+/// IMU driver settings.
+pub fn imu_config() -> ImuConfig {
+    ImuConfig {
+        rate_hz: IMU_RATE_HZ,
+    }
+}
+
+/// Encoder driver settings.
+pub fn encoder_config() -> EncoderConfig {
+    EncoderConfig::default()
+}
+
+/// The table controller: continuous rotation, spun up within one tick.
+pub fn controller() -> Option<TableController> {
+    let schedule = Schedule::continuous(TABLE_AXIS_B, table_rate_rad_per_s(), 100.0).ok()?;
+    let cfg = ControllerConfig {
+        control_rate_hz: f64::from(CONTROL_RATE_HZ),
+        ..ControllerConfig::default()
+    };
+    TableController::new(&schedule, cfg).ok()
+}

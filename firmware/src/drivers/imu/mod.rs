@@ -1,0 +1,203 @@
+//! The navigation IMU on an `SpiDevice`: burst reads of Δθ/Δv with a status word and a CRC.
+
+pub mod regs;
+
+use embedded_hal::spi::{Operation, SpiDevice};
+use rins_core::sensors::{ImuSample, ImuSensor, ImuStatus};
+
+use super::CRC16;
+
+/// Output rate and its check.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ImuConfig {
+    /// Output data rate (Hz): a divisor of [`regs::BASE_RATE_HZ`], 1 … 2000.
+    pub rate_hz: u32,
+}
+
+impl Default for ImuConfig {
+    fn default() -> Self {
+        Self { rate_hz: 200 }
+    }
+}
+
+/// What went wrong with the IMU. Each failure has its own variant.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ImuError<E> {
+    /// The SPI transaction failed.
+    Spi(E),
+    /// The frame's CRC does not match its bytes.
+    Crc {
+        /// CRC in the frame.
+        received: u16,
+        /// CRC computed over the frame.
+        computed: u16,
+    },
+    /// The status word reports a fault (bits of [`regs::status`]); the sample is dropped.
+    DeviceFault(ImuStatus),
+    /// WHO_AM_I is not the RN-IMU's.
+    WrongDevice(u8),
+    /// The configured rate is not a divisor of the base rate.
+    BadRate(u32),
+}
+
+/// Extends the part's 16-bit sample counter to the loop's 32-bit one.
+#[derive(Clone, Copy, Debug, Default)]
+struct SeqExtender {
+    last: Option<(u16, u32)>,
+}
+
+impl SeqExtender {
+    fn extend(&mut self, raw: u16) -> u32 {
+        let seq = match self.last {
+            Some((r, s)) => s.wrapping_add(u32::from(raw.wrapping_sub(r))),
+            None => u32::from(raw),
+        };
+        self.last = Some((raw, seq));
+        seq
+    }
+}
+
+/// The RN-IMU driver.
+#[derive(Debug)]
+pub struct Imu<SPI> {
+    spi: SPI,
+    dt_s: f64,
+    seq: SeqExtender,
+}
+
+fn be_u16(b: &[u8; regs::BURST_LEN], at: usize) -> u16 {
+    let hi = b.get(at).copied().unwrap_or(0);
+    let lo = b.get(at + 1).copied().unwrap_or(0);
+    u16::from_be_bytes([hi, lo])
+}
+
+fn be_i32x3(b: &[u8; regs::BURST_LEN], at: usize, lsb: f64) -> [f64; 3] {
+    let mut out = [0.0; 3];
+    for (k, v) in out.iter_mut().enumerate() {
+        let mut w = [0u8; 4];
+        if let Some(src) = b.get(at + 4 * k..at + 4 * k + 4) {
+            w.copy_from_slice(src);
+        }
+        *v = f64::from(i32::from_be_bytes(w)) * lsb;
+    }
+    out
+}
+
+impl<SPI: SpiDevice> Imu<SPI> {
+    /// Takes the bus; call [`Imu::init`] before reading.
+    pub fn new(spi: SPI, cfg: ImuConfig) -> Self {
+        Self {
+            spi,
+            dt_s: 1.0 / f64::from(cfg.rate_hz.max(1)),
+            seq: SeqExtender::default(),
+        }
+    }
+
+    /// Checks WHO_AM_I, sets the output rate and enables the data-ready line.
+    pub fn init(&mut self, cfg: ImuConfig) -> Result<(), ImuError<SPI::Error>> {
+        let r = cfg.rate_hz;
+        if r == 0 || r > regs::BASE_RATE_HZ || regs::BASE_RATE_HZ % r != 0 {
+            return Err(ImuError::BadRate(r));
+        }
+        let mut id = [0u8];
+        self.spi
+            .transaction(&mut [
+                Operation::Write(&[regs::READ | regs::WHO_AM_I]),
+                Operation::Read(&mut id),
+            ])
+            .map_err(ImuError::Spi)?;
+        if id[0] != regs::WHO_AM_I_VALUE {
+            return Err(ImuError::WrongDevice(id[0]));
+        }
+        let div = u8::try_from(regs::BASE_RATE_HZ / r - 1).map_err(|_| ImuError::BadRate(r))?;
+        self.spi
+            .write(&[regs::ODR_DIV, div])
+            .map_err(ImuError::Spi)?;
+        self.spi
+            .write(&[regs::CTRL, regs::CTRL_DRDY_EN])
+            .map_err(ImuError::Spi)?;
+        self.dt_s = 1.0 / f64::from(r);
+        Ok(())
+    }
+
+    /// One burst read: the sample, or the reason it is unusable.
+    pub fn read_burst(&mut self) -> Result<ImuSample, ImuError<SPI::Error>> {
+        let mut b = [0u8; regs::BURST_LEN];
+        self.spi
+            .transaction(&mut [
+                Operation::Write(&[regs::READ | regs::BURST]),
+                Operation::Read(&mut b),
+            ])
+            .map_err(ImuError::Spi)?;
+        let (body, _) = b.split_at(regs::burst::CRC);
+        let computed = CRC16.checksum(body);
+        let received = be_u16(&b, regs::burst::CRC);
+        if received != computed {
+            return Err(ImuError::Crc { received, computed });
+        }
+        // A valid frame advances the counter even when faulty, so the loop sees the gap.
+        let seq = self.seq.extend(be_u16(&b, regs::burst::SEQ));
+        let status = be_u16(&b, regs::burst::STATUS);
+        if status & regs::status::FAULT_MASK != 0 {
+            return Err(ImuError::DeviceFault(ImuStatus(status)));
+        }
+        Ok(ImuSample {
+            dtheta_rad: be_i32x3(&b, regs::burst::DTHETA, regs::DTHETA_LSB_RAD),
+            dvel_m_per_s: be_i32x3(&b, regs::burst::DVEL, regs::DVEL_LSB_M_PER_S),
+            dt_s: self.dt_s,
+            seq,
+            status: ImuStatus(status),
+        })
+    }
+
+    /// Sample period (s).
+    pub fn dt_s(&self) -> f64 {
+        self.dt_s
+    }
+
+    /// Hands the bus back.
+    pub fn release(self) -> SPI {
+        self.spi
+    }
+}
+
+impl<SPI: SpiDevice> ImuSensor for Imu<SPI> {
+    type Error = ImuError<SPI::Error>;
+
+    fn read_sample(&mut self) -> Result<ImuSample, Self::Error> {
+        self.read_burst()
+    }
+}
+
+/// Builds a burst frame (the part's side): used by the simulated IMU and the tests.
+pub fn encode_burst(
+    seq: u16,
+    status: u16,
+    dtheta_lsb: [i32; 3],
+    dvel_lsb: [i32; 3],
+) -> [u8; regs::BURST_LEN] {
+    let mut b = [0u8; regs::BURST_LEN];
+    let mut put = |at: usize, bytes: &[u8]| {
+        if let Some(dst) = b.get_mut(at..at + bytes.len()) {
+            dst.copy_from_slice(bytes);
+        }
+    };
+    put(regs::burst::SEQ, &seq.to_be_bytes());
+    put(regs::burst::STATUS, &status.to_be_bytes());
+    for k in 0..3 {
+        let (t, v) = (
+            dtheta_lsb.get(k).copied().unwrap_or(0),
+            dvel_lsb.get(k).copied().unwrap_or(0),
+        );
+        put(regs::burst::DTHETA + 4 * k, &t.to_be_bytes());
+        put(regs::burst::DVEL + 4 * k, &v.to_be_bytes());
+    }
+    let crc = {
+        let (body, _) = b.split_at(regs::burst::CRC);
+        CRC16.checksum(body)
+    };
+    if let Some(dst) = b.get_mut(regs::burst::CRC..) {
+        dst.copy_from_slice(&crc.to_be_bytes());
+    }
+    b
+}

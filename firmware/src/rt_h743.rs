@@ -1,0 +1,165 @@
+//! The RTIC application on the hypothetical STM32H743 board: the same tasks as on QEMU, with
+//! the real drivers on the board's buses. Initial state and schedule are the scenario's until
+//! an alignment step exists (not part of this issue).
+//!
+//! | task | bound to | priority | rate |
+//! |---|---|---|---|
+//! | `imu_ready` | EXTI0 (IMU data-ready) | 3 | IMU rate |
+//! | `control_tick` | TIM6 | 2 | 100 Hz |
+//! | `telemetry` | software (UART4 dispatcher) | 1 | 1 Hz |
+
+// RTIC's generated `spawn` hands the task's arguments back in `Err` (a copy of the frame).
+#![allow(clippy::result_large_err)]
+
+use cortex_m_rt as _;
+use defmt_rtt as _;
+use panic_probe as _;
+
+#[rtic::app(device = rins_firmware::pac, peripherals = false, dispatchers = [UART4, UART5])]
+mod app {
+    use rins_firmware::app::{control as table, nav::NavLoop, scenario};
+    use rins_firmware::board::stm32h743::{Board, DataReady, Pin, SpiDev, Tim2Step, Tim6, Usart3};
+    use rins_firmware::drivers::encoder::Encoder;
+    use rins_firmware::drivers::imu::Imu;
+    use rins_firmware::drivers::motor::{Servo, ServoConfig, StepDir, StepDirConfig};
+    use rins_firmware::rins_core::ins::Solution;
+    use rins_firmware::rins_core::turntable::{TableController, TableMode};
+    use rins_firmware::rins_telemetry::{write_frame, Frame, Message, StatusReport};
+
+    type Drive = StepDir<Pin, Pin, Pin, Tim2Step>;
+
+    #[shared]
+    struct Shared {
+        encoder: Encoder<SpiDev>,
+        health: StatusReport,
+    }
+
+    #[local]
+    struct Local {
+        imu: Imu<SpiDev>,
+        nav: NavLoop,
+        drdy: DataReady,
+        tick: Tim6,
+        ctl: TableController,
+        servo: Servo<Drive>,
+        uart: Usart3,
+    }
+
+    #[init]
+    fn init(_cx: init::Context) -> (Shared, Local) {
+        let (Some(b), Some(ins), Some(ctl)) = (
+            Board::take(921_600),
+            scenario::ins(),
+            scenario::controller(),
+        ) else {
+            defmt::panic!("board or configuration refused");
+        };
+        let mut imu = Imu::new(b.imu_spi, scenario::imu_config());
+        if let Err(e) = imu.init(scenario::imu_config()) {
+            defmt::panic!("IMU init: {}", defmt::Debug2Format(&e));
+        }
+        let drive = StepDir::new(b.dir, b.en, b.fault, b.step, StepDirConfig::default());
+        let mut tick = b.tick;
+        tick.start(scenario::CONTROL_RATE_HZ);
+        defmt::info!(
+            "rins-firmware on STM32H743: IMU {=u32} Hz",
+            scenario::IMU_RATE_HZ
+        );
+        (
+            Shared {
+                encoder: Encoder::new(b.encoder_spi, scenario::encoder_config()),
+                health: StatusReport {
+                    table_mode: Some(TableMode::Running),
+                    ..StatusReport::default()
+                },
+            },
+            Local {
+                imu,
+                nav: NavLoop::new(ins, 0.0),
+                drdy: b.drdy,
+                tick,
+                ctl,
+                servo: Servo::new(drive, ServoConfig::default()),
+                uart: b.uart,
+            },
+        )
+    }
+
+    #[idle]
+    fn idle(_cx: idle::Context) -> ! {
+        loop {
+            cortex_m::asm::wfi();
+        }
+    }
+
+    #[task(binds = EXTI0, priority = 3, local = [imu, nav, drdy, sample: u32 = 0],
+           shared = [encoder, health])]
+    fn imu_ready(cx: imu_ready::Context) {
+        let imu_ready::LocalResources {
+            imu,
+            nav,
+            drdy,
+            sample,
+            ..
+        } = cx.local;
+        let imu_ready::SharedResources {
+            mut encoder,
+            mut health,
+            ..
+        } = cx.shared;
+        drdy.clear_interrupt();
+        *sample = sample.wrapping_add(1);
+        nav.on_sample(imu, || encoder.lock(|e| e.read_angle_rad()));
+        let report = health.lock(|h| {
+            if drdy.interrupt_pending() {
+                h.imu_overruns = h.imu_overruns.saturating_add(1);
+            }
+            nav.counters().into_report(*h)
+        });
+        if *sample % scenario::TELEMETRY_EVERY_SAMPLES == 0
+            && telemetry::spawn(*sample, nav.solution(), report).is_err()
+        {
+            health.lock(|h| h.telemetry_dropped = h.telemetry_dropped.saturating_add(1));
+        }
+    }
+
+    #[task(binds = TIM6_DAC, priority = 2, local = [tick, ctl, servo], shared = [encoder, health])]
+    fn control_tick(cx: control_tick::Context) {
+        let control_tick::LocalResources {
+            tick, ctl, servo, ..
+        } = cx.local;
+        let control_tick::SharedResources {
+            mut encoder,
+            mut health,
+            ..
+        } = cx.shared;
+        tick.clear_interrupt();
+        let report = encoder.lock(|e| table::tick(ctl, servo, e));
+        if let Some(f) = report.new_fault {
+            defmt::warn!("table fault {}", f);
+        }
+        let overrun = tick.interrupt_pending();
+        health.lock(|h| {
+            h.control_ticks = h.control_ticks.saturating_add(1);
+            h.table_mode = Some(report.mode);
+            h.table_faults = ctl.faults();
+            if overrun {
+                h.control_overruns = h.control_overruns.saturating_add(1);
+            }
+        });
+    }
+
+    #[task(priority = 1, local = [uart, seq: u32 = 0])]
+    async fn telemetry(cx: telemetry::Context, sample: u32, sol: Solution, status: StatusReport) {
+        let telemetry::LocalResources { uart, seq, .. } = cx.local;
+        for msg in [Message::Solution(sol), Message::Status(status)] {
+            let frame = Frame {
+                seq: *seq,
+                sample,
+                msg,
+            };
+            *seq = seq.wrapping_add(1);
+            let _ = write_frame(uart, &frame);
+        }
+    }
+}

@@ -1,0 +1,279 @@
+//! The RTIC application on QEMU mps2-an500.
+//!
+//! | task | bound to | priority | rate | does |
+//! |---|---|---|---|---|
+//! | `imu_ready` | TIMER0 (the simulated data-ready) | 3 | IMU rate (200 Hz) | burst read, encoder read, `Ins::feed`, overrun check |
+//! | `control` | TIMER1 | 2 | 100 Hz | `TableController::tick` on the servoed drive |
+//! | `telemetry` | software (UART4RX dispatcher) | 1 | 1 Hz | solution and status frames on UART0 |
+//! | `finish` | software | 1 | once | self-check, report, semihosting exit |
+//!
+//! An overrun is the next timer event arriving before the task has finished: the timer's
+//! interrupt flag is set again at the task's end. It is counted (and reported in the status
+//! frames), and the pending interrupt runs the next sample at once, late but not lost. The
+//! telemetry task is spawned at fixed sample counts: if the previous frame is still being
+//! sent the new one is dropped and counted, never queued behind it, so the next frame is on
+//! time.
+
+// RTIC's generated `spawn` hands the task's arguments back in `Err` (a copy of the frame).
+#![allow(clippy::result_large_err)]
+
+use cortex_m_rt as _;
+use cortex_m_semihosting::{debug, heprintln};
+use defmt_semihosting as _;
+use rins_firmware::app::report;
+use rins_firmware::sim::SimClock;
+
+/// The simulation's sample clock, shared by the simulated IMU and encoder.
+static CLOCK: SimClock = SimClock::new();
+
+#[panic_handler]
+fn panic(info: &core::panic::PanicInfo) -> ! {
+    heprintln!("RINS-PANIC {}", info);
+    debug::exit(debug::EXIT_FAILURE);
+    loop {
+        cortex_m::asm::wfi();
+    }
+}
+
+fn print_line<const N: usize>(f: impl FnOnce(&mut report::Line<N>) -> core::fmt::Result) {
+    let mut line = report::Line::<N>::default();
+    let _ = f(&mut line);
+    heprintln!("{}", line.as_str());
+}
+
+#[rtic::app(device = rins_firmware::pac, peripherals = false, dispatchers = [UART4RX, UART4TX])]
+mod app {
+    use super::{print_line, CLOCK};
+    use cortex_m_semihosting::{debug, heprintln};
+    use rins_firmware::app::{control as table, nav::NavLoop, report, scenario, selfcheck};
+    use rins_firmware::board::mps2::{ApbTimer, Peripherals, Uart, SYSCLK_HZ};
+    use rins_firmware::drivers::encoder::Encoder;
+    use rins_firmware::drivers::imu::Imu;
+    use rins_firmware::drivers::motor::{Servo, ServoConfig};
+    use rins_firmware::rins_core::ins::Solution;
+    use rins_firmware::rins_core::turntable::{TableController, TableMode};
+    use rins_firmware::rins_telemetry::{write_frame, Frame, Message, StatusReport};
+    use rins_firmware::sim::{drive::SimDrive, encoder::SimEncoder, imu::SimImu};
+
+    const IMU_PERIOD_TICKS: u32 = SYSCLK_HZ / scenario::IMU_RATE_HZ;
+    const CONTROL_PERIOD_TICKS: u32 = SYSCLK_HZ / scenario::CONTROL_RATE_HZ;
+
+    #[shared]
+    struct Shared {
+        encoder: Encoder<SimEncoder<'static>>,
+        health: StatusReport,
+    }
+
+    #[local]
+    struct Local {
+        imu: Imu<SimImu<'static>>,
+        nav: NavLoop,
+        timer0: ApbTimer,
+        timer1: ApbTimer,
+        ctl: TableController,
+        servo: Servo<SimDrive>,
+        uart: Uart,
+    }
+
+    #[init]
+    fn init(_cx: init::Context) -> (Shared, Local) {
+        let Some(p) = Peripherals::take() else {
+            fail("peripherals taken twice")
+        };
+        let truth = scenario::truth();
+        let mut imu = Imu::new(
+            SimImu::new(truth.clone(), &CLOCK, &scenario::IMU_FAULTS),
+            scenario::imu_config(),
+        );
+        if imu.init(scenario::imu_config()).is_err() {
+            fail("IMU init");
+        }
+        let encoder = Encoder::new(SimEncoder::new(truth, &CLOCK), scenario::encoder_config());
+        let (Some(ins), Some(ctl)) = (scenario::ins(), scenario::controller()) else {
+            fail("configuration refused")
+        };
+        defmt::info!(
+            "rins-firmware on mps2-an500: IMU {=u32} Hz, control {=u32} Hz, {=u32} s",
+            scenario::IMU_RATE_HZ,
+            scenario::CONTROL_RATE_HZ,
+            scenario::DURATION_S
+        );
+        let init_stack = rins_firmware::board::stack_high_water_bytes();
+        heprintln!("RINS-STACK init_high_water_bytes={}", init_stack);
+        let (mut timer0, mut timer1) = (p.timer0, p.timer1);
+        timer1.start_periodic(CONTROL_PERIOD_TICKS);
+        timer0.start_periodic(IMU_PERIOD_TICKS);
+        (
+            Shared {
+                encoder,
+                health: StatusReport {
+                    table_mode: Some(TableMode::Running),
+                    ..StatusReport::default()
+                },
+            },
+            Local {
+                imu,
+                nav: NavLoop::new(ins, 0.0),
+                timer0,
+                timer1,
+                ctl,
+                servo: Servo::new(SimDrive::default(), ServoConfig::default()),
+                uart: p.uart0,
+            },
+        )
+    }
+
+    fn fail(why: &str) -> ! {
+        heprintln!("RINS-CHECK fail: {}", why);
+        debug::exit(debug::EXIT_FAILURE);
+        loop {
+            cortex_m::asm::wfi();
+        }
+    }
+
+    #[idle]
+    fn idle(_cx: idle::Context) -> ! {
+        // From here on the stack high-water is the tasks' (init's large frame is gone).
+        cortex_m::interrupt::free(|_| rins_firmware::board::repaint_stack());
+        loop {
+            // Under `-icount shift=0,sleep=off` QEMU jumps to the next timer event here.
+            cortex_m::asm::wfi();
+        }
+    }
+
+    #[task(binds = TIMER0, priority = 3,
+           local = [imu, nav, timer0, sample: u32 = 0],
+           shared = [encoder, health])]
+    fn imu_ready(cx: imu_ready::Context) {
+        let imu_ready::LocalResources {
+            imu,
+            nav,
+            timer0,
+            sample,
+            ..
+        } = cx.local;
+        let imu_ready::SharedResources {
+            mut encoder,
+            mut health,
+            ..
+        } = cx.shared;
+        timer0.clear_interrupt();
+        let k = *sample;
+        *sample += 1;
+        nav.on_sample(imu, || encoder.lock(|e| e.read_angle_rad()));
+        if k == scenario::OVERRUN_AT_SAMPLE {
+            // Injected overrun: 1.5 periods of work (2 instructions per loop, 1 ns each).
+            cortex_m::asm::delay(IMU_PERIOD_TICKS / 2 * 3 * (1_000_000_000 / SYSCLK_HZ) / 2);
+        }
+        let done = *sample == scenario::TOTAL_SAMPLES;
+        if done {
+            timer0.stop();
+        }
+        let report = health.lock(|h| {
+            if timer0.interrupt_pending() {
+                h.imu_overruns = h.imu_overruns.saturating_add(1);
+            } else {
+                let load = timer0.elapsed_ticks().saturating_mul(1000) / IMU_PERIOD_TICKS;
+                h.imu_max_load_permille = h.imu_max_load_permille.max(load.min(1000) as u16);
+            }
+            nav.counters().into_report(*h)
+        });
+        let sent = *sample % scenario::TELEMETRY_EVERY_SAMPLES == 0
+            && match telemetry::spawn(*sample, nav.solution(), report) {
+                Ok(()) => true,
+                Err(_) => {
+                    health.lock(|h| h.telemetry_dropped = h.telemetry_dropped.saturating_add(1));
+                    false
+                }
+            };
+        // The last telemetry frame hands over to `finish` once it is out; if it was dropped,
+        // finish now.
+        if done && !sent && finish::spawn(nav.solution(), report).is_err() {
+            fail("finish spawned twice");
+        }
+    }
+
+    #[task(binds = TIMER1, priority = 2, local = [timer1, ctl, servo], shared = [encoder, health])]
+    fn control_tick(cx: control_tick::Context) {
+        let control_tick::LocalResources {
+            timer1, ctl, servo, ..
+        } = cx.local;
+        let control_tick::SharedResources {
+            mut encoder,
+            mut health,
+            ..
+        } = cx.shared;
+        timer1.clear_interrupt();
+        let tick = encoder.lock(|e| table::tick(ctl, servo, e));
+        if let Some(f) = tick.new_fault {
+            defmt::warn!("table fault {}", f);
+        }
+        let overrun = timer1.interrupt_pending();
+        health.lock(|h| {
+            h.control_ticks = h.control_ticks.saturating_add(1);
+            h.table_mode = Some(tick.mode);
+            h.table_faults = ctl.faults();
+            if overrun {
+                h.control_overruns = h.control_overruns.saturating_add(1);
+            }
+        });
+    }
+
+    #[task(priority = 1, local = [uart, seq: u32 = 0])]
+    async fn telemetry(cx: telemetry::Context, sample: u32, sol: Solution, status: StatusReport) {
+        let telemetry::LocalResources { uart, seq, .. } = cx.local;
+        for msg in [Message::Solution(sol), Message::Status(status)] {
+            let frame = Frame {
+                seq: *seq,
+                sample,
+                msg,
+            };
+            *seq = seq.wrapping_add(1);
+            if write_frame(uart, &frame).is_err() {
+                defmt::error!("telemetry frame too long");
+            }
+        }
+        if sample == scenario::TOTAL_SAMPLES && finish::spawn(sol, status).is_err() {
+            fail("finish spawned twice");
+        }
+    }
+
+    #[task(priority = 1)]
+    async fn finish(_cx: finish::Context, sol: Solution, status: StatusReport) {
+        let errors = selfcheck::nav_errors(&sol);
+        print_line::<512>(|l| report::write_final(l, &sol));
+        print_line::<256>(|l| report::write_errors(l, &errors));
+        heprintln!(
+            "RINS-STATUS imu_samples={} crc_errors={} imu_faults={} spi_errors={} ins_rejected={} \
+             imu_overruns={} control_overruns={} telemetry_dropped={} imu_max_load_permille={} \
+             control_ticks={} table_faults={}",
+            status.imu_samples,
+            status.imu_crc_errors,
+            status.imu_faults,
+            status.imu_spi_errors,
+            status.ins_rejected,
+            status.imu_overruns,
+            status.control_overruns,
+            status.telemetry_dropped,
+            status.imu_max_load_permille,
+            status.control_ticks,
+            status.table_faults
+        );
+        heprintln!(
+            "RINS-STACK tasks_high_water_bytes={}",
+            rins_firmware::board::stack_high_water_bytes()
+        );
+        let verdict = selfcheck::check(&sol, &errors, &status);
+        match verdict {
+            Ok(()) => {
+                heprintln!("RINS-CHECK pass");
+                defmt::info!("self-check passed");
+                debug::exit(debug::EXIT_SUCCESS);
+            }
+            Err(f) => {
+                heprintln!("RINS-CHECK fail: {:?}", f);
+                debug::exit(debug::EXIT_FAILURE);
+            }
+        }
+    }
+}

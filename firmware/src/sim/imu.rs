@@ -1,0 +1,123 @@
+//! The RN-IMU as an `SpiDevice`, fed by [`super::truth::StaticSpin`].
+
+use core::convert::Infallible;
+use embedded_hal::spi::{ErrorType, Operation, SpiDevice};
+
+use super::truth::StaticSpin;
+use super::SimClock;
+use crate::drivers::imu::{encode_burst, regs};
+
+/// A fault to put into one sample's frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ImuFault {
+    /// One bit of the frame flipped on the wire (the CRC catches it).
+    BitFlip,
+    /// The part reports a gyro fault in the status word.
+    GyroFault,
+}
+
+/// The simulated part.
+#[derive(Debug)]
+pub struct SimImu<'c> {
+    truth: StaticSpin,
+    clock: &'c SimClock,
+    rem_dtheta: [f64; 3],
+    rem_dvel: [f64; 3],
+    faults: &'c [(u32, ImuFault)],
+    odr_div: u8,
+}
+
+fn quantise(x: f64, lsb: f64, rem: &mut f64) -> i32 {
+    let total = x + *rem;
+    let q = libm::round(total / lsb);
+    *rem = total - q * lsb;
+    // |Δθ|, |Δv| per sample are far inside the i32 range of their LSBs.
+    q as i32
+}
+
+impl<'c> SimImu<'c> {
+    /// A part that reads `truth`, counts on `clock` and injects `faults` at the given samples.
+    pub fn new(truth: StaticSpin, clock: &'c SimClock, faults: &'c [(u32, ImuFault)]) -> Self {
+        Self {
+            truth,
+            clock,
+            rem_dtheta: [0.0; 3],
+            rem_dvel: [0.0; 3],
+            faults,
+            odr_div: 0,
+        }
+    }
+
+    /// The next burst frame; advances the clock.
+    pub fn next_frame(&mut self) -> [u8; regs::BURST_LEN] {
+        let k = self.clock.samples();
+        let (dtheta, dvel) = self.truth.increments(k);
+        let exact_t = [dtheta.x, dtheta.y, dtheta.z];
+        let exact_v = [dvel.x, dvel.y, dvel.z];
+        let mut t = [0i32; 3];
+        let mut v = [0i32; 3];
+        for (q, (x, r)) in t
+            .iter_mut()
+            .zip(exact_t.iter().zip(self.rem_dtheta.iter_mut()))
+        {
+            *q = quantise(*x, regs::DTHETA_LSB_RAD, r);
+        }
+        for (q, (x, r)) in v
+            .iter_mut()
+            .zip(exact_v.iter().zip(self.rem_dvel.iter_mut()))
+        {
+            *q = quantise(*x, regs::DVEL_LSB_M_PER_S, r);
+        }
+        let fault = self.faults.iter().find(|(at, _)| *at == k).map(|(_, f)| *f);
+        let status = match fault {
+            Some(ImuFault::GyroFault) => regs::status::GYRO_FAULT,
+            _ => 0,
+        };
+        let mut frame = encode_burst(k as u16, status, t, v);
+        if fault == Some(ImuFault::BitFlip) {
+            if let Some(b) = frame.get_mut(regs::burst::DVEL + 1) {
+                *b ^= 0x04;
+            }
+        }
+        self.clock.advance();
+        frame
+    }
+
+    /// The ODR divider last written.
+    pub fn odr_div(&self) -> u8 {
+        self.odr_div
+    }
+}
+
+impl ErrorType for SimImu<'_> {
+    type Error = Infallible;
+}
+
+impl SpiDevice for SimImu<'_> {
+    fn transaction(&mut self, ops: &mut [Operation<'_, u8>]) -> Result<(), Infallible> {
+        let mut cmd = None;
+        for op in ops.iter_mut() {
+            match op {
+                Operation::Write(w) => match (cmd, *w) {
+                    (None, [c]) => cmd = Some(*c),
+                    (None, [regs::ODR_DIV, d]) => self.odr_div = *d,
+                    _ => {}
+                },
+                Operation::Read(buf) => {
+                    if cmd == Some(regs::READ | regs::BURST) {
+                        let f = self.next_frame();
+                        for (d, s) in buf.iter_mut().zip(f.iter()) {
+                            *d = *s;
+                        }
+                    } else if cmd == Some(regs::READ | regs::WHO_AM_I) {
+                        buf.fill(regs::WHO_AM_I_VALUE);
+                    } else {
+                        buf.fill(0);
+                    }
+                }
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,135 @@
+//! The RN-IMU driver against embedded-hal-mock: decoding, and each failure's typed error.
+
+mod common;
+
+use common::Flaky;
+use embedded_hal::spi::ErrorKind;
+use embedded_hal_mock::eh1::spi::{Mock as SpiMock, Transaction as Spi};
+use rins_core::sensors::{ImuSensor, ImuStatus};
+use rins_firmware::drivers::imu::{encode_burst, regs, Imu, ImuConfig, ImuError};
+
+fn burst(frame: [u8; regs::BURST_LEN]) -> Vec<Spi<u8>> {
+    vec![
+        Spi::transaction_start(),
+        Spi::write_vec(vec![regs::READ | regs::BURST]),
+        Spi::read_vec(frame.to_vec()),
+        Spi::transaction_end(),
+    ]
+}
+
+fn init_transactions(div: u8) -> Vec<Spi<u8>> {
+    vec![
+        Spi::transaction_start(),
+        Spi::write_vec(vec![regs::READ | regs::WHO_AM_I]),
+        Spi::read_vec(vec![regs::WHO_AM_I_VALUE]),
+        Spi::transaction_end(),
+        Spi::transaction_start(),
+        Spi::write_vec(vec![regs::ODR_DIV, div]),
+        Spi::transaction_end(),
+        Spi::transaction_start(),
+        Spi::write_vec(vec![regs::CTRL, regs::CTRL_DRDY_EN]),
+        Spi::transaction_end(),
+    ]
+}
+
+const DT: [i32; 3] = [1 << 20, -3, 123_456];
+const DV: [i32; 3] = [-(1 << 24), 7, 365_000_000];
+
+#[test]
+fn init_sets_the_rate_and_a_burst_decodes_exactly() {
+    let mut tx = init_transactions(9);
+    tx.extend(burst(encode_burst(41, 0, DT, DV)));
+    let mut spi = SpiMock::new(&tx);
+    let mut imu = Imu::new(spi.clone(), ImuConfig::default());
+    imu.init(ImuConfig { rate_hz: 200 }).unwrap();
+    let s = imu.read_sample().unwrap();
+    assert_eq!(s.seq, 41);
+    assert_eq!(s.status, ImuStatus::OK);
+    assert_eq!(s.dt_s, 1.0 / 200.0);
+    for k in 0..3 {
+        assert_eq!(s.dtheta_rad[k], f64::from(DT[k]) * regs::DTHETA_LSB_RAD);
+        assert_eq!(s.dvel_m_per_s[k], f64::from(DV[k]) * regs::DVEL_LSB_M_PER_S);
+    }
+    spi.done();
+}
+
+#[test]
+fn a_wrong_device_and_a_bad_rate_are_refused() {
+    let tx = vec![
+        Spi::transaction_start(),
+        Spi::write_vec(vec![regs::READ | regs::WHO_AM_I]),
+        Spi::read_vec(vec![0x3C]),
+        Spi::transaction_end(),
+    ];
+    let mut spi = SpiMock::new(&tx);
+    let mut imu = Imu::new(spi.clone(), ImuConfig::default());
+    assert_eq!(
+        imu.init(ImuConfig { rate_hz: 300 }),
+        Err(ImuError::BadRate(300))
+    );
+    assert_eq!(
+        imu.init(ImuConfig { rate_hz: 1000 }),
+        Err(ImuError::WrongDevice(0x3C))
+    );
+    spi.done();
+}
+
+#[test]
+fn crc_error_then_the_next_sample_is_read_and_shows_the_gap() {
+    let mut bad = encode_burst(1, 0, DT, DV);
+    bad[regs::burst::DTHETA + 2] ^= 0x01;
+    let mut tx = burst(encode_burst(0, 0, DT, DV));
+    tx.extend(burst(bad));
+    tx.extend(burst(encode_burst(2, 0, DT, DV)));
+    let mut spi = SpiMock::new(&tx);
+    let mut imu = Imu::new(spi.clone(), ImuConfig::default());
+    assert_eq!(imu.read_burst().unwrap().seq, 0);
+    match imu.read_burst() {
+        Err(ImuError::Crc { received, computed }) => assert_ne!(received, computed),
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(imu.read_burst().unwrap().seq, 2);
+    spi.done();
+}
+
+#[test]
+fn a_status_fault_is_its_own_error_and_the_counter_moves_on() {
+    let mut tx = burst(encode_burst(10, regs::status::GYRO_FAULT, DT, DV));
+    tx.extend(burst(encode_burst(11, regs::status::BIST_FAILED, DT, DV)));
+    tx.extend(burst(encode_burst(12, 0, DT, DV)));
+    let mut spi = SpiMock::new(&tx);
+    let mut imu = Imu::new(spi.clone(), ImuConfig::default());
+    assert_eq!(
+        imu.read_burst(),
+        Err(ImuError::DeviceFault(ImuStatus(regs::status::GYRO_FAULT)))
+    );
+    assert_eq!(
+        imu.read_burst(),
+        Err(ImuError::DeviceFault(ImuStatus(regs::status::BIST_FAILED)))
+    );
+    assert_eq!(imu.read_burst().unwrap().seq, 12);
+    spi.done();
+}
+
+#[test]
+fn an_spi_error_is_its_own_error_and_the_next_read_works() {
+    let tx = burst(encode_burst(5, 0, DT, DV));
+    let mut spi = SpiMock::new(&tx);
+    let mut imu = Imu::new(Flaky::new(spi.clone(), &[0]), ImuConfig::default());
+    assert_eq!(imu.read_burst(), Err(ImuError::Spi(ErrorKind::ModeFault)));
+    assert_eq!(imu.read_burst().unwrap().seq, 5);
+    spi.done();
+}
+
+#[test]
+fn the_16_bit_counter_extends_across_its_wrap() {
+    let mut tx = Vec::new();
+    for raw in [65_534u16, 65_535, 0, 1] {
+        tx.extend(burst(encode_burst(raw, 0, DT, DV)));
+    }
+    let mut spi = SpiMock::new(&tx);
+    let mut imu = Imu::new(spi.clone(), ImuConfig::default());
+    let seqs: Vec<u32> = (0..4).map(|_| imu.read_burst().unwrap().seq).collect();
+    assert_eq!(seqs, [65_534, 65_535, 65_536, 65_537]);
+    spi.done();
+}
