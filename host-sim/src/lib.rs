@@ -20,4 +20,5 @@ pub mod run;
 pub mod scenario;
 pub mod static_run;
 pub mod table;
+pub mod telemetry;
 pub mod truth;

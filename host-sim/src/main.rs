@@ -8,7 +8,7 @@ use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use rins_core::ins::InsConfig;
 use rins_sim::static_run::{run_static, StaticRun};
-use rins_sim::{design, output, paper, run, scenario};
+use rins_sim::{design, output, paper, run, scenario, telemetry};
 
 /// Host simulator of the rins rotary INS: synthetic IMU and turntable around the same
 /// navigation core the firmware runs.
@@ -78,6 +78,18 @@ enum Command {
         /// JSON instead of a table.
         #[arg(long)]
         json: bool,
+    },
+    /// Decode a captured firmware telemetry stream (a file, or - for stdin) into the same
+    /// errors.csv and plots as `run`, plus telemetry.json (frames, losses, last status).
+    Telemetry {
+        /// Capture file, or `-` for standard input.
+        input: String,
+        /// Output directory (created).
+        #[arg(long)]
+        out: PathBuf,
+        /// Scenario giving the static truth (site and attitude).
+        #[arg(long, default_value = "zero-error-tilted")]
+        scenario: String,
     },
     /// List the built-in scenarios.
     Scenarios {
@@ -227,6 +239,46 @@ fn main() -> ExitCode {
                     ExitCode::from(2)
                 }
             }
+        }
+        Command::Telemetry {
+            input,
+            out,
+            scenario,
+        } => {
+            let sc = match scenario::load(&scenario) {
+                Ok(s) => s,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let decoded = if input == "-" {
+                telemetry::decode_stream(&mut std::io::stdin().lock(), &sc)
+            } else {
+                std::fs::File::open(&input).and_then(|mut f| telemetry::decode_stream(&mut f, &sc))
+            };
+            let (sum, rows) = match decoded {
+                Ok(x) => x,
+                Err(e) => {
+                    eprintln!("error: {input}: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            if let Err(e) = telemetry::write(&out, &sc.file.name, &sum, &rows) {
+                eprintln!("error: writing {}: {e}", out.display());
+                return ExitCode::FAILURE;
+            }
+            println!(
+                "{input}: {} frames ({} solutions, {} status), {} refused, {} lost; max dpos {:.3} m -> {}",
+                sum.frames,
+                sum.solutions,
+                sum.status_frames,
+                sum.bad_frames.iter().map(|(_, n)| n).sum::<u64>(),
+                sum.lost_frames,
+                sum.max_abs.dpos_m,
+                out.display()
+            );
+            ExitCode::SUCCESS
         }
         Command::Scenarios { json } => {
             let list = scenario::builtin::list();

@@ -126,7 +126,12 @@ impl std::fmt::Display for RunError {
     }
 }
 
-fn position_errors(sol: &Solution, t: &BodyTruth, rm: f64, rn_cos: f64) -> PositionErrors {
+pub(crate) fn position_errors(
+    sol: &Solution,
+    t: &BodyTruth,
+    rm: f64,
+    rn_cos: f64,
+) -> PositionErrors {
     let dlat = sol.nav.lat_rad - t.lat_rad;
     let tau = core::f64::consts::TAU;
     let mut dlon = sol.nav.lon_rad - t.lon_rad;
@@ -146,7 +151,7 @@ fn wrap_deg_arcsec(d_rad: f64) -> f64 {
     w * RAD_TO_ARCSEC
 }
 
-fn row(sol: &Solution, t: &BodyTruth, e: &PositionErrors) -> Row {
+pub(crate) fn row(sol: &Solution, t: &BodyTruth, e: &PositionErrors) -> Row {
     let att: Euler = sol.attitude_b();
     let v = sol.nav.v_n_m_per_s;
     Row {
