@@ -9,9 +9,10 @@ use rins_core::ins::{InitialState, Ins, InsConfig, Solution, Step};
 use rins_core::motor::MotorDriver;
 use rins_core::sensors::ImuSensor;
 use rins_core::strapdown::Vertical;
-use rins_core::turntable::{ControllerConfig, TableController, TableFault};
+use rins_core::turntable::{ControllerConfig, TableController, TableFault, TableMode};
 use serde::Serialize;
 
+use crate::delivery::Delivery;
 use crate::errors::{RAD_TO_ARCMIN, RAD_TO_ARCSEC};
 use crate::imu::{ErrorModel, Synth};
 use crate::rig::Rig;
@@ -62,8 +63,16 @@ pub struct PositionErrors {
 pub struct Counters {
     /// IMU samples refused by the loop, by error kind.
     pub refused_samples: u64,
+    /// Refusals by `InsError` kind.
+    pub refused_by_kind: Vec<(String, u64)>,
     /// Samples bridged over short gaps.
     pub filled_samples: u32,
+    /// Samples lost in gaps too long to bridge.
+    pub lost_samples: u32,
+    /// IMU delivery faults injected.
+    pub imu_faults_injected: u64,
+    /// The table controller's mode at the end.
+    pub final_table_mode: Option<TableMode>,
     /// Table faults detected (time s, fault).
     pub table_faults: Vec<(f64, TableFault)>,
     /// Last loop error, if any.
@@ -210,6 +219,7 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
         } else {
             [0.0; 3]
         },
+        max_gap_fill: f.nav.max_gap_fill,
         ..InsConfig::default()
     };
     let mut ins = Ins::new(cfg, init).map_err(|e| RunError::Config(format!("{e:?}")))?;
@@ -224,6 +234,8 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
     let synth = Synth::new(axis, sc.lever_arm_s_m.into(), &sc.trajectory);
     let errors = ErrorModel::new(sc.errors, f.seed);
     let mut rig = Rig::new(sc.trajectory, table, synth, errors, dt, ts.samples_per_tick);
+    let mut delivery = Delivery::new(&f.imu.faults);
+    let mut arrived = Vec::with_capacity(2);
     let moving = !sc.trajectory.is_static();
     let needs_height = !matches!(sc.vertical, Vertical::Free);
     // Radii at the true latitude for the position error (re-evaluated when moving).
@@ -243,38 +255,52 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
                 counters.table_faults.push((rig.time_s(), fault));
             }
         }
+        let t0 = rig.time_s();
         let sample = rig.read_sample().unwrap_or_else(|e| match e {});
         if let Ok(a) = rig.table_mut().encoder_angle_rad() {
             angle = a;
         }
-        match ins.feed(&sample, angle) {
-            Ok(Step::Updated(sol)) => {
-                let truth = if moving {
-                    let t = sc.trajectory.at(sol.time_s);
-                    let r = radii_m(t.lat_rad.sin());
-                    rm = r.meridian_m;
-                    rn_cos = r.prime_vertical_m * t.lat_rad.cos();
-                    if needs_height {
-                        let _ = ins.set_height_reference(t.height_m);
+        delivery.deliver(sample, t0, &mut arrived);
+        for sample in &arrived {
+            match ins.feed(sample, angle) {
+                Ok(Step::Updated(sol)) => {
+                    let truth = if moving {
+                        let t = sc.trajectory.at(sol.time_s);
+                        let r = radii_m(t.lat_rad.sin());
+                        rm = r.meridian_m;
+                        rn_cos = r.prime_vertical_m * t.lat_rad.cos();
+                        if needs_height {
+                            let _ = ins.set_height_reference(t.height_m);
+                        }
+                        t
+                    } else {
+                        truth0
+                    };
+                    let e = position_errors(&sol, &truth, rm, rn_cos);
+                    max_abs.dlat_arcmin = max_abs.dlat_arcmin.max(e.dlat_arcmin.abs());
+                    max_abs.dlon_arcmin = max_abs.dlon_arcmin.max(e.dlon_arcmin.abs());
+                    max_abs.dpos_m = max_abs.dpos_m.max(e.dpos_m);
+                    if sol.time_s >= next_row_s - 0.5 * dt || k + 1 == total {
+                        rows.push(row(&sol, &truth, &e));
+                        next_row_s += f.csv_interval_s;
                     }
-                    t
-                } else {
-                    truth0
-                };
-                let e = position_errors(&sol, &truth, rm, rn_cos);
-                max_abs.dlat_arcmin = max_abs.dlat_arcmin.max(e.dlat_arcmin.abs());
-                max_abs.dlon_arcmin = max_abs.dlon_arcmin.max(e.dlon_arcmin.abs());
-                max_abs.dpos_m = max_abs.dpos_m.max(e.dpos_m);
-                if sol.time_s >= next_row_s - 0.5 * dt || k + 1 == total {
-                    rows.push(row(&sol, &truth, &e));
-                    next_row_s += f.csv_interval_s;
+                    last = Some((sol, e));
                 }
-                last = Some((sol, e));
-            }
-            Ok(Step::Pending) => {}
-            Err(e) => {
-                counters.refused_samples += 1;
-                counters.last_error = Some(format!("{e:?}"));
+                Ok(Step::Pending) => {}
+                Err(e) => {
+                    counters.refused_samples += 1;
+                    let name = format!("{e:?}");
+                    let kind = name.split([' ', '(', '{']).next().unwrap_or("").to_string();
+                    match counters
+                        .refused_by_kind
+                        .iter_mut()
+                        .find(|(n, _)| *n == kind)
+                    {
+                        Some((_, c)) => *c += 1,
+                        None => counters.refused_by_kind.push((kind, 1)),
+                    }
+                    counters.last_error = Some(name);
+                }
             }
         }
         if k & 0xffff == 0 {
@@ -283,7 +309,11 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
     }
     progress(total, total);
     let (sol, fin) = last.map_or((ins.solution(), PositionErrors::default()), |x| x);
-    counters.filled_samples = sol.status.filled_samples;
+    let status = ins.solution().status;
+    counters.filled_samples = status.filled_samples;
+    counters.lost_samples = status.lost_samples;
+    counters.imu_faults_injected = delivery.injected;
+    counters.final_table_mode = Some(ctl.mode());
     Ok(RunOutput {
         summary: Summary {
             name: f.name.clone(),

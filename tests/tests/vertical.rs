@@ -80,10 +80,11 @@ fn held_channel_stays_at_the_reference() {
 
 #[test]
 fn loop_object_stays_small() {
-    // Pinned footprint: 608 bytes measured on x86-64 (the same on thumbv7em, f64-aligned);
-    // growth over 10 % fails.
+    // Pinned footprint: 696 bytes measured on x86-64 (the same on thumbv7em, f64-aligned):
+    // 608 for issue 2's loop, +32 for the lever arm and table rate, +56 for the last sample
+    // kept to bridge gaps. Growth over 10 % fails.
     assert!(
-        std::mem::size_of::<Ins>() <= 668,
+        std::mem::size_of::<Ins>() <= 766,
         "{}",
         std::mem::size_of::<Ins>()
     );

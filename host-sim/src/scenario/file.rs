@@ -185,6 +185,9 @@ pub struct Mount {
     /// Installation error of the IMU on the table, a small rotation (arcsec).
     #[serde(default)]
     pub installation_arcsec: [f64; 3],
+    /// Scripted IMU delivery faults (`[[imu.faults]]`: kind, at_s, samples).
+    #[serde(default)]
+    pub faults: Vec<crate::delivery::ImuFault>,
 }
 
 /// Rotation schemes.
@@ -295,6 +298,13 @@ pub struct Nav {
     /// Compensate the lever arm (`accel.lever_arm_m`) in the loop.
     #[serde(default = "yes")]
     pub compensate_lever_arm: bool,
+    /// Longest IMU sequence gap bridged by repeating the next sample (0 … 100).
+    #[serde(default = "two")]
+    pub max_gap_fill: u8,
+}
+
+fn two() -> u8 {
+    2
 }
 
 fn default_tau() -> f64 {

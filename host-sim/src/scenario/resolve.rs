@@ -440,6 +440,20 @@ pub(crate) fn resolve(f: ScenarioFile, src: &str, file: &str) -> Result<Scenario
     ctx.finite(&[t.encoder_error_arcsec], tb, "encoder_error_arcsec")?;
     ctx.finite(&[t.start_angle_deg], tb, "start_angle_deg")?;
     let nav = &f.nav;
+    ctx.check(
+        nav.max_gap_fill <= 100,
+        Some("nav"),
+        "max_gap_fill",
+        "must be 0 … 100",
+    )?;
+    for (i, fault) in f.imu.faults.iter().enumerate() {
+        ctx.check(
+            fault.at_s.is_finite() && fault.at_s >= 0.0 && fault.samples >= 1,
+            Some("imu"),
+            "faults",
+            &format!("fault {}: at_s must be ≥ 0 and samples ≥ 1", i + 1),
+        )?;
+    }
     let tau = nav.damping_time_constant_s;
     let vertical = match nav.vertical {
         VerticalName::Hold => Vertical::Hold,

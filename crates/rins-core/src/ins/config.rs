@@ -20,7 +20,9 @@ pub struct InsConfig {
     pub gyro_range_rad_per_s: f64,
     /// Accelerometer range per axis (m/s²); a larger increment is refused.
     pub accel_range_m_per_s2: f64,
-    /// Longest sequence gap bridged by repetition, 0 … 16 samples.
+    /// Longest sequence gap bridged by repetition, 0 … 100 samples. With the table turning at
+    /// constant rate on a static body repetition is exact; longer gaps are refused and the
+    /// rotation during them is lost.
     pub max_gap_fill: u8,
     /// Table axis U in b (unit within 1e-6; normalised).
     pub table_axis_b: [f64; 3],
@@ -167,7 +169,7 @@ impl InsConfig {
         require(F::GyroRange, g, g > 0.0)?;
         let a = self.accel_range_m_per_s2;
         require(F::AccelRange, a, a > 0.0)?;
-        if self.max_gap_fill > 16 {
+        if self.max_gap_fill > 100 {
             return Err(ConfigError {
                 field: F::MaxGapFill,
                 problem: ConfigProblem::OutOfRange,

@@ -6,13 +6,15 @@
 //! was; the loop never panics.
 //!
 //! Recovery from a skipped sequence number (documented behaviour): a gap of up to
-//! `max_gap_fill` samples is bridged by repeating the sample that follows it (constant rate
-//! and specific force over the gap), counted in [`SolutionStatus::filled_samples`]. A longer
+//! `max_gap_fill` samples is bridged by the last integrated sample turned by the table's
+//! rotation over the gap (the `bridge` module; exact for a static body at constant table rate),
+//! counted in [`SolutionStatus::filled_samples`]. A longer
 //! gap is refused with [`InsError::SequenceGap`]; the sample counter resynchronises to it
 //! and the lost time is added to the clock, so the next sample is accepted. A sample refused
 //! for any other reason is simply not integrated, so the one after it arrives one step
 //! ahead and is bridged the same way.
 
+mod bridge;
 mod config;
 mod error;
 pub mod guard;
@@ -54,6 +56,8 @@ pub struct Ins {
     table_angle_rad: f64,
     /// Mean table rate over the last sample (rad/s), for the lever-arm compensation.
     table_rate_rad_per_s: f64,
+    /// The last integrated sample (Δθ, Δv after compensation), for bridging gaps.
+    prev_sample: Option<(Vec3, Vec3)>,
     status: SolutionStatus,
 }
 
@@ -83,6 +87,7 @@ impl Ins {
             updates: 0,
             table_angle_rad: init.table_angle_rad,
             table_rate_rad_per_s: init.table_rate_rad_per_s,
+            prev_sample: None,
             status: SolutionStatus::default(),
         })
     }
@@ -126,10 +131,19 @@ impl Ins {
                 &mut self.table_rate_rad_per_s,
             );
         }
+        let angle_prev = self.table_angle_rad;
         self.table_angle_rad = table_angle_rad;
+        let axis = Vec3::from(self.cfg.table_axis_b);
+        let missing = copies.saturating_sub(1);
         let mut step = Step::Pending;
-        for _ in 0..copies {
-            self.subs.push(dtheta, dvel, sample.dt_s);
+        for i in 0..copies {
+            let (th, dv) = match self.prev_sample {
+                Some(prev) if i < missing => {
+                    bridge::bridged(&axis, &prev, angle_prev, table_angle_rad, i + 1, missing)
+                }
+                _ => (dtheta, dvel),
+            };
+            self.subs.push(th, dv, sample.dt_s);
             self.time_s += sample.dt_s;
             if self.subs.len() >= usize::from(self.cfg.samples_per_update) {
                 let result = self.mech.step(&self.subs.interval());
@@ -146,6 +160,7 @@ impl Ins {
                 }
             }
         }
+        self.prev_sample = Some((dtheta, dvel));
         Ok(step)
     }
 

@@ -1,0 +1,62 @@
+//! Host-in-the-loop (issue 6 §1): the loop the firmware runs (`Ins` + `TableController`)
+//! against rins-sim's IMU and servo table, for every preset scheme on both trajectories.
+#![allow(missing_docs, clippy::unwrap_used)]
+
+use rayon::prelude::*;
+use rins_sim::run::run;
+use rins_sim::scenario::parse;
+
+const SCHEMES: &[(&str, &str)] = &[
+    ("none", "scheme = \"none\"\nrate_deg_per_s = 0.0\n"),
+    ("continuous", "scheme = \"continuous\"\nrate_deg_per_s = 5.0\n"),
+    ("reversing", "scheme = \"reversing\"\nrate_deg_per_s = 5.0\n"),
+    ("four-position", "scheme = \"four-position\"\nrate_deg_per_s = 10.0\ndwell_s = 120.0\n"),
+    ("eight-position", "scheme = \"eight-position\"\nrate_deg_per_s = 10.0\ndwell_s = 60.0\n"),
+    (
+        "sequence",
+        "scheme = \"sequence\"\nrate_deg_per_s = 6.0\n[[table.sequence]]\ndwell_s = 30.0\n[[table.sequence]]\nrotate_deg = 90.0\n[[table.sequence]]\ndwell_s = 30.0\n[[table.sequence]]\nrotate_deg = -90.0\naccel_deg_per_s2 = 2.0\n",
+    ),
+];
+
+fn scenario(trajectory: &str, scheme: &str) -> String {
+    let base = match trajectory {
+        "static" => include_str!("../../host-sim/scenarios/zero-error-tilted.toml"),
+        _ => include_str!("../../host-sim/scenarios/zero-error-ship-moored.toml"),
+    };
+    // Replace the [table] section's scheme lines by this scheme's (the table stays last but
+    // one: [nav] follows, so the sequence steps are inserted before it).
+    let (head, rest) = base
+        .split_once("scheme = \"continuous\"\nrate_deg_per_s = 5.0\n")
+        .unwrap();
+    format!("{head}{scheme}{rest}").replace("duration_h = 72.0", "duration_h = 1.0")
+}
+
+#[test]
+fn every_scheme_on_both_trajectories() {
+    // Perfect sensors, one hour. Bounds: static 1 cm (the zero-error floor is < 1e-3 m for
+    // every scheme: the mechanisation is exact for any table motion to rounding and coning
+    // of the servo's per-tick acceleration changes), ship 1 m (its 72 h floor is 0.09 m).
+    let cases: Vec<(&str, &str, &str)> = ["static", "ship"]
+        .iter()
+        .flat_map(|t| SCHEMES.iter().map(move |(n, s)| (*t, *n, *s)))
+        .collect();
+    cases.par_iter().for_each(|(traj, name, scheme)| {
+        let src = scenario(traj, scheme);
+        let sc = parse(&src, "hil.toml").unwrap_or_else(|e| panic!("{traj}/{name}: {e}"));
+        let o = run(&sc, &mut |_, _| {}).unwrap();
+        let c = &o.summary.counters;
+        let bound = if *traj == "static" { 0.01 } else { 1.0 };
+        println!("{traj}/{name}: max δp {:.2e} m", o.summary.max_abs.dpos_m);
+        assert!(c.table_faults.is_empty(), "{traj}/{name}: {c:?}");
+        assert_eq!(c.refused_samples, 0, "{traj}/{name}: {c:?}");
+        assert_eq!(o.summary.steps, 180_000, "{traj}/{name}");
+        assert!(
+            o.summary.max_abs.dpos_m < bound,
+            "{traj}/{name}: {} m",
+            o.summary.max_abs.dpos_m
+        );
+        // The table really turned as scheduled (except `none`).
+        let turned = o.rows.iter().any(|r| r.table_angle_deg.abs() > 1.0);
+        assert_eq!(turned, *name != "none", "{traj}/{name}");
+    });
+}

@@ -1,0 +1,74 @@
+//! 72 h soak (issue 6 §4): every §3 case with the recoverable IMU faults sprinkled through
+//! it. No panic, every fault accounted for, the secular error still as predicted, and the
+//! same seed gives the same bits.
+#![allow(missing_docs, clippy::unwrap_used)]
+
+use rayon::prelude::*;
+use rins_sim::paper::{predicted_dlon_rate, CASES};
+use rins_sim::run::{run, RunOutput};
+use rins_sim::scenario::{builtin, parse};
+
+/// One of each recoverable IMU fault, every 7 h 13 min from 1 h on (so they fall at every
+/// phase of the Schuler and table cycles).
+fn sprinkled() -> String {
+    let kinds = [
+        ("drop", 3),
+        ("duplicate", 1),
+        ("swap", 1),
+        ("late", 1),
+        ("nan", 1),
+        ("inf", 1),
+        ("crc", 1),
+        ("saturated", 4),
+        ("stuck", 10),
+    ];
+    let mut s = String::from("\n");
+    for (i, (k, n)) in kinds.iter().enumerate() {
+        let at = 3600.0 + 26_000.0 * i as f64;
+        s += &format!("[[imu.faults]]\nkind = \"{k}\"\nat_s = {at}\nsamples = {n}\n");
+    }
+    s
+}
+
+fn bits(o: &RunOutput) -> (String, String) {
+    let mut s = o.summary.clone();
+    s.wall_s = 0.0;
+    (
+        serde_json::to_string(&s).unwrap(),
+        rins_sim::output::csv(&o.rows),
+    )
+}
+
+#[test]
+fn every_paper_case_for_72_hours_with_faults_sprinkled_in() {
+    CASES.par_iter().for_each(|(name, _)| {
+        let src = builtin::source(name).unwrap().replace(
+            "vertical = \"hold\"",
+            "vertical = \"hold\"\nmax_gap_fill = 20",
+        ) + &sprinkled();
+        let sc = parse(&src, name).unwrap();
+        let a = run(&sc, &mut |_, _| {}).unwrap();
+        let c = &a.summary.counters;
+        // 23 faulty samples injected; the loop refused the corrupt ones (duplicate, swap's
+        // late twin, nan, inf, crc, 4 saturated, 10 stuck = 19), bridged every gap, and ran
+        // every update.
+        assert_eq!(c.imu_faults_injected, 23, "{name}: {c:?}");
+        assert_eq!(c.refused_samples, 19, "{name}: {c:?}");
+        assert_eq!(c.lost_samples, 0, "{name}: {c:?}");
+        assert_eq!(a.summary.steps, 72 * 3600 * 50, "{name}");
+        // The faults cost nothing visible: the final longitude is still within 2 % of the
+        // first-order prediction where there is a trend (as in the clean runs).
+        let pred = predicted_dlon_rate(&sc) * sc.duration_s * rins_sim::errors::RAD_TO_ARCMIN;
+        let ours = a.summary.final_.dlon_arcmin;
+        if pred.abs() > 0.05 {
+            assert!(
+                (ours - pred).abs() < 0.02 * pred.abs(),
+                "{name}: {ours} vs {pred}"
+            );
+        }
+        // Same seed, same bits.
+        let b = run(&sc, &mut |_, _| {}).unwrap();
+        assert_eq!(bits(&a), bits(&b), "{name}: not deterministic");
+        println!("{name}: soak ok, final δλ {ours:.4}′ (first order {pred:.4}′), {c:?}");
+    });
+}
