@@ -45,7 +45,8 @@ fn refused(o: &RunOutput, kind: &str) -> u64 {
 #[test]
 fn imu_faults_are_refused_or_bridged_and_navigation_continues() {
     // (kind, samples, expected refusals by kind, expected bridged samples)
-    let cases: &[(&str, u32, &[(&str, u64)], u32)] = &[
+    type Case<'a> = (&'a str, u32, &'a [(&'a str, u64)], u32);
+    let cases: &[Case] = &[
         ("drop", 1, &[], 1),
         ("drop", 50, &[], 50),
         ("duplicate", 1, &[("RepeatedSequence", 1)], 0),
