@@ -100,6 +100,8 @@ impl Rig {
         if self.j == self.samples_per_tick {
             self.j = 0;
             self.table.advance();
+        } else {
+            self.table.set_time_in_tick(f64::from(self.j) * self.dt_s);
         }
         out
     }

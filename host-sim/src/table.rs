@@ -102,6 +102,8 @@ pub struct SimTable {
     motion: TickMotion,
     last_cmd_rate: Option<f64>,
     time_s: f64,
+    /// Time into the present tick (s), for readings between ticks.
+    tau_s: f64,
     faults: Vec<ScriptedFault>,
     driver_fault: bool,
 }
@@ -126,6 +128,7 @@ impl SimTable {
             },
             last_cmd_rate: None,
             time_s: 0.0,
+            tau_s: 0.0,
             faults,
             driver_fault: false,
             p,
@@ -149,8 +152,15 @@ impl SimTable {
         (self.theta, self.rate)
     }
 
+    /// Moves the clock to `tau_s` into the present tick (the encoder then reads the angle
+    /// there); [`Self::advance`] ends the tick.
+    pub fn set_time_in_tick(&mut self, tau_s: f64) {
+        self.tau_s = tau_s;
+    }
+
     /// Ends the tick: the table moves along [`Self::motion`] for `dt_s`.
     pub fn advance(&mut self) {
+        self.tau_s = 0.0;
         let (a, h) = (self.motion.accel_rad_per_s2, self.p.dt_s);
         // Kept in [0, 2π): an unbounded angle would lose the low bits of each step (at 72 h
         // and 5 °/s, ulp(θ)/Δθ ≈ 4e-9: a spurious 7e-5 °/h rotation about U).
@@ -178,7 +188,10 @@ impl SimTable {
 
     /// What the encoder reads now (rad in [0, 2π)), before faults.
     pub fn encoder_reading_rad(&self) -> f64 {
-        let mut a = wrap_two_pi(self.theta);
+        let m = &self.motion;
+        let t = self.tau_s;
+        let theta = m.theta0_rad + t * (m.rate0_rad_per_s + 0.5 * m.accel_rad_per_s2 * t);
+        let mut a = wrap_two_pi(theta);
         if self.p.encoder_error_rad != 0.0 {
             a = wrap_two_pi(a + self.p.encoder_error_rad * a.sin());
         }

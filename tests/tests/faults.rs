@@ -115,31 +115,36 @@ fn paper_with(fault: &str) -> RunOutput {
 fn table_faults_enter_the_safe_state_and_navigation_continues_unmodulated() {
     let clean = paper_with("kind = \"stall\"\nat_s = 1e9");
     let clean_m = after_fault_m(&clean);
-    // (fault, expected detection, latest detection time after injection (s), safe mode)
+    // (fault, expected detection, latency in control ticks at 50 Hz). The controller's stated
+    // latencies (crates/rins-core/src/turntable/controller.rs) count ticks after the first
+    // reading that shows the fault; the simulated drive shows a driver fault one tick after
+    // it happens, and a stall or runaway moves the encoder only from the next tick on.
+    let dt = 1.0 / 50.0;
     let cases = [
-        ("kind = \"stall\"\nat_s = 3600.0", TableFault::Stall, 0.11),
+        ("kind = \"stall\"\nat_s = 3600.0", TableFault::Stall, 10 + 1),
         (
             "kind = \"encoder-jump\"\nat_s = 3600.0\nby_deg = 10.0",
             TableFault::EncoderJump,
-            0.011,
+            1,
         ),
         (
             "kind = \"driver-fault\"\nat_s = 3600.0",
             TableFault::Driver,
-            0.011,
+            1 + 1,
         ),
         (
             "kind = \"dead-encoder\"\nat_s = 3600.0",
             TableFault::EncoderDead,
-            0.011,
+            1,
         ),
         (
             "kind = \"runaway\"\nat_s = 3600.0\nrate_deg_per_s = 30.0",
             TableFault::Overspeed,
-            0.041,
+            3 + 1,
         ),
     ];
-    cases.par_iter().for_each(|(spec, want, within_s)| {
+    cases.par_iter().for_each(|(spec, want, ticks)| {
+        let within_s = f64::from(*ticks) * dt + 1e-6;
         let o = paper_with(spec);
         let c = &o.summary.counters;
         let (t, f) = *c.table_faults.first().unwrap_or_else(|| panic!("{spec}: not detected"));

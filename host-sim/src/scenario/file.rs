@@ -245,7 +245,7 @@ pub struct Table {
     /// Steps of `scheme = "sequence"`.
     #[serde(default)]
     pub sequence: Vec<SequenceStep>,
-    /// Control (servo tick) rate (Hz); must divide the IMU rate. Default: the IMU rate.
+    /// Control (servo tick) rate (Hz); must divide the IMU rate. Default: half the IMU rate.
     pub control_rate_hz: Option<f64>,
     /// Servo bandwidth (Hz).
     #[serde(default = "default_bandwidth")]

@@ -418,7 +418,8 @@ pub(crate) fn resolve(f: ScenarioFile, src: &str, file: &str) -> Result<Scenario
     let schedule = build_schedule(&f, &ctx)?;
     let t = &f.table;
     let tb = Some("table");
-    let control = t.control_rate_hz.unwrap_or(r);
+    // Default: half the IMU rate, as on the firmware (200 Hz IMU, 100 Hz control task).
+    let control = t.control_rate_hz.unwrap_or(r / 2.0);
     let ratio = r / control;
     ctx.check(
         control.is_finite()
