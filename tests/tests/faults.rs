@@ -179,3 +179,30 @@ fn power_on_at_an_unknown_table_angle() {
     );
     assert!((o.rows[0].table_angle_deg - 123.4).abs() < 1e-9);
 }
+
+#[test]
+fn body_attitude_stays_right_through_a_stall() {
+    // Perfect sensors: the table jams at 1 h and the controller holds. The encoder still
+    // reads the true angle, so the body attitude (C_s^n·R(U, θ)ᵀ) stays on the truth: the
+    // 0.1″ bound of issue 3 (measured ~1e-6″ before and after).
+    let o = go(&tilted(
+        "\n[[table.faults]]\nkind = \"stall\"\nat_s = 3600.0\n",
+    ));
+    assert_eq!(o.summary.counters.table_faults.len(), 1);
+    let att = o
+        .rows
+        .iter()
+        .map(|r| {
+            r.dpitch_arcsec
+                .abs()
+                .max(r.droll_arcsec.abs())
+                .max(r.dyaw_arcsec.abs())
+        })
+        .fold(0.0, f64::max);
+    assert!(att < 0.1, "{att}″");
+    assert!(
+        o.summary.max_abs.dpos_m < 0.01,
+        "{}",
+        o.summary.max_abs.dpos_m
+    );
+}

@@ -75,3 +75,27 @@ fn every_scheme_on_both_trajectories() {
         assert_eq!(turned, *name != "none", "{traj}/{name}");
     });
 }
+
+#[test]
+fn lever_arm_through_acceleration_phases() {
+    // Accelerometers 0.1 m off the axis, reversing at 5 °/s with 5 °/s² ramps: the size
+    // effect has its θ̈·U×r term at every reversal (1.7 mm/s per ramp) as well as the
+    // centripetal θ̇²·r⊥ one. Compensated from the encoder rate, the hour stays near the
+    // zero-error floor; uncompensated the per-ramp velocity steps ring at Schuler. Measured
+    // 1.2 mm compensated (the encoder-rate estimate lags half a sample on the θ̈ term) and
+    // 0.15 m raw; bounds < 1 cm and > 0.1 m.
+    let src = scenario("static", SCHEMES[2].1).replace(
+        "bias_ug = [0.0, 0.0, 0.0]\n",
+        "bias_ug = [0.0, 0.0, 0.0]\nlever_arm_m = [0.1, 0.05, 0.0]\n",
+    );
+    let comp = run(&parse(&src, "lever.toml").unwrap(), &mut |_, _| {}).unwrap();
+    let raw_src = src.replace(
+        "vertical = \"hold\"",
+        "vertical = \"hold\"\ncompensate_lever_arm = false",
+    );
+    let raw = run(&parse(&raw_src, "lever.toml").unwrap(), &mut |_, _| {}).unwrap();
+    let (c, r) = (comp.summary.max_abs.dpos_m, raw.summary.max_abs.dpos_m);
+    println!("lever arm, reversing 5 °/s, 1 h: {c:.3e} m compensated, {r:.3} m raw");
+    assert!(c < 0.01, "compensated {c} m");
+    assert!(r > 0.1, "raw {r} m");
+}
