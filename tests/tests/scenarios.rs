@@ -117,3 +117,20 @@ fn same_scenario_and_seed_give_the_same_bits() {
     let other = scenario::parse(&src.replace("seed = 1", "seed = 2"), "noisy.toml").unwrap();
     assert_ne!(a, bytes(&go(&other)));
 }
+
+#[test]
+fn zero_error_ship_under_way_exercises_coriolis_and_transport_rate() {
+    // 5 m/s due north for 6 h (108 km, 1° of latitude) while rolling, with four-position
+    // indexing and perfect sensors. The truth's f^n contains (2ω_ie + ω_en)×v ≈ 7e-4 m/s²
+    // here; a wrong sign or frame in the mechanisation's Coriolis or transport-rate terms
+    // would cost kilometres. Measured 0.67 mm; bound 1 cm.
+    let src = include_str!("../../host-sim/scenarios/ship-under-way.toml")
+        .replace("duration_h = 72.0", "duration_h = 6.0")
+        .replace("drift_deg_per_h = [0.005, 0.005, 0.005]", "drift_deg_per_h = [0.0, 0.0, 0.0]")
+        .replace("bias_ug = [50.0, 50.0, 50.0]", "bias_ug = [0.0, 0.0, 0.0]");
+    let o = go(&scenario::parse(&src, "under-way.toml").unwrap());
+    let m = o.summary.max_abs.dpos_m;
+    println!("ship under way, zero errors, 6 h: max δp {m:e} m");
+    assert!(m < 0.01, "{m} m");
+    assert!(o.summary.counters.table_faults.is_empty());
+}
