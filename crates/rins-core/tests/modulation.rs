@@ -103,9 +103,11 @@ fn z_axis_keeps_all_of_the_z_drift_and_no_rotation_keeps_everything() {
 }
 
 /// Four-position indexing: the quadrature over dwell, acceleration and cruise phases agrees
-/// with a brute-force tick mean at 10 kHz (left Riemann sum over one cycle; the profile has
-/// kinks in θ̈, so that sum converges as dt²: ~1e-9 here), and tends to UUᵀ as the dwell
-/// grows, off by at most the fraction of the cycle spent moving.
+/// with a brute-force tick mean at 10 kHz (left Riemann sum over one cycle; the kinks in θ̈
+/// make its error O(dt²) at worst; measured ≤ 1.5e-14), and tends to UUᵀ as the dwell grows,
+/// off by at most the fraction of the cycle spent moving (measured 0.23, 0.082, 0.011 for
+/// 5, 50, 500 s dwells). Bound 1e-10: a wrong piece, sign or weight in the quadrature is
+/// off by ≥ 1e-4.
 #[test]
 fn indexing_average_by_quadrature_matches_ticks() {
     let u = Vec3::new(-1.0, 0.0, 1.0).normalize();
@@ -123,7 +125,14 @@ fn indexing_average_by_quadrature_matches_ticks() {
         }
         let ticks = sum / n as f64;
         let agree = (avg - ticks).abs().max();
-        assert!(agree < 1e-7, "dwell {dwell}: quadrature vs ticks {agree:e}");
+        println!(
+            "dwell {dwell} s: quadrature vs 10 kHz ticks {agree:e}, |C̄ − UUᵀ| {:e}",
+            (avg - uut).abs().max()
+        );
+        assert!(
+            agree < 1e-10,
+            "dwell {dwell}: quadrature vs ticks {agree:e}"
+        );
         let moving = 1.0 - 4.0 * dwell / p.cycle_s();
         let off = (avg - uut).abs().max();
         assert!(
@@ -161,6 +170,7 @@ fn reversing_bounds_the_scale_factor_attitude_error_continuous_grows_it() {
     // 72 h. Midpoint-rule slack 1e-3 relative.
     let rev = Schedule::reversing(arr(&u), DEG, DEG).unwrap();
     let (worst, last, theta) = scale_factor_attitude_72h(&rev, &m);
+    println!("reversing: max |δφ| {worst:e} rad (2πk = {:e})", TAU * k);
     assert!(worst <= TAU * k * (1.0 + 1e-3), "reversing max {worst:e}");
     assert!(
         worst >= 0.99 * TAU * k,

@@ -111,6 +111,7 @@ fn indexed_positions_do_not_drift_in_72_hours() {
     // 10 °/s, 20 °/s², 17.3 s dwell: a cycle that is not a whole number of ticks.
     let four = Schedule::four_position(Z, 10.0 * deg, 20.0 * deg, 17.3).unwrap();
     let (e, n) = dwell_error_after_72h(&four, &[0.0, PI, PI / 2.0, 1.5 * PI]);
+    println!("four-position: worst dwell error {e:e} rad over {n} dwell ticks");
     assert!(
         n > 1_000_000 && e < 1e-9,
         "four-position: {e:e} rad over {n} dwell ticks"
