@@ -189,16 +189,7 @@ fn body_attitude_stays_right_through_a_stall() {
         "\n[[table.faults]]\nkind = \"stall\"\nat_s = 3600.0\n",
     ));
     assert_eq!(o.summary.counters.table_faults.len(), 1);
-    let att = o
-        .rows
-        .iter()
-        .map(|r| {
-            r.dpitch_arcsec
-                .abs()
-                .max(r.droll_arcsec.abs())
-                .max(r.dyaw_arcsec.abs())
-        })
-        .fold(0.0, f64::max);
+    let att = rins_tests::max_body_attitude_arcsec(&o.rows);
     assert!(att < 0.1, "{att}″");
     assert!(
         o.summary.max_abs.dpos_m < 0.01,

@@ -57,16 +57,7 @@ fn every_scheme_on_both_trajectories() {
         );
         // Body attitude from the encoder stays on the truth while the table turns: 0.1″ static
         // (issue 3's bound; measured ≤ 1.2e-6″), 0.01″ on the rolling ship (measured 4e-4″).
-        let att = o
-            .rows
-            .iter()
-            .map(|r| {
-                r.dpitch_arcsec
-                    .abs()
-                    .max(r.droll_arcsec.abs())
-                    .max(r.dyaw_arcsec.abs())
-            })
-            .fold(0.0, f64::max);
+        let att = rins_tests::max_body_attitude_arcsec(&o.rows);
         let att_bound = if *traj == "static" { 0.1 } else { 0.01 };
         println!("{traj}/{name}: max body attitude error {att:.2e}″");
         assert!(att < att_bound, "{traj}/{name}: {att}″");

@@ -162,50 +162,37 @@ mod tests {
         };
         let h = 0.01;
         let (_, dv) = synth.increments(&traj, 0.0, h, &m);
-        let b = traj.at(0.0);
-        let n = 2000;
-        let step = h / f64::from(n);
-        let mut acc = Vec3::zeros();
-        for i in 0..=n {
-            let t = step * f64::from(i);
-            let th = m.theta0_rad + m.rate0_rad_per_s * t + 0.5 * m.accel_rad_per_s2 * t * t;
-            let w = if i == 0 || i == n {
-                1.0
-            } else if i % 2 == 1 {
-                4.0
-            } else {
-                2.0
-            };
-            acc += rodrigues(&u, -th) * b.f_b * w;
-        }
-        acc *= step / 3.0;
-        assert!((dv - acc).norm() < 1e-15, "{:e}", (dv - acc).norm());
-        // The moment series (small ωh, ah²) against the quadrature: same to rounding.
+        let f_b = traj.at(0.0).f_b;
+        assert!((dv - simpson_dv(&u, &f_b, &m, h)).norm() < 1e-15);
+        // The moment series (small ωh, ah²) against the same reference: equal to rounding
+        // (2e-15 relative: ten ulps).
         let slow = TickMotion {
             rate0_rad_per_s: 0.09,
             accel_rad_per_s2: 0.5,
             ..m
         };
         let (_, dv_series) = synth.increments(&traj, 0.0, h, &slow);
+        let want = simpson_dv(&u, &f_b, &slow, h);
+        assert!((dv_series - want).norm() < 2e-15 * want.norm());
+    }
+
+    /// `∫₀^h R(U, −θ(t))·f dt` by Simpson's rule on 2000 panels (error ~ (h/2000)⁴·θ̇⁴:
+    /// far below 1e-16 relative).
+    fn simpson_dv(u: &Vec3, f_b: &Vec3, m: &TickMotion, h: f64) -> Vec3 {
+        let n = 2000;
+        let step = h / f64::from(n);
         let mut acc = Vec3::zeros();
         for i in 0..=n {
             let t = step * f64::from(i);
-            let th =
-                slow.theta0_rad + slow.rate0_rad_per_s * t + 0.5 * slow.accel_rad_per_s2 * t * t;
-            let w = if i == 0 || i == n {
-                1.0
-            } else if i % 2 == 1 {
-                4.0
-            } else {
-                2.0
+            let th = m.theta0_rad + m.rate0_rad_per_s * t + 0.5 * m.accel_rad_per_s2 * t * t;
+            let w = match i {
+                0 => 1.0,
+                _ if i == n => 1.0,
+                _ if i % 2 == 1 => 4.0,
+                _ => 2.0,
             };
-            acc += rodrigues(&u, -th) * b.f_b * w;
+            acc += rodrigues(u, -th) * f_b * w;
         }
-        acc *= step / 3.0;
-        assert!(
-            (dv_series - acc).norm() < 2e-16 * acc.norm() * 10.0,
-            "{:e}",
-            (dv_series - acc).norm()
-        );
+        acc * (step / 3.0)
     }
 }
