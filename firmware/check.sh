@@ -4,7 +4,8 @@
 #   embedded-hal-mock, telemetry crate, host reference run), release builds of both boards,
 #   the QEMU self-check (exit 0), bit-identical final solution QEMU vs host, the telemetry
 #   capture decoded and checked, the bench (instructions per update and tick), the footprint
-#   against footprint.toml (+10 % fails).
+#   against footprint.toml (+10 % fails). Optionally (RINS_CHECK_RATES="400 1000") the QEMU
+#   self-check at other IMU rates.
 # Needs: rustup target thumbv7em-none-eabihf, qemu-system-arm, llvm-size (all on the CI image
 # once .ci/run installed them).
 set -euo pipefail
@@ -60,4 +61,18 @@ echo "instructions per N=2 update: $upd (target <= 3000)"
 
 echo "== footprint (footprint.toml, +10 % fails)"
 scripts/footprint.sh "$ELF" "$OUT/qemu.log" "$OUT/bench.log"
+
+# Opt-in: the self-check at other IMU rates, e.g. RINS_CHECK_RATES="400 1000" check.sh. Each
+# rate builds in its own target dir (so the 200 Hz build above stays fresh); the runs take
+# about 2x and 5x the 200 Hz one (1 kHz: 600,000 samples), too long for every check.
+for rate in ${RINS_CHECK_RATES:-}; do
+  echo "== QEMU self-check at RINS_IMU_RATE_HZ=$rate"
+  RINS_IMU_RATE_HZ=$rate cargo build --release --bin rins-firmware --target-dir "target/rate-$rate"
+  RINS_TELEMETRY_OUT="$OUT/telemetry-$rate.bin" scripts/qemu-run.sh \
+    "target/rate-$rate/thumbv7em-none-eabihf/release/rins-firmware" \
+    >/dev/null 2>"$OUT/qemu-$rate.log" || {
+    rc=$?; cat "$OUT/qemu-$rate.log"; echo "QEMU self-check at $rate Hz failed (exit $rc)"; exit 1; }
+  grep -E '^RINS-(ERRORS|STATUS|CHECK)' "$OUT/qemu-$rate.log"
+  grep -qx 'RINS-CHECK pass' "$OUT/qemu-$rate.log"
+done
 echo "firmware check: all passed"

@@ -100,8 +100,11 @@ mod app {
         );
         let init_stack = rins_firmware::board::stack_high_water_bytes();
         heprintln!("RINS-STACK init_high_water_bytes={}", init_stack);
-        let (mut timer0, mut timer1) = (p.timer0, p.timer1);
+        let (mut timer0, mut timer1, mut guard) = (p.timer0, p.timer1, p.warp_guard);
         timer1.start_periodic(CONTROL_PERIOD_TICKS);
+        // Due a few ns before every TIMER0 event, so QEMU 7.2 never warps the virtual clock
+        // past one (see `WarpGuard`). Started first; same period.
+        guard.start_periodic(IMU_PERIOD_TICKS);
         timer0.start_periodic(IMU_PERIOD_TICKS);
         (
             Shared {

@@ -126,7 +126,10 @@ fn zero_error_ship_under_way_exercises_coriolis_and_transport_rate() {
     // would cost kilometres. Measured 0.67 mm; bound 1 cm.
     let src = include_str!("../../host-sim/scenarios/ship-under-way.toml")
         .replace("duration_h = 72.0", "duration_h = 6.0")
-        .replace("drift_deg_per_h = [0.005, 0.005, 0.005]", "drift_deg_per_h = [0.0, 0.0, 0.0]")
+        .replace(
+            "drift_deg_per_h = [0.005, 0.005, 0.005]",
+            "drift_deg_per_h = [0.0, 0.0, 0.0]",
+        )
         .replace("bias_ug = [50.0, 50.0, 50.0]", "bias_ug = [0.0, 0.0, 0.0]");
     let o = go(&scenario::parse(&src, "under-way.toml").unwrap());
     let m = o.summary.max_abs.dpos_m;

@@ -116,3 +116,22 @@ fn sequences_are_checked_segment_by_segment() {
         err(Some(0), F::DwellTime, P::Negative)
     );
 }
+
+#[test]
+fn tiny_rates_and_accelerations_are_refused() {
+    // Found by the property tests: 5e-324 rad/s made a cycle of +inf s and NaN setpoints.
+    // Below 1e-6 (one turn in 73 days) a rate or acceleration is refused as too small.
+    assert_eq!(
+        Schedule::continuous(Z, 5e-324, 1.0),
+        err(Some(0), F::Rate, P::TooSmall)
+    );
+    assert_eq!(
+        Schedule::continuous(Z, -1e-7, 1.0),
+        err(Some(0), F::Rate, P::TooSmall)
+    );
+    assert_eq!(
+        Schedule::reversing(Z, 0.1, 1e-9),
+        err(Some(0), F::Accel, P::TooSmall)
+    );
+    assert!(Schedule::reversing(Z, 1e-6, 1e-6).is_ok());
+}

@@ -4,9 +4,10 @@
 //! |---|---|---|---|
 //! | TIMER0 | 0x4000_0000 | 8 | IMU sample clock (the simulated data-ready) |
 //! | TIMER1 | 0x4000_1000 | 9 | table control tick |
+//! | DUALTIMER (timer 1) | 0x4000_2000 | (10, not enabled) | [`WarpGuard`], no interrupt |
 //! | UART0 | 0x4000_4000 | 0/1 | telemetry (QEMU `-serial`) |
 //!
-//! Both timers and the SysTick run from the 25 MHz system clock.
+//! All timers and the SysTick run from the 25 MHz system clock.
 
 use core::sync::atomic::{AtomicBool, Ordering};
 
@@ -17,6 +18,7 @@ pub const SYSCLK_HZ: u32 = 25_000_000;
 
 const TIMER0: usize = 0x4000_0000;
 const TIMER1: usize = 0x4000_1000;
+const DUALTIMER: usize = 0x4000_2000;
 const UART0: usize = 0x4000_4000;
 
 /// A CMSDK APB timer: counts down from RELOAD at SYSCLK, interrupts at zero and reloads.
@@ -64,6 +66,45 @@ impl ApbTimer {
     }
 }
 
+/// A workaround for QEMU 7.2 under `-icount …,sleep=off`, on the CMSDK APB dual timer's first
+/// counter: a periodic timer with its interrupt disabled, started just before TIMER0 with the
+/// same period, so it always expires a few nanoseconds before each TIMER0 event.
+///
+/// The QEMU bug (fixed upstream in commit 02ae315467ce, "util/qemu-timer.c: Don't warp timer
+/// from timerlist_rearm()", QEMU 10.0 and stable 9.2.3, not in Debian 12's 7.2): when a timer
+/// callback re-arms its timer and that timer becomes the earliest virtual-clock deadline,
+/// `timerlist_rearm()` calls `icount_start_warp_timer()`. The CPU is still asleep in WFI,
+/// because the CMSDK timer re-arms before it raises its interrupt, so QEMU moves the virtual
+/// clock on to the new deadline, one whole period ahead. The interrupt is taken one period
+/// late and merged with the next event: one IMU sample event lost. It happened whenever
+/// TIMER0's next event was the earliest deadline, that is, whenever TIMER1 was not due first.
+/// At 200 Hz, TIMER1 (10 ms, started first) was always due just before TIMER0's next event,
+/// so no event was lost. At 400 Hz and 1 kHz, one and four of every four and ten were lost,
+/// so the control tick ran 4/3 and 10/6 times too often per sample.
+///
+/// With the guard always due before TIMER0's next event, TIMER0's re-arm is never the earliest
+/// deadline and never warps the clock. The guard's own re-arm does not warp it either, because
+/// TIMER0, a few nanoseconds later, is still due first. The idle warps of `sleep=off` (from
+/// QEMU's main loop) land on the guard's deadline and then on TIMER0's, as they should. The
+/// guard raises no interrupt and costs the firmware nothing after it is started.
+#[derive(Debug)]
+pub struct WarpGuard {
+    base: usize,
+}
+
+impl WarpGuard {
+    /// Starts the counter: periodic every `ticks` clock cycles, 32-bit, prescaler 1, no
+    /// interrupt. Start it right before the timer it guards, with that timer's period.
+    pub fn start_periodic(&mut self, ticks: u32) {
+        // Timer1Control: disabled, periodic (bit 6), 32-bit (bit 1), interrupt off (bit 5,
+        // set at reset).
+        Reg(self.base + 0x08).write(0b0100_0010);
+        Reg(self.base + 0x0C).write(1); // Timer1IntClr
+        Reg(self.base).write(ticks - 1); // Timer1Load (also loads the counter)
+        Reg(self.base + 0x08).write(0b1100_0010); // enable (bit 7)
+    }
+}
+
 /// CMSDK APB UART0, transmit only, polled.
 #[derive(Debug)]
 pub struct Uart {
@@ -103,6 +144,8 @@ pub struct Peripherals {
     pub timer0: ApbTimer,
     /// Control tick.
     pub timer1: ApbTimer,
+    /// Keeps QEMU from losing TIMER0 events (see [`WarpGuard`]).
+    pub warp_guard: WarpGuard,
     /// Telemetry.
     pub uart0: Uart,
 }
@@ -120,6 +163,7 @@ impl Peripherals {
         Some(Self {
             timer0: ApbTimer { base: TIMER0 },
             timer1: ApbTimer { base: TIMER1 },
+            warp_guard: WarpGuard { base: DUALTIMER },
             uart0,
         })
     }

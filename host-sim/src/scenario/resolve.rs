@@ -184,6 +184,9 @@ fn schedule_error(e: ScheduleError, f: &ScenarioFile, ctx: &Ctx) -> ScenarioErro
         rins_core::turntable::ScheduleProblem::NotPositive => "must be non-zero and positive",
         rins_core::turntable::ScheduleProblem::Negative => "must be ≥ 0",
         rins_core::turntable::ScheduleProblem::TooLarge => "is too large",
+        rins_core::turntable::ScheduleProblem::TooSmall => {
+            "is too small (at least 1e-6 rad/s or rad/s²)"
+        }
         rins_core::turntable::ScheduleProblem::NotUnit => "must be a unit vector (within 1e-6)",
         rins_core::turntable::ScheduleProblem::Empty => "needs at least one step",
         rins_core::turntable::ScheduleProblem::OverCapacity => "has too many steps (at most 32)",

@@ -133,35 +133,72 @@ impl Ins {
         }
         let angle_prev = self.table_angle_rad;
         self.table_angle_rad = table_angle_rad;
-        let axis = Vec3::from(self.cfg.table_axis_b);
-        let missing = copies.saturating_sub(1);
         let mut step = Step::Pending;
-        for i in 0..copies {
-            let (th, dv) = match self.prev_sample {
-                Some(prev) if i < missing => {
-                    bridge::bridged(&axis, &prev, angle_prev, table_angle_rad, i + 1, missing)
-                }
-                _ => (dtheta, dvel),
+        let missing = copies.saturating_sub(1);
+        if missing > 0 {
+            self.bridge_gap(missing, (dtheta, dvel), angle_prev, sample.dt_s, &mut step)?;
+        }
+        self.integrate(dtheta, dvel, sample.dt_s, &mut step)?;
+        self.prev_sample = Some((dtheta, dvel));
+        Ok(step)
+    }
+
+    /// Integrates `missing` rebuilt samples before `next` (see the `bridge` module): off the
+    /// hot path, so the common one-sample case stays tight.
+    #[cold]
+    #[inline(never)]
+    fn bridge_gap(
+        &mut self,
+        missing: u32,
+        next: (Vec3, Vec3),
+        angle_prev_rad: f64,
+        dt_s: f64,
+        step: &mut Step,
+    ) -> Result<(), InsError> {
+        let axis = Vec3::from(self.cfg.table_axis_b);
+        for j in 1..=missing {
+            let (th, dv) = match &self.prev_sample {
+                Some(prev) => bridge::bridged(
+                    &axis,
+                    prev,
+                    angle_prev_rad,
+                    self.table_angle_rad,
+                    j,
+                    missing,
+                ),
+                None => next,
             };
-            self.subs.push(th, dv, sample.dt_s);
-            self.time_s += sample.dt_s;
-            if self.subs.len() >= usize::from(self.cfg.samples_per_update) {
-                let result = self.mech.step(&self.subs.interval());
-                self.subs.clear();
-                match result {
-                    Ok(()) => {
-                        self.updates += 1;
-                        step = Step::Updated(self.solution());
-                    }
-                    Err(d) => {
-                        self.status.refused_updates = self.status.refused_updates.saturating_add(1);
-                        return Err(InsError::Diverged(d));
-                    }
+            self.integrate(th, dv, dt_s, step)?;
+        }
+        Ok(())
+    }
+
+    /// Buffers one sample and runs the update when N are in.
+    #[inline(always)]
+    fn integrate(
+        &mut self,
+        dtheta: Vec3,
+        dvel: Vec3,
+        dt_s: f64,
+        step: &mut Step,
+    ) -> Result<(), InsError> {
+        self.subs.push(dtheta, dvel, dt_s);
+        self.time_s += dt_s;
+        if self.subs.len() >= usize::from(self.cfg.samples_per_update) {
+            let result = self.mech.step(&self.subs.interval());
+            self.subs.clear();
+            match result {
+                Ok(()) => {
+                    self.updates += 1;
+                    *step = Step::Updated(self.solution());
+                }
+                Err(d) => {
+                    self.status.refused_updates = self.status.refused_updates.saturating_add(1);
+                    return Err(InsError::Diverged(d));
                 }
             }
         }
-        self.prev_sample = Some((dtheta, dvel));
-        Ok(step)
+        Ok(())
     }
 
     /// External height (m) for the held and damped vertical channels.

@@ -75,6 +75,9 @@ pub enum ScheduleProblem {
     /// Above the largest accepted value (|angle| ≤ 1000·2π, rate ≤ 100 rad/s,
     /// acceleration ≤ 1000 rad/s², dwell ≤ 1e6 s).
     TooLarge,
+    /// A rate or acceleration below 1e-6 (rad/s, rad/s²) in magnitude: its cycle would last
+    /// longer than any run (at 1e-6 rad/s one turn takes 73 days) or overflow.
+    TooSmall,
     /// The axis is zero or not of unit length within 1e-6.
     NotUnit,
     /// No segments.
@@ -110,6 +113,8 @@ const MAX_ANGLE_RAD: f64 = 1000.0 * TAU;
 const MAX_RATE_RAD_PER_S: f64 = 100.0;
 const MAX_ACCEL_RAD_PER_S2: f64 = 1000.0;
 const MAX_DWELL_S: f64 = 1e6;
+/// Smallest rate (rad/s) and acceleration (rad/s²) magnitude accepted.
+const MIN_RATE_OR_ACCEL: f64 = 1e-6;
 
 fn check(
     segment: usize,
@@ -125,6 +130,10 @@ fn check(
         low
     } else if libm::fabs(value) > max {
         ScheduleProblem::TooLarge
+    } else if matches!(field, ScheduleField::Rate | ScheduleField::Accel)
+        && libm::fabs(value) < MIN_RATE_OR_ACCEL
+    {
+        ScheduleProblem::TooSmall
     } else {
         return Ok(());
     };
