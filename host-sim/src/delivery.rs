@@ -74,6 +74,11 @@ impl Delivery {
         }
     }
 
+    /// No fault is scripted: every sample passes untouched (the loop may skip the layer).
+    pub fn is_transparent(&self) -> bool {
+        self.faults.is_empty()
+    }
+
     /// Passes the sample generated at `t_s` (its start time); appends what the loop receives
     /// to `out` (in order).
     pub fn deliver(&mut self, mut s: ImuSample, t_s: f64, out: &mut Vec<ImuSample>) {

@@ -235,6 +235,7 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
     let errors = ErrorModel::new(sc.errors, f.seed);
     let mut rig = Rig::new(sc.trajectory, table, synth, errors, dt, ts.samples_per_tick);
     let mut delivery = Delivery::new(&f.imu.faults);
+    let transparent = delivery.is_transparent();
     let mut arrived = Vec::with_capacity(2);
     let moving = !sc.trajectory.is_static();
     let needs_height = !matches!(sc.vertical, Vertical::Free);
@@ -260,7 +261,12 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
         if let Ok(a) = rig.table_mut().encoder_angle_rad() {
             angle = a;
         }
-        delivery.deliver(sample, t0, &mut arrived);
+        if transparent {
+            arrived.clear();
+            arrived.push(sample);
+        } else {
+            delivery.deliver(sample, t0, &mut arrived);
+        }
         for sample in &arrived {
             match ins.feed(sample, angle) {
                 Ok(Step::Updated(sol)) => {

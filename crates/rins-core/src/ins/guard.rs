@@ -26,8 +26,14 @@ pub fn check_sample(
         (F::Period, s.dt_s),
         (F::TableAngle, table_angle_rad),
     ];
-    if let Some((field, _)) = fields.iter().find(|(_, v)| !v.is_finite()) {
-        return Err(InsError::NonFinite { field: *field });
+    // Fast path: the sum is finite iff every term is, unless finite terms overflow it, which
+    // only the slow search below can tell (it then finds no culprit and the range check
+    // refuses the huge value).
+    let sum = tx + ty + tz + vx + vy + vz + s.dt_s + table_angle_rad;
+    if !sum.is_finite() {
+        if let Some((field, _)) = fields.iter().find(|(_, v)| !v.is_finite()) {
+            return Err(InsError::NonFinite { field: *field });
+        }
     }
     if s.dt_s <= 0.0 {
         return Err(InsError::BadPeriod { dt_s: s.dt_s });
@@ -40,6 +46,10 @@ pub fn check_sample(
     }
     let gyro_limit = cfg.gyro_range_rad_per_s * s.dt_s;
     let accel_limit = cfg.accel_range_m_per_s2 * s.dt_s;
+    let max_abs = |a: f64, b: f64, c: f64| libm::fabs(a).max(libm::fabs(b)).max(libm::fabs(c));
+    if max_abs(tx, ty, tz) <= gyro_limit && max_abs(vx, vy, vz) <= accel_limit {
+        return Ok(());
+    }
     let ranged = fields
         .iter()
         .take(6)

@@ -133,14 +133,18 @@ impl Ins {
         }
         let angle_prev = self.table_angle_rad;
         self.table_angle_rad = table_angle_rad;
-        let mut step = Step::Pending;
         let missing = copies.saturating_sub(1);
+        let mut updated = false;
         if missing > 0 {
-            self.bridge_gap(missing, (dtheta, dvel), angle_prev, sample.dt_s, &mut step)?;
+            updated = self.bridge_gap(missing, (dtheta, dvel), angle_prev, sample.dt_s)?;
         }
-        self.integrate(dtheta, dvel, sample.dt_s, &mut step)?;
+        updated |= self.integrate(dtheta, dvel, sample.dt_s)?;
         self.prev_sample = Some((dtheta, dvel));
-        Ok(step)
+        Ok(if updated {
+            Step::Updated(self.solution())
+        } else {
+            Step::Pending
+        })
     }
 
     /// Integrates `missing` rebuilt samples before `next` (see the `bridge` module): off the
@@ -153,9 +157,9 @@ impl Ins {
         next: (Vec3, Vec3),
         angle_prev_rad: f64,
         dt_s: f64,
-        step: &mut Step,
-    ) -> Result<(), InsError> {
+    ) -> Result<bool, InsError> {
         let axis = Vec3::from(self.cfg.table_axis_b);
+        let mut updated = false;
         for j in 1..=missing {
             let (th, dv) = match &self.prev_sample {
                 Some(prev) => bridge::bridged(
@@ -168,20 +172,14 @@ impl Ins {
                 ),
                 None => next,
             };
-            self.integrate(th, dv, dt_s, step)?;
+            updated |= self.integrate(th, dv, dt_s)?;
         }
-        Ok(())
+        Ok(updated)
     }
 
-    /// Buffers one sample and runs the update when N are in.
+    /// Buffers one sample and runs the update when N are in; true when it ran.
     #[inline(always)]
-    fn integrate(
-        &mut self,
-        dtheta: Vec3,
-        dvel: Vec3,
-        dt_s: f64,
-        step: &mut Step,
-    ) -> Result<(), InsError> {
+    fn integrate(&mut self, dtheta: Vec3, dvel: Vec3, dt_s: f64) -> Result<bool, InsError> {
         self.subs.push(dtheta, dvel, dt_s);
         self.time_s += dt_s;
         if self.subs.len() >= usize::from(self.cfg.samples_per_update) {
@@ -190,7 +188,7 @@ impl Ins {
             match result {
                 Ok(()) => {
                     self.updates += 1;
-                    *step = Step::Updated(self.solution());
+                    return Ok(true);
                 }
                 Err(d) => {
                     self.status.refused_updates = self.status.refused_updates.saturating_add(1);
@@ -198,7 +196,7 @@ impl Ins {
                 }
             }
         }
-        Ok(())
+        Ok(false)
     }
 
     /// External height (m) for the held and damped vertical channels.
