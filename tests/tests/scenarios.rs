@@ -18,8 +18,9 @@ fn builtin(name: &str) -> Scenario {
 #[test]
 fn zero_error_floors_over_72_hours() {
     // Issue bounds: static < 0.05 m, tilted continuous 5 °/s < 1 m, reversing 1 °/s about z
-    // < 0.05 m, moored ship < 10 m. Measured: 0, 0, 0 (position steps below one ulp of
-    // latitude), and 0.09 m for the ship (its rolling makes real coning and sculling at 100 Hz).
+    // < 0.05 m, moored ship < 10 m. Measured: 0 and 0 for static and reversing (position
+    // steps below one ulp of latitude), 2.7e-4 m for the tilted spin, and 0.09 m for the ship
+    // (its rolling makes real coning and sculling at 100 Hz).
     // The second bound of each is the sensitive one: ten times the measured value or 1 mm,
     // which the physics.md §4 trap (metres) or a table-angle rounding drift (29 m, found
     // and fixed in SimTable) would break.
