@@ -11,6 +11,7 @@
 //! | `saturated` | `samples` samples flagged SATURATED by the sensor |
 //! | `crc` | a sample flagged CRC_ERROR by the driver |
 //! | `stuck` | `samples` samples frozen at the last good values, flagged STALE by the sensor |
+//! | `frozen` | the same, but silently: status OK (the loop's frozen-data check must see it) |
 
 use rins_core::sensors::{ImuSample, ImuStatus};
 
@@ -36,6 +37,8 @@ pub enum ImuFaultKind {
     Crc,
     /// The sensor output freezes (flagged STALE).
     Stuck,
+    /// The sensor output freezes silently (status OK).
+    Frozen,
 }
 
 /// One scripted IMU fault.
@@ -137,10 +140,12 @@ impl Delivery {
                 s.status = ImuStatus(s.status.0 | ImuStatus::CRC_ERROR);
                 out.push(s);
             }
-            ImuFaultKind::Stuck => {
+            ImuFaultKind::Stuck | ImuFaultKind::Frozen => {
                 let mut frozen = self.last_good.unwrap_or(s);
                 frozen.seq = s.seq;
-                frozen.status = ImuStatus(frozen.status.0 | ImuStatus::STALE);
+                if kind == ImuFaultKind::Stuck {
+                    frozen.status = ImuStatus(frozen.status.0 | ImuStatus::STALE);
+                }
                 out.push(frozen);
             }
         }

@@ -57,6 +57,7 @@ fn imu_faults_are_refused_or_bridged_and_navigation_continues() {
         ("saturated", 5, &[("SensorFault", 5)], 5),
         ("crc", 1, &[("SensorFault", 1)], 1),
         ("stuck", 20, &[("SensorFault", 20)], 20),
+        ("frozen", 20, &[("FrozenData", 20)], 20),
     ];
     cases.par_iter().for_each(|(kind, n, want, bridged)| {
         let extra = format!("\n[[imu.faults]]\nkind = \"{kind}\"\nat_s = 3600.0\nsamples = {n}\n");

@@ -342,3 +342,36 @@ fn invalid_configurations_name_their_field() {
     let ins = Ins::new(near, init).unwrap();
     assert_eq!(ins.config().table_axis_b, [0.0, 0.0, 1.0]);
 }
+
+#[test]
+fn frozen_data_while_the_table_turns_is_refused() {
+    // `good(k)` repeats itself: at rest (angle 0) that is legitimate and accepted (the
+    // `ins()` fixture fed five of them). Once the encoder shows a turn, a bit-identical
+    // repeat of the last accepted sample is frozen data and is refused without touching the
+    // state; the next genuine sample is accepted.
+    let mut a = ins();
+    let before = a.solution();
+    let turned = 1e-3;
+    assert_eq!(
+        a.feed(&good(5), turned),
+        Err(InsError::FrozenData {
+            table_turn_rad: turned
+        })
+    );
+    assert_eq!(a.solution().nav, before.nav);
+    let mut fresh = good(5);
+    fresh.dtheta_rad[2] += 1e-12;
+    assert!(a.feed(&fresh, turned).is_ok());
+    // With the check off, the repeat is accepted.
+    let cfg = InsConfig {
+        detect_frozen: false,
+        ..InsConfig::default()
+    };
+    let init = InitialState {
+        lat_rad: 0.7,
+        ..InitialState::default()
+    };
+    let mut b = Ins::new(cfg, init).unwrap();
+    b.feed(&good(0), 0.0).unwrap();
+    assert!(b.feed(&good(1), turned).is_ok());
+}

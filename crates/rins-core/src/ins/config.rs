@@ -20,10 +20,14 @@ pub struct InsConfig {
     pub gyro_range_rad_per_s: f64,
     /// Accelerometer range per axis (m/s²); a larger increment is refused.
     pub accel_range_m_per_s2: f64,
-    /// Longest sequence gap bridged by repetition, 0 … 100 samples. With the table turning at
-    /// constant rate on a static body repetition is exact; longer gaps are refused and the
-    /// rotation during them is lost.
+    /// Longest sequence gap bridged, 0 … 100 samples (the bridge turns the last sample by the
+    /// encoder's rotation: exact for a static body at constant table rate); longer gaps are
+    /// refused and the rotation during them is lost.
     pub max_gap_fill: u8,
+    /// Refuse a sample identical bit for bit to the last accepted one while the encoder shows
+    /// the table turned by more than 1e-7 rad ([`super::InsError::FrozenData`]).
+    #[serde(default = "yes")]
+    pub detect_frozen: bool,
     /// Table axis U in b (unit within 1e-6; normalised).
     pub table_axis_b: [f64; 3],
     /// Vertical channel.
@@ -43,11 +47,16 @@ impl Default for InsConfig {
             gyro_range_rad_per_s: 7.0,
             accel_range_m_per_s2: 160.0,
             max_gap_fill: 2,
+            detect_frozen: true,
             table_axis_b: [0.0, 0.0, 1.0],
             vertical: Vertical::Hold,
             lever_arm_s_m: [0.0; 3],
         }
     }
+}
+
+fn yes() -> bool {
+    true
 }
 
 /// The initial (true or aligned) state.

@@ -76,6 +76,12 @@ pub enum InsError {
         /// Its status word.
         status: ImuStatus,
     },
+    /// The sample repeats the last accepted one bit for bit while the encoder shows the
+    /// table turned: the sensor output is frozen (a real turning IMU never repeats itself).
+    FrozenData {
+        /// Table angle turned since the last accepted sample (rad).
+        table_turn_rad: f64,
+    },
     /// The update would have produced an invalid state.
     Diverged(Diverged),
 }

@@ -58,6 +58,8 @@ pub struct Ins {
     table_rate_rad_per_s: f64,
     /// The last integrated sample (Δθ, Δv after compensation), for bridging gaps.
     prev_sample: Option<(Vec3, Vec3)>,
+    /// The last accepted sample as received, for the frozen-data check.
+    prev_raw: Option<([f64; 3], [f64; 3])>,
     status: SolutionStatus,
 }
 
@@ -88,6 +90,7 @@ impl Ins {
             table_angle_rad: init.table_angle_rad,
             table_rate_rad_per_s: init.table_rate_rad_per_s,
             prev_sample: None,
+            prev_raw: None,
             status: SolutionStatus::default(),
         })
     }
@@ -97,7 +100,11 @@ impl Ins {
     /// On `Err` nothing of the navigation state changed (see the module doc for how the
     /// sample counter recovers).
     pub fn feed(&mut self, sample: &ImuSample, table_angle_rad: f64) -> Result<Step, InsError> {
-        let checked = guard::check_sample(sample, table_angle_rad, &self.cfg, self.nominal_dt_s);
+        let mut checked =
+            guard::check_sample(sample, table_angle_rad, &self.cfg, self.nominal_dt_s);
+        if checked.is_ok() && self.cfg.detect_frozen {
+            checked = self.check_frozen(sample, table_angle_rad);
+        }
         if let Err(e) = checked {
             self.status.rejected_samples = self.status.rejected_samples.saturating_add(1);
             return Err(e);
@@ -140,11 +147,27 @@ impl Ins {
         }
         updated |= self.integrate(dtheta, dvel, sample.dt_s)?;
         self.prev_sample = Some((dtheta, dvel));
+        self.prev_raw = Some((sample.dtheta_rad, sample.dvel_m_per_s));
         Ok(if updated {
             Step::Updated(self.solution())
         } else {
             Step::Pending
         })
+    }
+
+    /// [`InsError::FrozenData`] when `sample` repeats the last accepted one bit for bit
+    /// although the table turned.
+    fn check_frozen(&self, sample: &ImuSample, table_angle_rad: f64) -> Result<(), InsError> {
+        let same = self
+            .prev_raw
+            .is_some_and(|(th, dv)| th == sample.dtheta_rad && dv == sample.dvel_m_per_s);
+        let turn = crate::turntable::angle::wrap_pi(table_angle_rad - self.table_angle_rad);
+        if same && libm::fabs(turn) > 1e-7 {
+            return Err(InsError::FrozenData {
+                table_turn_rad: turn,
+            });
+        }
+        Ok(())
     }
 
     /// Integrates `missing` rebuilt samples before `next` (see the `bridge` module): off the
