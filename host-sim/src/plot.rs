@@ -32,6 +32,20 @@ const COLOURS: [RGBColor; 6] = [
     RGBColor(23, 190, 207),
 ];
 
+/// A y tick: plain decimals in [1e-3, 1e5), scientific outside; 0 for values that are zero
+/// to within 1e-9 of the axis span (rounding of the tick positions).
+fn tick_label(v: f64, span: f64) -> String {
+    let a = v.abs();
+    if a <= 1e-9 * span {
+        "0".into()
+    } else if (1e-3..1e5).contains(&a) {
+        let s = format!("{v:.4}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        format!("{v:.2e}")
+    }
+}
+
 /// Draws `panels` stacked vertically into the PNG `path` (written via a temporary name).
 pub fn draw(path: &Path, title: &str, panels: &[Panel]) -> Result<(), String> {
     let tmp = path.with_extension("tmp.png");
@@ -78,7 +92,7 @@ pub fn draw(path: &Path, title: &str, panels: &[Panel]) -> Result<(), String> {
                 .configure_mesh()
                 .x_desc("time (h)")
                 .y_desc(p.y_label.as_str())
-                .y_label_formatter(&|v| format!("{v:.3e}"))
+                .y_label_formatter(&|v| tick_label(*v, y1 - y0))
                 .draw()
                 .map_err(|e| e.to_string())?;
             for (i, s) in p.series.iter().enumerate() {
