@@ -139,14 +139,8 @@ mod app {
             defmt::warn!("table fault {}", f);
         }
         let overrun = tick.interrupt_pending();
-        health.lock(|h| {
-            h.control_ticks = h.control_ticks.saturating_add(1);
-            h.table_mode = Some(report.mode);
-            h.table_faults = ctl.faults();
-            if overrun {
-                h.control_overruns = h.control_overruns.saturating_add(1);
-            }
-        });
+        let faults = ctl.faults();
+        health.lock(|h| table::record(h, &report, faults, overrun));
     }
 
     #[task(priority = 1, local = [uart, seq: u32 = 0])]
