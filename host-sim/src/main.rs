@@ -180,6 +180,12 @@ fn main() -> ExitCode {
                         return ExitCode::FAILURE;
                     }
                     let s = &o.summary;
+                    if s.steps < s.steps_expected {
+                        eprintln!(
+                            "warning: {} of {} updates ran ({} samples refused); see summary.json",
+                            s.steps, s.steps_expected, s.counters.refused_samples
+                        );
+                    }
                     println!(
                         "{}: {} h, {} updates in {:.2} s; final dlat {:.4} arcmin, dlon {:.4} arcmin, dpos {:.1} m; max dpos {:.1} m -> {}",
                         s.name,
@@ -199,6 +205,11 @@ fn main() -> ExitCode {
                     ExitCode::from(2)
                 }
             }
+        }
+        Command::Paper { out, hours } if !(hours.is_finite() && hours > 0.0 && hours <= 1000.0) => {
+            let _ = out;
+            eprintln!("error: --hours must be in (0, 1000]");
+            ExitCode::from(2)
         }
         Command::Paper { out, hours } => match paper::run_paper(&out, hours, cli.quiet) {
             Ok(report) => {
@@ -302,6 +313,14 @@ fn main() -> ExitCode {
             axis,
             table_rate_deg_per_s,
         } => {
+            if !(hours.is_finite() && hours > 0.0 && hours <= 1000.0) {
+                eprintln!("error: --hours must be in (0, 1000]");
+                return ExitCode::from(2);
+            }
+            if !(rate_hz.is_finite() && rate_hz > 0.0 && rate_hz <= 10_000.0) {
+                eprintln!("error: --rate-hz must be in (0, 10000]");
+                return ExitCode::from(2);
+            }
             let axis_b = match axis.as_slice() {
                 [x, y, z] => [*x, *y, *z],
                 _ => {

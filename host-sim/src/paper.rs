@@ -3,16 +3,16 @@
 //!
 //! Prediction: the longitude error grows at the component of the cycle-averaged n-frame
 //! drift along the Earth's spin axis, `δλ(t) ≈ (ε̄^n·[0, cos L, sin L])·t`, where
-//! `ε̄^n = C_b^n·(⟨C_s^b⟩ε + ⟨θ̇C_s^b⟩δK·U + ⟨C_s^b δK C_b^s⟩ω_ie^b)`: the constant drift that
-//! survives modulation, the scale-factor error on the table rate, and the scale-factor error
-//! on the Earth rate. The first two come from the core's `modulation::Residuals`, the third
+//! `ε̄^n = C_b^n·(⟨C_s^b⟩ε + ⟨θ̇C_s^b⟩M·U + ⟨C_s^b M C_b^s⟩ω_ie^b)` (M = δK + E, scale factor and
+//! misalignment): the constant drift that survives modulation, the gyro error matrix on the
+//! table rate, and on the Earth rate. The first two come from the core's `modulation::Residuals`, the third
 //! from a 4096-point average over one cycle of the profile.
 
 use std::fmt::Write as _;
 use std::path::Path;
 use std::sync::Mutex;
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 use rayon::prelude::*;
 use rins_core::attitude::rodrigues;
 use rins_core::earth::{omega_ie_n, radii_m};
@@ -138,7 +138,8 @@ pub struct CaseReport {
 /// The first-order secular longitude rate (rad/s) of a scenario (module doc).
 pub fn predicted_dlon_rate(sc: &Scenario) -> f64 {
     let g = &sc.errors.gyro;
-    let dk = Matrix3::from_diagonal(&g.matrix.diagonal());
+    // The whole gyro error matrix M (scale factor and misalignment) acts on the Earth rate.
+    let dk = g.matrix;
     let res = Residuals::of(
         &sc.table.schedule,
         &SensorErrors {

@@ -98,6 +98,9 @@ pub struct Summary {
     pub seed: u64,
     /// Navigation updates run.
     pub steps: u64,
+    /// Updates a run without lost samples makes (samples / N); fewer means samples were
+    /// refused and not bridged.
+    pub steps_expected: u64,
     /// IMU samples simulated.
     pub samples: u64,
     /// Wall time of the run (s); the only field that differs between identical runs.
@@ -330,6 +333,7 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
             samples_per_update: f.samples_per_update,
             seed: f.seed,
             steps: sol.updates,
+            steps_expected: total / u64::from(f.samples_per_update),
             samples: total,
             wall_s: start.elapsed().as_secs_f64(),
             final_: fin,

@@ -171,3 +171,20 @@ fn listing_and_design_commands() {
     ]);
     assert_eq!(code, 2, "{err}");
 }
+
+#[test]
+fn out_of_range_hours_exit_2() {
+    for args in [
+        ["static", "--hours", "nan"],
+        ["static", "--hours", "1e12"],
+        ["paper", "--hours", "0"],
+    ] {
+        let mut a: Vec<&str> = args.to_vec();
+        if a[0] == "paper" {
+            a.extend(["--out", "/tmp/rins-cli-never"]);
+        }
+        let (code, _, err) = rins_sim(&a);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains("--hours"), "{err}");
+    }
+}

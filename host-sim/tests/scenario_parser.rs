@@ -140,3 +140,28 @@ fn axes_off_unit_length_are_refused_and_near_unit_ones_normalised() {
     let s = parse(&src, "near.toml").unwrap();
     assert!((s.table.schedule.axis_b().norm() - 1.0).abs() < 1e-15);
 }
+
+#[test]
+fn table_faults_and_motion_amplitudes_are_validated() {
+    // Found in review: these were accepted and the run reported a perfect 0 m.
+    for (extra, needle) in [
+        (
+            "\n[[table.faults]]\nkind = \"runaway\"\nat_s = 10.0\nrate_deg_per_s = inf\n",
+            "rate_deg_per_s",
+        ),
+        (
+            "\n[[table.faults]]\nkind = \"encoder-jump\"\nat_s = 10.0\nby_deg = inf\n",
+            "by_deg",
+        ),
+        ("\n[[table.faults]]\nkind = \"stall\"\nat_s = nan\n", "at_s"),
+    ] {
+        let e = bad(&format!("{GOOD}{extra}"));
+        assert_eq!(e.key, "table.faults", "{e}");
+        assert!(e.message.contains(needle), "{e}");
+    }
+    let ship = include_str!("../scenarios/ship-moored.toml")
+        .replace("yaw = [1.5, 13.0]", "yaw = [1e300, 2.0]");
+    let e = bad(&ship);
+    assert_eq!(e.key, "trajectory.yaw", "{e}");
+    assert_eq!(e.line, line_of(&ship, "yaw = [1e300"));
+}

@@ -77,7 +77,8 @@ fn imu_faults_are_refused_or_bridged_and_navigation_continues() {
             "{kind}: {c:?}"
         );
         assert_eq!(c.filled_samples, *bridged, "{kind}: {c:?}");
-        // Bridging repeats the next sample: exact for a constant table rate on a static body,
+        // Bridging turns the last sample by the encoder's rotation: exact for a constant table
+        // rate on a static body,
         // so the run stays at the zero-error floor. Bound 1 cm over the next hour (a lost
         // 0.01 s of 5 °/s rotation would tilt the solution by 3″ and cost ~10 m).
         let m = after_fault_m(&o);
@@ -162,7 +163,10 @@ fn table_faults_enter_the_safe_state_and_navigation_continues_unmodulated() {
         // (stall, driver, encoder faults); a runaway keeps modulating (11 m).
         let m = after_fault_m(&o);
         println!("table fault {want:?} at {t:.3} s: max δp in the next hour {m:.0} m (healthy {clean_m:.0} m)");
-        assert!(m < clean_m + 2100.0, "{spec}: {m} m");
+        // A runaway keeps the IMU turning, so it stays modulated: its own bound, clean + 50 m
+        // (measured +3 m).
+        let bound = if *want == TableFault::Overspeed { clean_m + 50.0 } else { clean_m + 2100.0 };
+        assert!(m < bound, "{spec}: {m} m");
     });
 }
 

@@ -104,6 +104,16 @@ fn same_scenario_and_seed_give_the_same_bits() {
             "bias_ug = [50.0, 50.0, 50.0]\nvrw_ug_per_sqrt_hz = [10.0, 10.0, 10.0]\nbias_instability_ug = [5.0, 5.0, 5.0]\nbias_correlation_s = 600.0\nquantisation_m_per_s = 1e-5\nlever_arm_m = [0.05, 0.02, 0.0]\n",
         )
         .replace("[table]\n", "[table]\nencoder_bits = 22\nencoder_error_arcsec = 2.0\n");
+    // Each replacement must have hit its template text, or the noise it claims is not on.
+    for key in [
+        "misalignment_arcsec = [2.0",
+        "arw_deg_per_sqrt_h",
+        "bias_instability_ug",
+        "lever_arm_m",
+        "encoder_bits = 22",
+    ] {
+        assert!(src.contains(key), "{key} was not switched on");
+    }
     let sc = scenario::parse(&src, "noisy.toml").unwrap();
     let bytes = |o: &RunOutput| {
         let mut s = o.summary.clone();

@@ -48,6 +48,11 @@ fn every_paper_case_for_72_hours_with_faults_sprinkled_in() {
         ) + &sprinkled();
         let sc = parse(&src, name).unwrap();
         let a = run(&sc, &mut |_, _| {}).unwrap();
+        let clean_src = builtin::source(name).unwrap().replace(
+            "vertical = \"hold\"",
+            "vertical = \"hold\"\nmax_gap_fill = 20",
+        );
+        let clean = run(&parse(&clean_src, name).unwrap(), &mut |_, _| {}).unwrap();
         let c = &a.summary.counters;
         // 23 faulty samples injected; the loop refused the corrupt ones (duplicate, swap's
         // late twin, nan, inf, crc, 4 saturated, 10 stuck = 19), bridged every gap, and ran
@@ -66,6 +71,16 @@ fn every_paper_case_for_72_hours_with_faults_sprinkled_in() {
                 "{name}: {ours} vs {pred}"
             );
         }
+        // Against the same case without faults: the bridged gaps are exact for a static body
+        // at constant table rate, so the faults must cost (almost) nothing: 1e-4′ of final
+        // longitude (0.14 m here) and 1 cm of peak position error.
+        let clean_dlon = clean.summary.final_.dlon_arcmin;
+        assert!(
+            (ours - clean_dlon).abs() < 1e-4,
+            "{name}: {ours} vs clean {clean_dlon}"
+        );
+        let (pa, pc) = (a.summary.max_abs.dpos_m, clean.summary.max_abs.dpos_m);
+        assert!((pa - pc).abs() < 0.01, "{name}: max δp {pa} vs clean {pc}");
         // Same seed, same bits.
         let b = run(&sc, &mut |_, _| {}).unwrap();
         assert_eq!(bits(&a), bits(&b), "{name}: not deterministic");

@@ -60,9 +60,9 @@ fn every_sample_count_while_spinning() {
     // T⁴ under constant-rate spin (its residual scales as h⁵); the cross-with-last sculling
     // weights of N = 1, 3, 4, 5 leave a T⁴ term (∝ h⁴, checked in 40-digit arithmetic):
     // 0.2, 1.0, 3.4, ~8 nm/s² at 100 Hz, a Schuler position amplitude ∇·R/g of 0.1 to 6 mm.
-    // Measured peaks: 0.45, 0.3, 1.6, 5.3, 11.9 mm. Bounds: twice the measured peak, which
+    // Measured peaks: 0.29, 0 (below one ulp of latitude), 1.6, 5.3, 11.9 mm. Bounds: twice the measured peak, which
     // is still 250× below the 3 m that the trap costs without the second-order terms.
-    let bounds_m = [1e-3, 1e-3, 4e-3, 1.1e-2, 2.4e-2];
+    let bounds_m = [6e-4, 1e-3, 4e-3, 1.1e-2, 2.4e-2];
     for (n, bound) in (1..=5).zip(bounds_m) {
         let o = run(6.0, n, TILTED, 5.0);
         assert!(o.max_dpos_m < bound, "N = {n}: {o:?}");

@@ -79,9 +79,10 @@ fn two_sample_coning_residual_matches_theory() {
     let t = 2.0 * h;
     let theory = cone.alpha.powi(2) * cone.omega * (cone.omega * t).powi(4) / 960.0;
     let got = cone.drift_rate(h, 2, 500, true);
-    // 20 %: the issue's bound; the leading-order formula is expected within ~2 % here.
+    // Measured within 1 %; the next series term is 1.2 %, so 3 % (the issue allowed 20 %):
+    // a wrong coefficient (1/900 instead of 1/960 is 7 %) fails.
     assert!(
-        (got / theory - 1.0).abs() < 0.2,
+        (got / theory - 1.0).abs() < 0.03,
         "drift {got:e} rad/s vs theory {theory:e}"
     );
     let uncompensated = cone.drift_rate(h, 2, 500, false);
@@ -108,8 +109,9 @@ fn three_sample_residual_matches_theory_and_four_is_lower() {
     for (i, c) in [1.0 / 30.0, 3.0 / 280.0].iter().enumerate() {
         let n = i + 2;
         let theory = cone.alpha.powi(2) * c * x.powi(2 * n as i32 + 1) / (0.01 * n as f64);
+        // Measured within 1 % (N = 2) and 3 % (N = 3); bound 5 %.
         assert!(
-            (rates[i] / theory - 1.0).abs() < 0.2,
+            (rates[i] / theory - 1.0).abs() < 0.05,
             "N = {n}: {:e} vs {theory:e}",
             rates[i]
         );

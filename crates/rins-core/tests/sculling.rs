@@ -64,8 +64,9 @@ fn two_sample_sculling_residual_matches_theory() {
     let got = drift_rate(alpha, a, omega, 500, true);
     // The algorithm under-integrates the rectification: the error is negative.
     assert!(got < 0.0, "{got:e}");
+    // Measured within 1 %, next term 1.2 %: bound 3 % (a 7 % coefficient error fails).
     assert!(
-        (got.abs() / theory - 1.0).abs() < 0.2,
+        (got.abs() / theory - 1.0).abs() < 0.03,
         "drift {got:e} m/s² vs theory {theory:e}"
     );
     let uncompensated = drift_rate(alpha, a, omega, 500, false);

@@ -298,7 +298,8 @@ pub struct Nav {
     /// Compensate the lever arm (`accel.lever_arm_m`) in the loop.
     #[serde(default = "yes")]
     pub compensate_lever_arm: bool,
-    /// Longest IMU sequence gap bridged by repeating the next sample (0 … 100).
+    /// Longest IMU sequence gap bridged (0 … 100): the last sample turned by the encoder's
+    /// table rotation over the gap (rins-core's `ins::bridge`).
     #[serde(default = "two")]
     pub max_gap_fill: u8,
 }

@@ -339,6 +339,18 @@ pub(crate) fn resolve(f: ScenarioFile, src: &str, file: &str) -> Result<Scenario
             k,
             "needs [amplitude, period_s] with a period ≥ 2 s",
         )?;
+        // Roll and pitch within ±45°, yaw within ±180°, displacements within ±100 m.
+        let max = match k {
+            "roll" | "pitch" => 45.0,
+            "yaw" => 180.0,
+            _ => 100.0,
+        };
+        ctx.check(
+            sine[0].abs() <= max,
+            tt,
+            k,
+            &format!("amplitude must be within ±{max}"),
+        )?;
     }
     let v = tr.speed_m_per_s;
     ctx.check(
@@ -443,6 +455,31 @@ pub(crate) fn resolve(f: ScenarioFile, src: &str, file: &str) -> Result<Scenario
     ctx.check(t.encoder_bits <= 31, tb, "encoder_bits", "must be 0 … 31")?;
     ctx.finite(&[t.encoder_error_arcsec], tb, "encoder_error_arcsec")?;
     ctx.finite(&[t.start_angle_deg], tb, "start_angle_deg")?;
+    for (i, fault) in t.faults.iter().enumerate() {
+        use crate::table::ScriptedFault as S;
+        let (at, extra) = match *fault {
+            S::Stall { at_s } | S::DriverFault { at_s } | S::DeadEncoder { at_s } => (at_s, None),
+            S::EncoderJump { at_s, by_deg } => (at_s, Some(("by_deg", by_deg, 360.0))),
+            S::Runaway {
+                at_s,
+                rate_deg_per_s,
+            } => (at_s, Some(("rate_deg_per_s", rate_deg_per_s, 1000.0))),
+        };
+        ctx.check(
+            at.is_finite() && at >= 0.0,
+            tb,
+            "faults",
+            &format!("fault {}: at_s must be finite and ≥ 0", i + 1),
+        )?;
+        if let Some((name, v, max)) = extra {
+            ctx.check(
+                v.is_finite() && v.abs() <= max,
+                tb,
+                "faults",
+                &format!("fault {}: {name} must be finite and within ±{max}", i + 1),
+            )?;
+        }
+    }
     let nav = &f.nav;
     ctx.check(
         nav.max_gap_fill <= 100,
