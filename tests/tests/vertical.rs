@@ -80,12 +80,11 @@ fn held_channel_stays_at_the_reference() {
 
 #[test]
 fn loop_object_stays_small() {
-    // Pinned footprint: 752 bytes measured on x86-64 (the same on thumbv7em, f64-aligned):
+    // Pinned footprint: 720 bytes measured on x86-64 (the same on thumbv7em, f64-aligned):
     // 608 for issue 2's loop, +32 for the lever arm and table rate, +56 for the last sample
-    // kept to bridge gaps, +56 for the last raw sample (frozen-data check). Growth over 10 %
-    // fails.
+    // kept to bridge gaps, +24 for its raw Δv (frozen-data check). Growth over 10 % fails.
     assert!(
-        std::mem::size_of::<Ins>() <= 827,
+        std::mem::size_of::<Ins>() <= 792,
         "{}",
         std::mem::size_of::<Ins>()
     );

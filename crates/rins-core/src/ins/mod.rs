@@ -58,8 +58,9 @@ pub struct Ins {
     table_rate_rad_per_s: f64,
     /// The last integrated sample (Δθ, Δv after compensation), for bridging gaps.
     prev_sample: Option<(Vec3, Vec3)>,
-    /// The last accepted sample as received, for the frozen-data check.
-    prev_raw: Option<([f64; 3], [f64; 3])>,
+    /// Δv of the last accepted sample as received (before the lever-arm compensation), for
+    /// the frozen-data check; its Δθ is `prev_sample.0`.
+    prev_raw_dvel: [f64; 3],
     status: SolutionStatus,
 }
 
@@ -90,7 +91,7 @@ impl Ins {
             table_angle_rad: init.table_angle_rad,
             table_rate_rad_per_s: init.table_rate_rad_per_s,
             prev_sample: None,
-            prev_raw: None,
+            prev_raw_dvel: [0.0; 3],
             status: SolutionStatus::default(),
         })
     }
@@ -147,7 +148,7 @@ impl Ins {
         }
         updated |= self.integrate(dtheta, dvel, sample.dt_s)?;
         self.prev_sample = Some((dtheta, dvel));
-        self.prev_raw = Some((sample.dtheta_rad, sample.dvel_m_per_s));
+        self.prev_raw_dvel = sample.dvel_m_per_s;
         Ok(if updated {
             Step::Updated(self.solution())
         } else {
@@ -158,9 +159,9 @@ impl Ins {
     /// [`InsError::FrozenData`] when `sample` repeats the last accepted one bit for bit
     /// although the table turned.
     fn check_frozen(&self, sample: &ImuSample, table_angle_rad: f64) -> Result<(), InsError> {
-        let same = self
-            .prev_raw
-            .is_some_and(|(th, dv)| th == sample.dtheta_rad && dv == sample.dvel_m_per_s);
+        let same = self.prev_sample.is_some_and(|(th, _)| {
+            th == Vec3::from(sample.dtheta_rad) && self.prev_raw_dvel == sample.dvel_m_per_s
+        });
         let turn = crate::turntable::angle::wrap_pi(table_angle_rad - self.table_angle_rad);
         if same && libm::fabs(turn) > 1e-7 {
             return Err(InsError::FrozenData {
