@@ -10,18 +10,9 @@ const Z: [f64; 3] = [0.0, 0.0, 1.0];
 
 /// (rate, accel) limit of segment `i`; (0, 0) for a dwell.
 fn limits(s: &Schedule, i: u8) -> (f64, f64) {
-    match s.segments().get(usize::from(i)) {
-        Some(Segment::Rotate {
-            rate_rad_per_s,
-            accel_rad_per_s2,
-            ..
-        })
-        | Some(Segment::Continuous {
-            rate_rad_per_s,
-            accel_rad_per_s2,
-        }) => (rate_rad_per_s.abs(), *accel_rad_per_s2),
-        _ => (0.0, 0.0),
-    }
+    s.segments()
+        .get(usize::from(i))
+        .map_or((0.0, 0.0), Segment::limits)
 }
 
 fn segment() -> impl Strategy<Value = Segment> {

@@ -118,18 +118,9 @@ fn segment_valid(seg: &Segment) -> bool {
 
 /// Rate and acceleration limits of segment `i` (0 for a dwell).
 fn limits(s: &Schedule, i: u8) -> (f64, f64) {
-    match s.segments().get(usize::from(i)) {
-        Some(Segment::Rotate {
-            rate_rad_per_s,
-            accel_rad_per_s2,
-            ..
-        })
-        | Some(Segment::Continuous {
-            rate_rad_per_s,
-            accel_rad_per_s2,
-        }) => (rate_rad_per_s.abs(), *accel_rad_per_s2),
-        _ => (0.0, 0.0),
-    }
+    s.segments()
+        .get(usize::from(i))
+        .map_or((0.0, 0.0), Segment::limits)
 }
 
 /// A schedule-valid segment list of 1…=MAX_SEGMENTS entries over wide ranges (log-uniform

@@ -44,6 +44,24 @@ pub enum Segment {
     },
 }
 
+impl Segment {
+    /// The (rate, acceleration) limits of the segment, magnitudes; (0, 0) for a dwell.
+    pub fn limits(&self) -> (f64, f64) {
+        match *self {
+            Self::Rotate {
+                rate_rad_per_s,
+                accel_rad_per_s2,
+                ..
+            }
+            | Self::Continuous {
+                rate_rad_per_s,
+                accel_rad_per_s2,
+            } => (libm::fabs(rate_rad_per_s), accel_rad_per_s2),
+            Self::Dwell { .. } => (0.0, 0.0),
+        }
+    }
+}
+
 /// Which part of a schedule is wrong.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
@@ -344,12 +362,7 @@ impl Schedule {
 
     /// Largest rate limit of any segment (rad/s); 0 for a pure dwell.
     pub fn max_rate_rad_per_s(&self) -> f64 {
-        self.segments.iter().fold(0.0, |m, s| match *s {
-            Segment::Rotate { rate_rad_per_s, .. } | Segment::Continuous { rate_rad_per_s, .. } => {
-                m.max(libm::fabs(rate_rad_per_s))
-            }
-            Segment::Dwell { .. } => m,
-        })
+        self.segments.iter().fold(0.0, |m, s| m.max(s.limits().0))
     }
 }
 
