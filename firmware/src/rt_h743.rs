@@ -17,14 +17,14 @@ use panic_probe as _;
 
 #[rtic::app(device = rins_firmware::pac, peripherals = false, dispatchers = [UART4, UART5])]
 mod app {
-    use rins_firmware::app::{control as table, nav::NavLoop, scenario};
+    use rins_firmware::app::{control as table, downlink, nav::NavLoop, scenario};
     use rins_firmware::board::stm32h743::{Board, DataReady, Pin, SpiDev, Tim2Step, Tim6, Usart3};
     use rins_firmware::drivers::encoder::Encoder;
     use rins_firmware::drivers::imu::Imu;
     use rins_firmware::drivers::motor::{Servo, ServoConfig, StepDir, StepDirConfig};
     use rins_firmware::rins_core::ins::Solution;
     use rins_firmware::rins_core::turntable::{TableController, TableMode};
-    use rins_firmware::rins_telemetry::{write_frame, Frame, Message, StatusReport};
+    use rins_firmware::rins_telemetry::StatusReport;
 
     type Drive = StepDir<Pin, Pin, Pin, Tim2Step>;
 
@@ -146,14 +146,6 @@ mod app {
     #[task(priority = 1, local = [uart, seq: u32 = 0])]
     async fn telemetry(cx: telemetry::Context, sample: u32, sol: Solution, status: StatusReport) {
         let telemetry::LocalResources { uart, seq, .. } = cx.local;
-        for msg in [Message::Solution(sol), Message::Status(status)] {
-            let frame = Frame {
-                seq: *seq,
-                sample,
-                msg,
-            };
-            *seq = seq.wrapping_add(1);
-            let _ = write_frame(uart, &frame);
-        }
+        let _ = downlink::send_pair(uart, seq, sample, sol, status);
     }
 }

@@ -45,14 +45,16 @@ fn print_line<const N: usize>(f: impl FnOnce(&mut report::Line<N>) -> core::fmt:
 mod app {
     use super::{print_line, CLOCK};
     use cortex_m_semihosting::{debug, heprintln};
-    use rins_firmware::app::{control as table, nav::NavLoop, report, scenario, selfcheck};
+    use rins_firmware::app::{
+        control as table, downlink, nav::NavLoop, report, scenario, selfcheck,
+    };
     use rins_firmware::board::mps2::{ApbTimer, Peripherals, Uart, SYSCLK_HZ};
     use rins_firmware::drivers::encoder::Encoder;
     use rins_firmware::drivers::imu::Imu;
     use rins_firmware::drivers::motor::{Servo, ServoConfig};
     use rins_firmware::rins_core::ins::Solution;
     use rins_firmware::rins_core::turntable::{TableController, TableMode};
-    use rins_firmware::rins_telemetry::{write_frame, Frame, Message, StatusReport};
+    use rins_firmware::rins_telemetry::StatusReport;
     use rins_firmware::sim::{drive::SimDrive, encoder::SimEncoder, imu::SimImu};
 
     const IMU_PERIOD_TICKS: u32 = SYSCLK_HZ / scenario::IMU_RATE_HZ;
@@ -219,16 +221,8 @@ mod app {
     #[task(priority = 1, local = [uart, seq: u32 = 0])]
     async fn telemetry(cx: telemetry::Context, sample: u32, sol: Solution, status: StatusReport) {
         let telemetry::LocalResources { uart, seq, .. } = cx.local;
-        for msg in [Message::Solution(sol), Message::Status(status)] {
-            let frame = Frame {
-                seq: *seq,
-                sample,
-                msg,
-            };
-            *seq = seq.wrapping_add(1);
-            if write_frame(uart, &frame).is_err() {
-                defmt::error!("telemetry frame too long");
-            }
+        if !downlink::send_pair(uart, seq, sample, sol, status) {
+            defmt::error!("telemetry frame too long");
         }
         if sample == scenario::TOTAL_SAMPLES && finish::spawn(sol, status).is_err() {
             fail("finish spawned twice");

@@ -4,6 +4,7 @@
 //! target's numbers bit for bit.
 
 pub mod control;
+pub mod downlink;
 pub mod nav;
 pub mod replay;
 pub mod report;
