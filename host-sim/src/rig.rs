@@ -28,6 +28,8 @@ pub struct Rig {
     k: u64,
     /// Sample index within the servo tick (k mod samples_per_tick).
     j: u32,
+    /// The last sample delivered.
+    sample: ImuSample,
 }
 
 impl Rig {
@@ -49,6 +51,13 @@ impl Rig {
             samples_per_tick: samples_per_tick.max(1),
             k: 0,
             j: 0,
+            sample: ImuSample {
+                dtheta_rad: [0.0; 3],
+                dvel_m_per_s: [0.0; 3],
+                dt_s,
+                seq: 0,
+                status: ImuStatus::OK,
+            },
         }
     }
 
@@ -82,19 +91,44 @@ impl Rig {
         self.k
     }
 
+    /// The last sample delivered by [`Self::next_sample`].
+    pub fn sample(&self) -> &ImuSample {
+        &self.sample
+    }
+
     /// The next sample, without the `ImuSensor` wrapping.
+    #[inline]
     pub fn next_increments(&mut self) -> (Vec3, Vec3) {
+        let s = self.next_sample();
+        (Vec3::from(s.dtheta_rad), Vec3::from(s.dvel_m_per_s))
+    }
+
+    /// The next sample, kept in the rig: the loop reads it in place (a copy of it, just
+    /// written, would wait on store forwarding every sample).
+    #[inline]
+    pub fn next_sample(&mut self) -> &ImuSample {
         let m = self.table.motion();
-        let tau = f64::from(self.j) * self.dt_s;
-        let a = m.accel_rad_per_s2;
-        let sub = TickMotion {
-            theta0_rad: m.theta0_rad + tau * (m.rate0_rad_per_s + 0.5 * a * tau),
-            rate0_rad_per_s: m.rate0_rad_per_s + a * tau,
-            accel_rad_per_s2: a,
+        let sub = if self.j == 0 {
+            m
+        } else {
+            let tau = f64::from(self.j) * self.dt_s;
+            let a = m.accel_rad_per_s2;
+            TickMotion {
+                theta0_rad: m.theta0_rad + tau * (m.rate0_rad_per_s + 0.5 * a * tau),
+                rate0_rad_per_s: m.rate0_rad_per_s + a * tau,
+                accel_rad_per_s2: a,
+            }
         };
         let t0 = self.k as f64 * self.dt_s;
-        let (dth, dv) = self.synth.increments(&self.traj, t0, self.dt_s, &sub);
-        let out = self.errors.apply(dth, dv, self.dt_s);
+        let (dth, dv) = self.synth.increments(&self.traj, t0, self.dt_s, sub);
+        let (dtheta_rad, dvel_m_per_s) = self.errors.measure(dth, dv, self.dt_s);
+        self.sample = ImuSample {
+            dtheta_rad,
+            dvel_m_per_s,
+            dt_s: self.dt_s,
+            seq: self.k as u32,
+            status: ImuStatus::OK,
+        };
         self.k += 1;
         self.j += 1;
         if self.j == self.samples_per_tick {
@@ -103,22 +137,15 @@ impl Rig {
         } else {
             self.table.set_time_in_tick(f64::from(self.j) * self.dt_s);
         }
-        out
+        &self.sample
     }
 }
 
 impl ImuSensor for Rig {
     type Error = Infallible;
 
+    #[inline]
     fn read_sample(&mut self) -> Result<ImuSample, Infallible> {
-        let seq = self.k as u32;
-        let (dth, dv) = self.next_increments();
-        Ok(ImuSample {
-            dtheta_rad: [dth.x, dth.y, dth.z],
-            dvel_m_per_s: [dv.x, dv.y, dv.z],
-            dt_s: self.dt_s,
-            seq,
-            status: ImuStatus::OK,
-        })
+        Ok(*self.next_sample())
     }
 }

@@ -5,9 +5,9 @@ use std::time::Instant;
 
 use rins_core::attitude::Euler;
 use rins_core::earth::radii_m;
-use rins_core::ins::{InitialState, Ins, InsConfig, Solution, Step};
+use rins_core::ins::{InitialState, Ins, InsConfig, InsError, Solution, Step};
 use rins_core::motor::MotorDriver;
-use rins_core::sensors::ImuSensor;
+use rins_core::sensors::ImuSample;
 use rins_core::strapdown::Vertical;
 use rins_core::turntable::{ControllerConfig, TableController, TableFault, TableMode};
 use serde::Serialize;
@@ -244,72 +244,48 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
     let needs_height = !matches!(sc.vertical, Vertical::Free);
     // Radii at the true latitude for the position error (re-evaluated when moving).
     let r0 = radii_m(truth0.lat_rad.sin());
-    let (mut rm, mut rn_cos) = (r0.meridian_m, r0.prime_vertical_m * truth0.lat_rad.cos());
+    let (rm, rn_cos) = (r0.meridian_m, r0.prime_vertical_m * truth0.lat_rad.cos());
     let mut counters = Counters::default();
     let mut rows = Vec::new();
     let mut next_row_s = 0.0;
     let mut max_abs = PositionErrors::default();
-    let mut last = None;
+    let mut last: Option<PositionErrors> = None;
     rows.push(row(&ins.solution(), &truth0, &PositionErrors::default()));
     next_row_s += f.csv_interval_s;
+    let mut rec = Recorder {
+        sc,
+        moving,
+        needs_height,
+        truth0,
+        rm,
+        rn_cos,
+        dt,
+        csv_interval_s: f.csv_interval_s,
+        next_row_s,
+        max_abs: &mut max_abs,
+        rows: &mut rows,
+        counters: &mut counters,
+        last: &mut last,
+    };
     for k in 0..total {
         if rig.at_tick_start() {
             let rep = ctl.tick(rig.table_mut());
             if let Some(fault) = rep.new_fault {
-                counters.table_faults.push((rig.time_s(), fault));
+                rec.counters.table_faults.push((rig.time_s(), fault));
             }
         }
         let t0 = rig.time_s();
-        let sample = rig.read_sample().unwrap_or_else(|e| match e {});
+        rig.next_sample();
         if let Ok(a) = rig.table_mut().encoder_angle_rad() {
             angle = a;
         }
+        let is_last = k + 1 == total;
         if transparent {
-            arrived.clear();
-            arrived.push(sample);
+            rec.feed(&mut ins, rig.sample(), angle, is_last);
         } else {
-            delivery.deliver(sample, t0, &mut arrived);
-        }
-        for sample in &arrived {
-            match ins.feed(sample, angle) {
-                Ok(Step::Updated(sol)) => {
-                    let truth = if moving {
-                        let t = sc.trajectory.at(sol.time_s);
-                        let r = radii_m(t.lat_rad.sin());
-                        rm = r.meridian_m;
-                        rn_cos = r.prime_vertical_m * t.lat_rad.cos();
-                        if needs_height {
-                            let _ = ins.set_height_reference(t.height_m);
-                        }
-                        t
-                    } else {
-                        truth0
-                    };
-                    let e = position_errors(&sol, &truth, rm, rn_cos);
-                    max_abs.dlat_arcmin = max_abs.dlat_arcmin.max(e.dlat_arcmin.abs());
-                    max_abs.dlon_arcmin = max_abs.dlon_arcmin.max(e.dlon_arcmin.abs());
-                    max_abs.dpos_m = max_abs.dpos_m.max(e.dpos_m);
-                    if sol.time_s >= next_row_s - 0.5 * dt || k + 1 == total {
-                        rows.push(row(&sol, &truth, &e));
-                        next_row_s += f.csv_interval_s;
-                    }
-                    last = Some((sol, e));
-                }
-                Ok(Step::Pending) => {}
-                Err(e) => {
-                    counters.refused_samples += 1;
-                    let name = format!("{e:?}");
-                    let kind = name.split([' ', '(', '{']).next().unwrap_or("").to_string();
-                    match counters
-                        .refused_by_kind
-                        .iter_mut()
-                        .find(|(n, _)| *n == kind)
-                    {
-                        Some((_, c)) => *c += 1,
-                        None => counters.refused_by_kind.push((kind, 1)),
-                    }
-                    counters.last_error = Some(name);
-                }
+            delivery.deliver(*rig.sample(), t0, &mut arrived);
+            for sample in &arrived {
+                rec.feed(&mut ins, sample, angle, is_last);
             }
         }
         if k & 0xffff == 0 {
@@ -317,7 +293,10 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
         }
     }
     progress(total, total);
-    let (sol, fin) = last.map_or((ins.solution(), PositionErrors::default()), |x| x);
+    // The last update's solution is the loop's (a refused or pending tail sample changes
+    // neither its navigation state nor its update count).
+    let sol = ins.solution();
+    let fin = last.unwrap_or_default();
     let status = ins.solution().status;
     counters.filled_samples = status.filled_samples;
     counters.lost_samples = status.lost_samples;
@@ -342,4 +321,73 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
         },
         rows,
     })
+}
+
+/// What the loop does with each sample it hands to `Ins`: the error of every update against
+/// the truth, the CSV rows, the refusals.
+struct Recorder<'a> {
+    sc: &'a Scenario,
+    moving: bool,
+    needs_height: bool,
+    truth0: BodyTruth,
+    /// Radii at the true latitude for the position error (re-evaluated when moving).
+    rm: f64,
+    rn_cos: f64,
+    dt: f64,
+    csv_interval_s: f64,
+    next_row_s: f64,
+    max_abs: &'a mut PositionErrors,
+    rows: &'a mut Vec<Row>,
+    counters: &'a mut Counters,
+    last: &'a mut Option<PositionErrors>,
+}
+
+impl Recorder<'_> {
+    #[inline]
+    fn feed(&mut self, ins: &mut Ins, sample: &ImuSample, angle: f64, is_last: bool) {
+        match ins.feed(sample, angle) {
+            Ok(Step::Updated(sol)) => self.updated(ins, &sol, is_last),
+            Ok(Step::Pending) => {}
+            Err(e) => self.refused(&e),
+        }
+    }
+
+    #[inline]
+    fn updated(&mut self, ins: &mut Ins, sol: &Solution, is_last: bool) {
+        let truth = if self.moving {
+            let t = self.sc.trajectory.at(sol.time_s);
+            let r = radii_m(t.lat_rad.sin());
+            self.rm = r.meridian_m;
+            self.rn_cos = r.prime_vertical_m * t.lat_rad.cos();
+            if self.needs_height {
+                let _ = ins.set_height_reference(t.height_m);
+            }
+            t
+        } else {
+            self.truth0
+        };
+        let e = position_errors(sol, &truth, self.rm, self.rn_cos);
+        let m = &mut *self.max_abs;
+        m.dlat_arcmin = m.dlat_arcmin.max(e.dlat_arcmin.abs());
+        m.dlon_arcmin = m.dlon_arcmin.max(e.dlon_arcmin.abs());
+        m.dpos_m = m.dpos_m.max(e.dpos_m);
+        if sol.time_s >= self.next_row_s - 0.5 * self.dt || is_last {
+            self.rows.push(row(sol, &truth, &e));
+            self.next_row_s += self.csv_interval_s;
+        }
+        *self.last = Some(e);
+    }
+
+    #[cold]
+    fn refused(&mut self, e: &InsError) {
+        let c = &mut *self.counters;
+        c.refused_samples += 1;
+        let name = format!("{e:?}");
+        let kind = name.split([' ', '(', '{']).next().unwrap_or("").to_string();
+        match c.refused_by_kind.iter_mut().find(|(n, _)| *n == kind) {
+            Some((_, n)) => *n += 1,
+            None => c.refused_by_kind.push((kind, 1)),
+        }
+        c.last_error = Some(name);
+    }
 }

@@ -135,6 +135,7 @@ impl SimTable {
         }
     }
 
+    #[inline]
     fn active(&self, pred: impl Fn(&ScriptedFault) -> bool) -> Option<ScriptedFault> {
         self.faults
             .iter()
@@ -143,6 +144,7 @@ impl SimTable {
     }
 
     /// The motion over the present tick (set by the last command).
+    #[inline]
     pub fn motion(&self) -> TickMotion {
         self.motion
     }
@@ -154,11 +156,13 @@ impl SimTable {
 
     /// Moves the clock to `tau_s` into the present tick (the encoder then reads the angle
     /// there); [`Self::advance`] ends the tick.
+    #[inline]
     pub fn set_time_in_tick(&mut self, tau_s: f64) {
         self.tau_s = tau_s;
     }
 
     /// Ends the tick: the table moves along [`Self::motion`] for `dt_s`.
+    #[inline]
     pub fn advance(&mut self) {
         self.tau_s = 0.0;
         let (a, h) = (self.motion.accel_rad_per_s2, self.p.dt_s);
@@ -175,6 +179,7 @@ impl SimTable {
         self.hold_still_if_stalled();
     }
 
+    #[inline]
     fn hold_still_if_stalled(&mut self) {
         if self
             .active(|f| matches!(f, ScriptedFault::Stall { .. }))
@@ -187,6 +192,7 @@ impl SimTable {
     }
 
     /// What the encoder reads now (rad in [0, 2π)), before faults.
+    #[inline]
     pub fn encoder_reading_rad(&self) -> f64 {
         let m = &self.motion;
         let t = self.tau_s;
@@ -224,6 +230,7 @@ impl SimTable {
 impl MotorDriver for SimTable {
     type Error = BusError;
 
+    #[inline]
     fn command(&mut self, cmd: TableCommand) -> Result<(), BusError> {
         if let Some(ScriptedFault::Runaway { rate_deg_per_s, .. }) =
             self.active(|f| matches!(f, ScriptedFault::Runaway { .. }))
@@ -275,6 +282,7 @@ impl MotorDriver for SimTable {
         Ok(())
     }
 
+    #[inline]
     fn encoder_angle_rad(&mut self) -> Result<f64, BusError> {
         if self
             .active(|f| matches!(f, ScriptedFault::DeadEncoder { .. }))
@@ -289,6 +297,7 @@ impl MotorDriver for SimTable {
         Ok(wrap_two_pi(self.encoder_reading_rad() + jump))
     }
 
+    #[inline]
     fn status(&mut self) -> Result<MotorStatus, BusError> {
         let dead = self
             .active(|f| matches!(f, ScriptedFault::DeadEncoder { .. }))

@@ -95,6 +95,10 @@ pub struct ErrorModel {
     accel: TriadState,
     rng: ChaCha8Rng,
     perfect: bool,
+    /// Only the constant biases are on: the measurement is `x + b·h`.
+    bias_only: bool,
+    /// `(b_gyro·h, b_accel·h)` for the sample length `h` whose bits are kept beside them.
+    bias_h: (u64, Vec3, Vec3),
 }
 
 fn normal3(rng: &mut ChaCha8Rng) -> Vec3 {
@@ -114,8 +118,16 @@ impl ErrorModel {
             ))
             .transpose()
         });
+        let only_bias = |t: &TriadErrors| {
+            *t == TriadErrors {
+                bias: t.bias,
+                ..TriadErrors::default()
+            }
+        };
         Self {
             perfect: e.gyro.is_zero() && e.accel.is_zero() && install_t.is_none(),
+            bias_only: only_bias(&e.gyro) && only_bias(&e.accel) && install_t.is_none(),
+            bias_h: (0.0f64.to_bits(), Vec3::zeros(), Vec3::zeros()),
             e,
             install_t,
             gyro: TriadState {
@@ -130,10 +142,48 @@ impl ErrorModel {
         }
     }
 
+    /// [`Self::apply`] as the arrays of an `ImuSample`, the common biases-only case in plain
+    /// scalars (nalgebra's 24-byte vectors go through the stack in ways that stall store
+    /// forwarding; this runs once per sample).
+    #[inline]
+    pub fn measure(&mut self, dtheta: &Vec3, dvel: &Vec3, h_s: f64) -> ([f64; 3], [f64; 3]) {
+        if self.perfect {
+            return ([dtheta.x, dtheta.y, dtheta.z], [dvel.x, dvel.y, dvel.z]);
+        }
+        if self.bias_only {
+            if self.bias_h.0 != h_s.to_bits() {
+                self.bias_h = (
+                    h_s.to_bits(),
+                    self.e.gyro.bias * h_s,
+                    self.e.accel.bias * h_s,
+                );
+            }
+            let (bg, ba) = (&self.bias_h.1, &self.bias_h.2);
+            return (
+                [dtheta.x + bg.x, dtheta.y + bg.y, dtheta.z + bg.z],
+                [dvel.x + ba.x, dvel.y + ba.y, dvel.z + ba.z],
+            );
+        }
+        let (g, a) = self.apply(*dtheta, *dvel, h_s);
+        ([g.x, g.y, g.z], [a.x, a.y, a.z])
+    }
+
     /// The measured (Δθ, Δv) of a sample of length `h_s` from the true ones.
+    #[inline]
     pub fn apply(&mut self, dtheta: Vec3, dvel: Vec3, h_s: f64) -> (Vec3, Vec3) {
         if self.perfect {
             return (dtheta, dvel);
+        }
+        if self.bias_only {
+            // The same expression as `triad` (x + b·h), with b·h formed once per length.
+            if self.bias_h.0 != h_s.to_bits() {
+                self.bias_h = (
+                    h_s.to_bits(),
+                    self.e.gyro.bias * h_s,
+                    self.e.accel.bias * h_s,
+                );
+            }
+            return (dtheta + self.bias_h.1, dvel + self.bias_h.2);
         }
         let (dtheta, dvel) = match &self.install_t {
             Some(c) => (c * dtheta, c * dvel),
@@ -145,6 +195,7 @@ impl ErrorModel {
     }
 }
 
+#[inline]
 fn triad(e: &TriadErrors, st: &mut TriadState, rng: &mut ChaCha8Rng, x: Vec3, h: f64) -> Vec3 {
     let t = st.terms;
     let mut y = x + e.bias * h;

@@ -9,7 +9,8 @@
 //! while |φ| ≤ 0.05 rad (truncation below 1e-18). The quadrature is exact for polynomials of
 //! degree 7: for the table term its error is `(θ̇h)⁸/8!`-small (1e-28 at 5 °/s and 100 Hz),
 //! and for ship motion of period ≥ 2 s `(2πh/T)⁸/8!`-small. A static body evaluates the truth
-//! once, not at the nodes.
+//! once, not at the nodes, and its increments depend only on the table's motion over the
+//! sample: a table at rest repeats the last sample's bits, which are kept and reused.
 
 use nalgebra::Vector3;
 
@@ -29,6 +30,10 @@ const GL4: [(f64, f64); 4] = [
 // Reciprocals of the series' denominators (multiplying is exact enough and much faster
 // than dividing: these run once per sample).
 const C6: f64 = 1.0 / 6.0;
+const C12: f64 = 1.0 / 12.0;
+const C30: f64 = 1.0 / 30.0;
+const C56: f64 = 1.0 / 56.0;
+const C72: f64 = 1.0 / 72.0;
 const C20: f64 = 1.0 / 20.0;
 const C42: f64 = 1.0 / 42.0;
 const C40: f64 = 1.0 / 40.0;
@@ -44,8 +49,8 @@ fn cos_sin_small(phi: f64) -> (f64, f64) {
         return (c, s);
     }
     let p2 = phi * phi;
-    let c = 1.0 - p2 / 2.0 * (1.0 - p2 / 12.0 * (1.0 - p2 / 30.0 * (1.0 - p2 / 56.0)));
-    let s = phi * (1.0 - p2 / 6.0 * (1.0 - p2 / 20.0 * (1.0 - p2 / 42.0 * (1.0 - p2 / 72.0))));
+    let c = 1.0 - p2 * 0.5 * (1.0 - p2 * C12 * (1.0 - p2 * C30 * (1.0 - p2 * C56)));
+    let s = phi * (1.0 - p2 * C6 * (1.0 - p2 * C20 * (1.0 - p2 * C42 * (1.0 - p2 * C72))));
     (c, s)
 }
 
@@ -62,6 +67,19 @@ pub struct Synth {
     lever_s_m: Vec3,
     /// Static body: (x, U·x, U×x) of ω_ib^b and f^b, constant.
     fixed: Option<[(Vec3, f64, Vec3); 2]>,
+    /// The last sample's increments; for a static body also its motion and length (bits).
+    memo_key: Memo,
+    memo_valid: bool,
+    memo_out: (Vec3, Vec3),
+}
+
+/// The bits of one sample's table motion and length.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+struct Memo {
+    theta0: u64,
+    rate0: u64,
+    accel: u64,
+    h: u64,
 }
 
 impl Synth {
@@ -76,17 +94,46 @@ impl Synth {
             axis,
             lever_s_m,
             fixed,
+            memo_key: Memo::default(),
+            memo_valid: false,
+            memo_out: (Vec3::zeros(), Vec3::zeros()),
         }
     }
 
     /// True (Δθ, Δv) in s over `[t0_s, t0_s + h_s]` with the table moving as `m`.
+    #[inline]
     pub fn increments(
-        &self,
+        &mut self,
         traj: &Trajectory,
         t0_s: f64,
         h_s: f64,
-        m: &TickMotion,
-    ) -> (Vec3, Vec3) {
+        m: TickMotion,
+    ) -> &(Vec3, Vec3) {
+        if self.fixed.is_none() {
+            self.memo_out = self.evaluate(traj, t0_s, h_s, &m);
+            return &self.memo_out;
+        }
+        // A static body's increments are a function of (m, h) alone: the same bits give the
+        // same answer, so a table at rest costs one comparison per sample. (Scalars compared
+        // as integers: a compare of the packed key would read it back in wider loads than it
+        // was written with, and stall store forwarding on every sample.)
+        let key = Memo {
+            theta0: m.theta0_rad.to_bits(),
+            rate0: m.rate0_rad_per_s.to_bits(),
+            accel: m.accel_rad_per_s2.to_bits(),
+            h: h_s.to_bits(),
+        };
+        // Both paths return the kept copy: on a hit it was written long before, so reading it
+        // never waits on a store in flight.
+        if !(self.memo_valid && self.memo_key == key) {
+            self.memo_out = self.evaluate(traj, t0_s, h_s, &m);
+            self.memo_key = key;
+            self.memo_valid = true;
+        }
+        &self.memo_out
+    }
+
+    fn evaluate(&self, traj: &Trajectory, t0_s: f64, h_s: f64, m: &TickMotion) -> (Vec3, Vec3) {
         let u = &self.axis;
         let a = m.accel_rad_per_s2;
         let half = 0.5 * h_s;
@@ -154,14 +201,14 @@ mod tests {
     fn matches_fine_simpson_with_acceleration() {
         let u = Vec3::new(-1.0, 0.0, 1.0).normalize();
         let traj = Trajectory::fixed(0.7, 0.0, 0.0, Euler::default());
-        let synth = Synth::new(u, Vec3::zeros(), &traj);
+        let mut synth = Synth::new(u, Vec3::zeros(), &traj);
         let m = TickMotion {
             theta0_rad: 1.3,
             rate0_rad_per_s: 0.4,
             accel_rad_per_s2: 2.0,
         };
         let h = 0.01;
-        let (_, dv) = synth.increments(&traj, 0.0, h, &m);
+        let (_, dv) = *synth.increments(&traj, 0.0, h, m);
         let f_b = traj.at(0.0).f_b;
         assert!((dv - simpson_dv(&u, &f_b, &m, h)).norm() < 1e-15);
         // The moment series (small ωh, ah²) against the same reference: equal to rounding
@@ -171,7 +218,7 @@ mod tests {
             accel_rad_per_s2: 0.5,
             ..m
         };
-        let (_, dv_series) = synth.increments(&traj, 0.0, h, &slow);
+        let (_, dv_series) = *synth.increments(&traj, 0.0, h, slow);
         let want = simpson_dv(&u, &f_b, &slow, h);
         assert!((dv_series - want).norm() < 2e-15 * want.norm());
     }

@@ -16,8 +16,8 @@ pub fn quat_from_rotvec(phi_rad: &Vec3) -> Quat {
     let x2 = phi_rad.norm_squared();
     let (c, s_over_x) = if x2 < SERIES_MAX_ANGLE2 {
         (
-            1.0 - x2 * (1.0 / 8.0 - x2 * (1.0 / 384.0 - x2 / 46080.0)),
-            0.5 - x2 * (1.0 / 48.0 - x2 * (1.0 / 3840.0 - x2 / 645_120.0)),
+            1.0 - x2 * (1.0 / 8.0 - x2 * (1.0 / 384.0 - x2 * (1.0 / 46080.0))),
+            0.5 - x2 * (1.0 / 48.0 - x2 * (1.0 / 3840.0 - x2 * (1.0 / 645_120.0))),
         )
     } else {
         let x = libm::sqrt(x2);
@@ -38,8 +38,15 @@ pub fn quat_from_rotvec(phi_rad: &Vec3) -> Quat {
 pub fn quat_from_small_rotvec(phi_rad: &Vec3) -> Quat {
     let x2 = phi_rad.norm_squared();
     if x2 < 1e-8 {
-        let s = 0.5 - x2 / 48.0;
-        Quat::new(1.0 - x2 / 8.0, s * phi_rad.x, s * phi_rad.y, s * phi_rad.z)
+        // Multiplying by the rounded reciprocal (not dividing): a division costs as much as
+        // a dozen products, and the term it scales is 1e-14 of the result.
+        let s = 0.5 - x2 * (1.0 / 48.0);
+        Quat::new(
+            1.0 - x2 * 0.125,
+            s * phi_rad.x,
+            s * phi_rad.y,
+            s * phi_rad.z,
+        )
     } else {
         quat_from_rotvec(phi_rad)
     }

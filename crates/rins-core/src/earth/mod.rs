@@ -28,6 +28,10 @@ pub struct Earth {
     pub rm_h_m: f64,
     /// Prime-vertical radius of curvature plus height, `R_N + h` (m).
     pub rn_h_m: f64,
+    /// `1/(R_M + h)` (1/m): the update multiplies by it (three divisions serve six uses).
+    pub inv_rm_h_per_m: f64,
+    /// `1/((R_N + h)·cos L)` (1/m), the longitude rate per east metre.
+    pub inv_rn_h_cos_per_m: f64,
     /// Earth rate in n, `ω_ie^n` (rad/s).
     pub omega_ie_n: Vec3,
     /// Transport rate in n, `ω_en^n` (rad/s).
@@ -44,13 +48,20 @@ impl Earth {
         let radii = radii::radii_with_inv_w(inv_w);
         let rm_h_m = radii.meridian_m + height_m;
         let rn_h_m = radii.prime_vertical_m + height_m;
+        let inv_rm_h_per_m = 1.0 / rm_h_m;
+        let inv_rn_h_per_m = 1.0 / rn_h_m;
+        let sec_lat = 1.0 / cos_lat;
+        // ω_en^n = [−v_N/(R_M+h), v_E/(R_N+h), v_E tanL/(R_N+h)] (rates.rs), by multiplication.
+        let ve_rn = v_n.x * inv_rn_h_per_m;
         Self {
             sin_lat,
             cos_lat,
             rm_h_m,
             rn_h_m,
+            inv_rm_h_per_m,
+            inv_rn_h_cos_per_m: inv_rn_h_per_m * sec_lat,
             omega_ie_n: omega_ie_n(sin_lat, cos_lat),
-            omega_en_n: omega_en_n(sin_lat, cos_lat, rm_h_m, rn_h_m, v_n),
+            omega_en_n: Vec3::new(-v_n.y * inv_rm_h_per_m, ve_rn, ve_rn * sin_lat * sec_lat),
             g_n: Vec3::new(
                 0.0,
                 0.0,

@@ -33,8 +33,8 @@ pub fn rotate_sin_cos(sc: &SinCos, delta_rad: f64) -> SinCos {
     let (sd, cd) = if libm::fabs(delta_rad) < SERIES_MAX_STEP_RAD {
         let d2 = delta_rad * delta_rad;
         (
-            delta_rad * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0)),
-            1.0 - d2 / 2.0 * (1.0 - d2 / 12.0),
+            delta_rad * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0))),
+            1.0 - d2 * 0.5 * (1.0 - d2 * (1.0 / 12.0)),
         )
     } else {
         (libm::sin(delta_rad), libm::cos(delta_rad))

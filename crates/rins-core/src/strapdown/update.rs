@@ -86,8 +86,8 @@ pub struct Mechanisation {
     /// Totals of the last interval (for N = 1 coning and sculling).
     dtheta_prev_rad: Vec3,
     dvel_prev_m_per_s: Vec3,
-    /// `R_M + h` of the last update, to extrapolate latitude to the mid-interval.
-    rm_h_prev_m: f64,
+    /// `1/(R_M + h)` of the last update, to extrapolate latitude to the mid-interval.
+    inv_rm_h_prev_per_m: f64,
     /// sin and cos of the state's latitude, carried by angle addition.
     lat_sc: SinCos,
     /// Vertical mode, reference height and the damped loop's acceleration state.
@@ -108,7 +108,7 @@ impl Mechanisation {
             dt_prev_s: 0.0,
             dtheta_prev_rad: Vec3::zeros(),
             dvel_prev_m_per_s: Vec3::zeros(),
-            rm_h_prev_m: radii_m(lat_sc.sin).meridian_m + state.height_m,
+            inv_rm_h_prev_per_m: 1.0 / (radii_m(lat_sc.sin).meridian_m + state.height_m),
             vertical,
             height_ref_m: state.height_m,
             vertical_accel_m_per_s2: 0.0,
@@ -137,7 +137,10 @@ impl Mechanisation {
         let v0 = s.v_n();
 
         // Mid-interval extrapolation (physics.md §4): v_{k−½} = v_{k−1} + ½·a_{k−1}·T.
-        let a_prev_scale = if self.dt_prev_s > 0.0 {
+        // Equal intervals (the rule) give exactly 0.5 without the division.
+        let a_prev_scale = if t == self.dt_prev_s {
+            0.5
+        } else if self.dt_prev_s > 0.0 {
             0.5 * t / self.dt_prev_s
         } else {
             0.0
@@ -147,7 +150,7 @@ impl Mechanisation {
             v_mid.z = 0.0;
         }
         // δ ≤ 1e-6 rad: the second-order angle addition is exact to δ³/6 < 1e-18.
-        let d = 0.5 * t * v_mid.y / self.rm_h_prev_m;
+        let d = 0.5 * t * v_mid.y * self.inv_rm_h_prev_per_m;
         let (sd, cd) = (d, 1.0 - 0.5 * d * d);
         let sin_mid = self.lat_sc.sin * cd + self.lat_sc.cos * sd;
         let cos_mid = self.lat_sc.cos * cd - self.lat_sc.sin * sd;
@@ -201,9 +204,9 @@ impl Mechanisation {
             }
         };
         let v_avg = (v0 + v1) * 0.5;
-        let dlat = t * v_avg.y / earth.rm_h_m;
+        let dlat = t * v_avg.y * earth.inv_rm_h_per_m;
         let lat1 = s.lat_rad + dlat;
-        let lon1 = s.lon_rad + t * v_avg.x / (earth.rn_h_m * earth.cos_lat);
+        let lon1 = s.lon_rad + t * v_avg.x * earth.inv_rn_h_cos_per_m;
 
         let next = NavState {
             q_sn: [q1.w, q1.i, q1.j, q1.k],
@@ -224,7 +227,7 @@ impl Mechanisation {
         self.dt_prev_s = t;
         self.dtheta_prev_rad = dtheta_total;
         self.dvel_prev_m_per_s = dvel_total;
-        self.rm_h_prev_m = earth.rm_h_m;
+        self.inv_rm_h_prev_per_m = earth.inv_rm_h_per_m;
         self.lat_sc = rotate_sin_cos(&self.lat_sc, dlat);
         self.vertical_accel_m_per_s2 = accel_state;
         Ok(())
