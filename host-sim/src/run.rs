@@ -5,9 +5,10 @@ use std::time::Instant;
 
 use rins_core::attitude::Euler;
 use rins_core::earth::radii_m;
-use rins_core::ins::{InitialState, Ins, InsConfig, InsError, Solution, Step};
+use rins_core::ins::{InitialState, Ins, InsConfig, InsError, Solution};
 use rins_core::motor::MotorDriver;
 use rins_core::sensors::ImuSample;
+use rins_core::strapdown::NavState;
 use rins_core::strapdown::Vertical;
 use rins_core::turntable::{ControllerConfig, TableController, TableFault, TableMode};
 use serde::Serialize;
@@ -139,14 +140,14 @@ impl std::fmt::Display for RunError {
 }
 
 pub(crate) fn position_errors(
-    sol: &Solution,
+    nav: &NavState,
     t: &BodyTruth,
     rm: f64,
     rn_cos: f64,
 ) -> PositionErrors {
-    let dlat = sol.nav.lat_rad - t.lat_rad;
+    let dlat = nav.lat_rad - t.lat_rad;
     let tau = core::f64::consts::TAU;
-    let mut dlon = sol.nav.lon_rad - t.lon_rad;
+    let mut dlon = nav.lon_rad - t.lon_rad;
     if dlon.abs() > core::f64::consts::PI {
         dlon -= tau * (dlon / tau).round();
     }
@@ -345,17 +346,18 @@ struct Recorder<'a> {
 impl Recorder<'_> {
     #[inline]
     fn feed(&mut self, ins: &mut Ins, sample: &ImuSample, angle: f64, is_last: bool) {
-        match ins.feed(sample, angle) {
-            Ok(Step::Updated(sol)) => self.updated(ins, &sol, is_last),
-            Ok(Step::Pending) => {}
+        match ins.feed_sample(sample, angle) {
+            Ok(true) => self.updated(ins, is_last),
+            Ok(false) => {}
             Err(e) => self.refused(&e),
         }
     }
 
     #[inline]
-    fn updated(&mut self, ins: &mut Ins, sol: &Solution, is_last: bool) {
+    fn updated(&mut self, ins: &mut Ins, is_last: bool) {
+        let time_s = ins.time_s();
         let truth = if self.moving {
-            let t = self.sc.trajectory.at(sol.time_s);
+            let t = self.sc.trajectory.at(time_s);
             let r = radii_m(t.lat_rad.sin());
             self.rm = r.meridian_m;
             self.rn_cos = r.prime_vertical_m * t.lat_rad.cos();
@@ -366,13 +368,13 @@ impl Recorder<'_> {
         } else {
             self.truth0
         };
-        let e = position_errors(sol, &truth, self.rm, self.rn_cos);
+        let e = position_errors(ins.nav(), &truth, self.rm, self.rn_cos);
         let m = &mut *self.max_abs;
         m.dlat_arcmin = m.dlat_arcmin.max(e.dlat_arcmin.abs());
         m.dlon_arcmin = m.dlon_arcmin.max(e.dlon_arcmin.abs());
         m.dpos_m = m.dpos_m.max(e.dpos_m);
-        if sol.time_s >= self.next_row_s - 0.5 * self.dt || is_last {
-            self.rows.push(row(sol, &truth, &e));
+        if time_s >= self.next_row_s - 0.5 * self.dt || is_last {
+            self.rows.push(row(&ins.solution(), &truth, &e));
             self.next_row_s += self.csv_interval_s;
         }
         *self.last = Some(e);

@@ -65,7 +65,7 @@ pub fn decode_stream(
                 match f.msg {
                     Message::Solution(sol) => {
                         sum.solutions += 1;
-                        let e = position_errors(&sol, &truth, rm, rn_cos);
+                        let e = position_errors(&sol.nav, &truth, rm, rn_cos);
                         sum.max_abs.dlat_arcmin = sum.max_abs.dlat_arcmin.max(e.dlat_arcmin.abs());
                         sum.max_abs.dlon_arcmin = sum.max_abs.dlon_arcmin.max(e.dlon_arcmin.abs());
                         sum.max_abs.dpos_m = sum.max_abs.dpos_m.max(e.dpos_m);

@@ -375,3 +375,32 @@ fn frozen_data_while_the_table_turns_is_refused() {
     b.feed(&good(0), 0.0).unwrap();
     assert!(b.feed(&good(1), turned).is_ok());
 }
+
+#[test]
+fn feed_sample_is_feed_without_the_solution() {
+    // The allocation-free form the simulator's loop uses must step exactly like `feed`:
+    // true on every N-th sample, the same state bits, the same clock, the same refusals.
+    let (mut a, mut b) = (ins(), ins());
+    for k in 5..41 {
+        let s = if k == 20 {
+            ImuSample {
+                dt_s: f64::NAN,
+                ..good(k)
+            }
+        } else {
+            good(k)
+        };
+        let ra = a.feed(&s, 0.0);
+        let rb = b.feed_sample(&s, 0.0);
+        match (ra, rb) {
+            (Ok(Step::Updated(x)), Ok(true)) => {
+                assert_eq!(&x.nav, b.nav());
+                assert_eq!(x.time_s, b.time_s());
+            }
+            (Ok(Step::Pending), Ok(false)) => {}
+            (Err(x), Err(y)) => assert_eq!(x, y),
+            other => panic!("sample {k}: {other:?}"),
+        }
+    }
+    assert_eq!(a.solution(), b.solution());
+}

@@ -101,6 +101,20 @@ impl Ins {
     /// On `Err` nothing of the navigation state changed (see the module doc for how the
     /// sample counter recovers).
     pub fn feed(&mut self, sample: &ImuSample, table_angle_rad: f64) -> Result<Step, InsError> {
+        Ok(if self.feed_sample(sample, table_angle_rad)? {
+            Step::Updated(self.solution())
+        } else {
+            Step::Pending
+        })
+    }
+
+    /// [`Self::feed`] without building the [`Solution`]: true when the update ran. A loop that
+    /// needs only part of the solution reads it from [`Self::nav`] and [`Self::time_s`].
+    pub fn feed_sample(
+        &mut self,
+        sample: &ImuSample,
+        table_angle_rad: f64,
+    ) -> Result<bool, InsError> {
         let mut checked =
             guard::check_sample(sample, table_angle_rad, &self.cfg, self.nominal_dt_s);
         if checked.is_ok() && self.cfg.detect_frozen {
@@ -149,11 +163,7 @@ impl Ins {
         updated |= self.integrate(dtheta, dvel, sample.dt_s)?;
         self.prev_sample = Some((dtheta, dvel));
         self.prev_raw_dvel = sample.dvel_m_per_s;
-        Ok(if updated {
-            Step::Updated(self.solution())
-        } else {
-            Step::Pending
-        })
+        Ok(updated)
     }
 
     /// [`InsError::FrozenData`] when `sample` repeats the last accepted one bit for bit
@@ -232,6 +242,16 @@ impl Ins {
         }
         self.mech.set_height_reference(height_m);
         Ok(())
+    }
+
+    /// The navigation state at the last update (or the initial state).
+    pub fn nav(&self) -> &NavState {
+        &self.mech.state
+    }
+
+    /// Time of the last sample integrated (s since start).
+    pub fn time_s(&self) -> f64 {
+        self.time_s
     }
 
     /// The solution at the last update (or the initial state).
