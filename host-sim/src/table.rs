@@ -97,6 +97,9 @@ pub struct SimTable {
     kp: f64,
     kd: f64,
     inv_dt: f64,
+    /// Encoder counts per radian and its inverse (the resolution), when quantised.
+    counts_per_rad: f64,
+    rad_per_count: f64,
     theta: f64,
     rate: f64,
     motion: TickMotion,
@@ -120,6 +123,8 @@ impl SimTable {
             kp: wn * wn,
             kd: 2.0 * wn,
             inv_dt: 1.0 / p.dt_s,
+            counts_per_rad: f64::from(1u32 << p.encoder_bits.min(31)) / TAU,
+            rad_per_count: TAU / f64::from(1u32 << p.encoder_bits.min(31)),
             theta: p.start_angle_rad,
             rate: 0.0,
             motion: TickMotion {
@@ -202,8 +207,9 @@ impl SimTable {
             a = wrap_two_pi(a + self.p.encoder_error_rad * a.sin());
         }
         if self.p.encoder_bits > 0 {
-            let lsb = TAU / f64::from(1u32 << self.p.encoder_bits.min(31));
-            a = wrap_two_pi((a / lsb).round() * lsb);
+            // Multiplied by the counts per radian, not divided by the resolution: within an
+            // ulp of the quotient, so a count changes only within an ulp of a half count.
+            a = wrap_two_pi((a * self.counts_per_rad).round() * self.rad_per_count);
         }
         a
     }

@@ -254,7 +254,7 @@ impl TableController {
         if let Some(angle) = reading {
             if self.origin_rad.is_some() {
                 let step = wrap_pi(angle - self.last_angle_rad);
-                rate = step / self.dt_s;
+                rate = step * self.cfg.control_rate_hz;
                 if fault.is_none() && self.mode == TableMode::Running {
                     fault = self.check_motion(angle, step, rate);
                 }
