@@ -10,29 +10,18 @@ pub fn check_sample(
     cfg: &InsConfig,
     nominal_dt_s: f64,
 ) -> Result<(), InsError> {
-    use SampleField as F;
     if !s.status.is_ok() {
         return Err(InsError::SensorFault { status: s.status });
     }
     let [tx, ty, tz] = s.dtheta_rad;
     let [vx, vy, vz] = s.dvel_m_per_s;
-    let fields = [
-        (F::DthetaX, tx),
-        (F::DthetaY, ty),
-        (F::DthetaZ, tz),
-        (F::DvelX, vx),
-        (F::DvelY, vy),
-        (F::DvelZ, vz),
-        (F::Period, s.dt_s),
-        (F::TableAngle, table_angle_rad),
-    ];
     // Fast path: the sum is finite iff every term is, unless finite terms overflow it, which
-    // only the slow search below can tell (it then finds no culprit and the range check
-    // refuses the huge value).
+    // only the slow search can tell (it then finds no culprit and the range check refuses
+    // the huge value).
     let sum = tx + ty + tz + vx + vy + vz + s.dt_s + table_angle_rad;
     if !sum.is_finite() {
-        if let Some((field, _)) = fields.iter().find(|(_, v)| !v.is_finite()) {
-            return Err(InsError::NonFinite { field: *field });
+        if let Some(field) = non_finite_field(s, table_angle_rad) {
+            return Err(InsError::NonFinite { field });
         }
     }
     if s.dt_s <= 0.0 {
@@ -50,7 +39,41 @@ pub fn check_sample(
     if max_abs(tx, ty, tz) <= gyro_limit && max_abs(vx, vy, vz) <= accel_limit {
         return Ok(());
     }
-    let ranged = fields
+    out_of_range(s, gyro_limit, accel_limit).map_or(Ok(()), Err)
+}
+
+/// The fields in the order they are checked (and reported).
+fn fields(s: &ImuSample, table_angle_rad: f64) -> [(SampleField, f64); 8] {
+    use SampleField as F;
+    let [tx, ty, tz] = s.dtheta_rad;
+    let [vx, vy, vz] = s.dvel_m_per_s;
+    [
+        (F::DthetaX, tx),
+        (F::DthetaY, ty),
+        (F::DthetaZ, tz),
+        (F::DvelX, vx),
+        (F::DvelY, vy),
+        (F::DvelZ, vz),
+        (F::Period, s.dt_s),
+        (F::TableAngle, table_angle_rad),
+    ]
+}
+
+/// The first non-finite field (off the hot path: the table is built only for a bad sample).
+#[cold]
+#[inline(never)]
+fn non_finite_field(s: &ImuSample, table_angle_rad: f64) -> Option<SampleField> {
+    fields(s, table_angle_rad)
+        .iter()
+        .find(|(_, v)| !v.is_finite())
+        .map(|(f, _)| *f)
+}
+
+/// The first increment beyond its range.
+#[cold]
+#[inline(never)]
+fn out_of_range(s: &ImuSample, gyro_limit: f64, accel_limit: f64) -> Option<InsError> {
+    fields(s, 0.0)
         .iter()
         .take(6)
         .enumerate()
@@ -61,8 +84,7 @@ pub fn check_sample(
                 value: *v,
                 limit,
             })
-        });
-    ranged.map_or(Ok(()), Err)
+        })
 }
 
 /// What the sequence counter says of a sample.
