@@ -107,17 +107,14 @@ impl Rig {
     /// written, would wait on store forwarding every sample).
     #[inline]
     pub fn next_sample(&mut self) -> &ImuSample {
-        let m = self.table.motion();
-        let sub = if self.j == 0 {
-            m
+        // The tick's own motion is read in place (its fields were just written one by one by
+        // the servo command; a packed copy of them would wait on store forwarding).
+        let later;
+        let sub: &TickMotion = if self.j == 0 {
+            self.table.motion_ref()
         } else {
-            let tau = f64::from(self.j) * self.dt_s;
-            let a = m.accel_rad_per_s2;
-            TickMotion {
-                theta0_rad: m.theta0_rad + tau * (m.rate0_rad_per_s + 0.5 * a * tau),
-                rate0_rad_per_s: m.rate0_rad_per_s + a * tau,
-                accel_rad_per_s2: a,
-            }
+            later = self.table.motion_at(f64::from(self.j) * self.dt_s);
+            &later
         };
         let t0 = self.k as f64 * self.dt_s;
         let (dth, dv) = self.synth.increments(&self.traj, t0, self.dt_s, sub);

@@ -154,6 +154,25 @@ impl SimTable {
         self.motion
     }
 
+    /// [`Self::motion`], in place.
+    #[inline]
+    pub fn motion_ref(&self) -> &TickMotion {
+        &self.motion
+    }
+
+    /// The motion from `tau_s` into the present tick to its end (the motion of one IMU
+    /// sample that starts there).
+    #[inline]
+    pub fn motion_at(&self, tau_s: f64) -> TickMotion {
+        let m = &self.motion;
+        let a = m.accel_rad_per_s2;
+        TickMotion {
+            theta0_rad: m.theta0_rad + tau_s * (m.rate0_rad_per_s + 0.5 * a * tau_s),
+            rate0_rad_per_s: m.rate0_rad_per_s + a * tau_s,
+            accel_rad_per_s2: a,
+        }
+    }
+
     /// True angle (rad, unwrapped) and rate now.
     pub fn state(&self) -> (f64, f64) {
         (self.theta, self.rate)

@@ -71,7 +71,26 @@ pub struct Synth {
     memo_key: Memo,
     memo_valid: bool,
     memo_out: (Vec3, Vec3),
+    /// sin and cos of the last mid-sample angle, carried to the next one.
+    trig: TrigCarry,
 }
+
+/// sin θ and cos θ of the last mid-sample angle, and how many more samples may carry them by
+/// angle addition before libm is asked again.
+#[derive(Clone, Copy, Debug, Default)]
+struct TrigCarry {
+    theta_rad: f64,
+    sin: f64,
+    cos: f64,
+    left: u8,
+}
+
+/// Samples between two libm evaluations of the mid-sample sine and cosine. Each carried step
+/// rounds once (≤ 1.1e-16; the step itself, a difference of nearby angles, is exact), so the
+/// carried pair is within 16 × 1.1e-16 ≈ 2e-15 of libm's: far below anything a 72 h run can
+/// see (it is 2e-15 of the attitude), and libm's own sincos is the part it replaces that
+/// cost most per sample (15 ns).
+const TRIG_REANCHOR: u8 = 16;
 
 /// The bits of one sample's table motion and length.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -97,6 +116,7 @@ impl Synth {
             memo_key: Memo::default(),
             memo_valid: false,
             memo_out: (Vec3::zeros(), Vec3::zeros()),
+            trig: TrigCarry::default(),
         }
     }
 
@@ -107,10 +127,10 @@ impl Synth {
         traj: &Trajectory,
         t0_s: f64,
         h_s: f64,
-        m: TickMotion,
+        m: &TickMotion,
     ) -> &(Vec3, Vec3) {
         if self.fixed.is_none() {
-            self.memo_out = self.evaluate(traj, t0_s, h_s, &m);
+            self.memo_out = self.evaluate(traj, t0_s, h_s, m);
             return &self.memo_out;
         }
         // A static body's increments are a function of (m, h) alone: the same bits give the
@@ -126,20 +146,50 @@ impl Synth {
         // Both paths return the kept copy: on a hit it was written long before, so reading it
         // never waits on a store in flight.
         if !(self.memo_valid && self.memo_key == key) {
-            self.memo_out = self.evaluate(traj, t0_s, h_s, &m);
+            self.memo_out = self.evaluate(traj, t0_s, h_s, m);
             self.memo_key = key;
             self.memo_valid = true;
         }
         &self.memo_out
     }
 
-    fn evaluate(&self, traj: &Trajectory, t0_s: f64, h_s: f64, m: &TickMotion) -> (Vec3, Vec3) {
-        let u = &self.axis;
+    /// (sin θ, cos θ) of the mid-sample angle: carried from the last sample by angle addition
+    /// while the step is small (|δ| ≤ 0.01 rad: the series' first dropped terms, δ⁷/5040 and
+    /// δ⁸/40320, are below 2e-18), from libm every [`TRIG_REANCHOR`] samples and after a jump
+    /// (the wrap at 2π, a new tick's motion).
+    fn mid_sin_cos(&mut self, theta_m: f64) -> (f64, f64) {
+        let c = &mut self.trig;
+        let d = theta_m - c.theta_rad;
+        if c.left > 0 && d.abs() <= 0.01 {
+            let d2 = d * d;
+            let sd = d * (1.0 - d2 * C6 * (1.0 - d2 * C20));
+            let cd = 1.0 - d2 * 0.5 * (1.0 - d2 * C12 * (1.0 - d2 * C30));
+            let (sin, cos) = (c.sin * cd + c.cos * sd, c.cos * cd - c.sin * sd);
+            *c = TrigCarry {
+                theta_rad: theta_m,
+                sin,
+                cos,
+                left: c.left - 1,
+            };
+            return (sin, cos);
+        }
+        let (sin, cos) = theta_m.sin_cos();
+        *c = TrigCarry {
+            theta_rad: theta_m,
+            sin,
+            cos,
+            left: TRIG_REANCHOR - 1,
+        };
+        (sin, cos)
+    }
+
+    fn evaluate(&mut self, traj: &Trajectory, t0_s: f64, h_s: f64, m: &TickMotion) -> (Vec3, Vec3) {
         let a = m.accel_rad_per_s2;
         let half = 0.5 * h_s;
         let theta_m = m.theta0_rad + half * (m.rate0_rad_per_s + 0.5 * a * half);
         let rate_m = m.rate0_rad_per_s + a * half;
-        let (sm, cm) = theta_m.sin_cos();
+        let (sm, cm) = self.mid_sin_cos(theta_m);
+        let u = &self.axis;
         let node = |x: f64| {
             let uu = half * x;
             let (cp, sp) = cos_sin_small(uu * (rate_m + 0.5 * a * uu));
@@ -208,7 +258,7 @@ mod tests {
             accel_rad_per_s2: 2.0,
         };
         let h = 0.01;
-        let (_, dv) = *synth.increments(&traj, 0.0, h, m);
+        let (_, dv) = *synth.increments(&traj, 0.0, h, &m);
         let f_b = traj.at(0.0).f_b;
         assert!((dv - simpson_dv(&u, &f_b, &m, h)).norm() < 1e-15);
         // The moment series (small ωh, ah²) against the same reference: equal to rounding
@@ -218,9 +268,34 @@ mod tests {
             accel_rad_per_s2: 0.5,
             ..m
         };
-        let (_, dv_series) = *synth.increments(&traj, 0.0, h, slow);
+        let (_, dv_series) = *synth.increments(&traj, 0.0, h, &slow);
         let want = simpson_dv(&u, &f_b, &slow, h);
         assert!((dv_series - want).norm() < 2e-15 * want.norm());
+    }
+
+    #[test]
+    fn carried_sin_cos_stay_on_libm() {
+        // A table accelerating through several turns and wraps at 100 Hz: the carried pair
+        // must stay within the 16-step rounding bound (16 × 1.1e-16, doc of TRIG_REANCHOR) of
+        // libm's sin and cos at every sample. Carrying with the step in the wrong sign, a
+        // missing series term (δ³/6 ≈ 1.7e-7 at 1 rad/s) or no re-anchoring would exceed it.
+        let traj = Trajectory::fixed(0.7, 0.0, 0.0, Euler::default());
+        let mut synth = Synth::new(Vec3::z(), Vec3::zeros(), &traj);
+        let (mut worst, mut carried) = (0.0f64, 0usize);
+        for k in 0..20_000 {
+            let t = f64::from(k) * 0.01;
+            let theta = rins_core::turntable::angle::wrap_two_pi(0.3 + 0.5 * t + 0.001 * t * t);
+            let left = synth.trig.left;
+            let (s, c) = synth.mid_sin_cos(theta);
+            if left > 0 && synth.trig.left == left - 1 {
+                carried += 1;
+            }
+            worst = worst
+                .max((s - theta.sin()).abs())
+                .max((c - theta.cos()).abs());
+        }
+        assert!(worst < 16.0 * 1.2e-16, "worst {worst:e}");
+        assert!(carried > 18_000, "carried only {carried} of 20000");
     }
 
     /// `∫₀^h R(U, −θ(t))·f dt` by Simpson's rule on 2000 panels (error ~ (h/2000)⁴·θ̇⁴:

@@ -214,6 +214,9 @@ impl Profile {
 
     /// Evaluates at `t_s`, starting the piece search at `*hint` and the cycle count at
     /// `*cycle`, and leaving the ones used there (a fixed-rate caller then needs no division).
+    // Inlined into the fixed-rate generator: a returned `Setpoint` copied back from memory
+    // stalls store forwarding on x86 (a third of a tick).
+    #[inline]
     fn eval(&self, t_s: f64, hint: &mut usize, cycle: &mut f64) -> Setpoint {
         let t_s = if t_s > 0.0 { t_s } else { 0.0 };
         let (range, tin, base) = if t_s < self.prologue_s {
