@@ -250,7 +250,8 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
     let mut rows = Vec::new();
     let mut next_row_s = 0.0;
     let mut max_abs = PositionErrors::default();
-    let mut last: Option<PositionErrors> = None;
+    // The update count and the position errors at the last update the loop saw.
+    let mut last: Option<(u64, PositionErrors)> = None;
     rows.push(row(&ins.solution(), &truth0, &PositionErrors::default()));
     next_row_s += f.csv_interval_s;
     let mut rec = Recorder {
@@ -294,10 +295,8 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
         }
     }
     progress(total, total);
-    // The last update's solution is the loop's (a refused or pending tail sample changes
-    // neither its navigation state nor its update count).
-    let sol = ins.solution();
-    let fin = last.unwrap_or_default();
+    let fin = last.map_or(PositionErrors::default(), |(_, e)| e);
+    let steps = last.map_or(0, |(n, _)| n);
     let status = ins.solution().status;
     counters.filled_samples = status.filled_samples;
     counters.lost_samples = status.lost_samples;
@@ -312,7 +311,7 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
             imu_rate_hz: f.imu_rate_hz,
             samples_per_update: f.samples_per_update,
             seed: f.seed,
-            steps: sol.updates,
+            steps,
             steps_expected: total / u64::from(f.samples_per_update),
             samples: total,
             wall_s: start.elapsed().as_secs_f64(),
@@ -340,7 +339,7 @@ struct Recorder<'a> {
     max_abs: &'a mut PositionErrors,
     rows: &'a mut Vec<Row>,
     counters: &'a mut Counters,
-    last: &'a mut Option<PositionErrors>,
+    last: &'a mut Option<(u64, PositionErrors)>,
 }
 
 impl Recorder<'_> {
@@ -377,7 +376,7 @@ impl Recorder<'_> {
             self.rows.push(row(&ins.solution(), &truth, &e));
             self.next_row_s += self.csv_interval_s;
         }
-        *self.last = Some(e);
+        *self.last = Some((ins.updates(), e));
     }
 
     #[cold]

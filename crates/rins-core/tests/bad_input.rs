@@ -390,8 +390,15 @@ fn feed_sample_is_feed_without_the_solution() {
         } else {
             good(k)
         };
+        let (nav_before, updates_before) = (*b.nav(), b.updates());
         let ra = a.feed(&s, 0.0);
         let rb = b.feed_sample(&s, 0.0);
+        // `true` exactly when an update ran, and the state moves only then.
+        let ran = b.updates() == updates_before + 1;
+        assert_eq!(rb == Ok(true), ran, "sample {k}");
+        if !ran {
+            assert_eq!(*b.nav(), nav_before, "sample {k}");
+        }
         match (ra, rb) {
             (Ok(Step::Updated(x)), Ok(true)) => {
                 assert_eq!(&x.nav, b.nav());

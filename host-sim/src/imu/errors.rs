@@ -222,3 +222,47 @@ fn triad(e: &TriadErrors, st: &mut TriadState, rng: &mut ChaCha8Rng, x: Vec3, h:
     }
     y
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn errors(gyro: TriadErrors, accel: TriadErrors) -> ImuErrors {
+        ImuErrors {
+            gyro,
+            accel,
+            installation_rad: Vec3::zeros(),
+        }
+    }
+
+    #[test]
+    fn the_biases_only_path_is_the_general_one() {
+        // `measure` takes a shortcut when only constant biases are set; it must give the bits
+        // of `apply` (the general `triad`), and any other term must leave the shortcut.
+        let bias = |b: [f64; 3]| TriadErrors {
+            bias: Vec3::from(b),
+            ..TriadErrors::default()
+        };
+        let (g, a) = (bias([1e-7, -2e-7, 3e-7]), bias([4e-4, -5e-4, 6e-4]));
+        let with_sf = TriadErrors {
+            matrix: Mat3::from_diagonal(&Vec3::new(5e-6, 0.0, -5e-6)),
+            ..g
+        };
+        for e in [errors(g, a), errors(with_sf, a)] {
+            let (mut fast, mut general) = (ErrorModel::new(e, 7), ErrorModel::new(e, 7));
+            for k in 0..100 {
+                let x = f64::from(k);
+                let (th, dv) = (
+                    Vec3::new(1e-5 * x, -2e-6, 3e-4),
+                    Vec3::new(0.01, -0.02 * x, 0.098),
+                );
+                let h = if k % 3 == 0 { 0.01 } else { 0.005 };
+                let (mt, mv) = fast.measure(&th, &dv, h);
+                let (gt, gv) = general.apply(th, dv, h);
+                assert_eq!((mt, mv), ([gt.x, gt.y, gt.z], [gv.x, gv.y, gv.z]));
+            }
+        }
+        assert!(ErrorModel::new(errors(g, a), 1).bias_only);
+        assert!(!ErrorModel::new(errors(with_sf, a), 1).bias_only);
+    }
+}

@@ -85,11 +85,12 @@ struct TrigCarry {
     left: u8,
 }
 
-/// Samples between two libm evaluations of the mid-sample sine and cosine. Each carried step
-/// rounds once (≤ 1.1e-16; the step itself, a difference of nearby angles, is exact), so the
-/// carried pair is within 16 × 1.1e-16 ≈ 2e-15 of libm's: far below anything a 72 h run can
-/// see (it is 2e-15 of the attitude), and libm's own sincos is the part it replaces that
-/// cost most per sample (15 ns).
+/// Samples between two libm evaluations of the mid-sample sine and cosine. The step δ, a
+/// difference of nearby angles, is exact; each carried step rounds three times per component
+/// (cos δ, the two products and their sum: ≤ 3.3e-16, the rotation keeps earlier errors' size),
+/// so after the 15 carried steps the pair is within 15 × 3.3e-16 ≈ 5e-15 of libm's, beside
+/// libm's own 1e-16. That is 5e-15 of the attitude of the truth: far below anything a 72 h run
+/// can see. libm's sincos was the single largest cost of a turning table's sample (15 ns).
 const TRIG_REANCHOR: u8 = 16;
 
 /// The bits of one sample's table motion and length.
@@ -155,8 +156,8 @@ impl Synth {
 
     /// (sin θ, cos θ) of the mid-sample angle: carried from the last sample by angle addition
     /// while the step is small (|δ| ≤ 0.01 rad: the series' first dropped terms, δ⁷/5040 and
-    /// δ⁸/40320, are below 2e-18), from libm every [`TRIG_REANCHOR`] samples and after a jump
-    /// (the wrap at 2π, a new tick's motion).
+    /// δ⁸/40320, are below 2e-18), from libm every [`TRIG_REANCHOR`] samples and after any
+    /// larger step (the wrap at 2π, a first call, a non-finite angle).
     fn mid_sin_cos(&mut self, theta_m: f64) -> (f64, f64) {
         let c = &mut self.trig;
         let d = theta_m - c.theta_rad;
@@ -274,11 +275,40 @@ mod tests {
     }
 
     #[test]
+    fn memo_returns_what_a_fresh_evaluation_gives() {
+        // Table at rest (the memo's hit path) and after a change of motion (it must not return
+        // the stale increments): every answer equals a fresh synthesiser's bit for bit.
+        let u = Vec3::new(-1.0, 0.0, 1.0).normalize();
+        let traj = Trajectory::fixed(0.7, 0.0, 0.0, Euler::default());
+        let at = |theta0_rad: f64, rate0_rad_per_s: f64| TickMotion {
+            theta0_rad,
+            rate0_rad_per_s,
+            accel_rad_per_s2: 0.0,
+        };
+        let fresh = |m: &TickMotion, h: f64| {
+            *Synth::new(u, Vec3::zeros(), &traj).increments(&traj, 0.0, h, m)
+        };
+        let mut synth = Synth::new(u, Vec3::zeros(), &traj);
+        for (m, h) in [
+            (at(1.3, 0.0), 0.01),
+            (at(1.3, 0.0), 0.01),
+            (at(2.9, 0.0), 0.01),
+            (at(1.3, 0.0), 0.01),
+            (at(1.3, 0.0), 0.005),
+            (at(1.3, 0.2), 0.01),
+            (at(1.3, 0.0), 0.01),
+        ] {
+            let got = *synth.increments(&traj, 0.0, h, &m);
+            assert_eq!(got, fresh(&m, h), "{m:?}, h = {h}");
+        }
+    }
+
+    #[test]
     fn carried_sin_cos_stay_on_libm() {
         // A table accelerating through several turns and wraps at 100 Hz: the carried pair
         // must stay within the 16-step rounding bound (16 × 1.1e-16, doc of TRIG_REANCHOR) of
         // libm's sin and cos at every sample. Carrying with the step in the wrong sign, a
-        // missing series term (δ³/6 ≈ 1.7e-7 at 1 rad/s) or no re-anchoring would exceed it.
+        // missing series term (δ³/6 ≈ 1.2e-7 here) or no re-anchoring would exceed it.
         let traj = Trajectory::fixed(0.7, 0.0, 0.0, Euler::default());
         let mut synth = Synth::new(Vec3::z(), Vec3::zeros(), &traj);
         let (mut worst, mut carried) = (0.0f64, 0usize);
@@ -294,7 +324,8 @@ mod tests {
                 .max((s - theta.sin()).abs())
                 .max((c - theta.cos()).abs());
         }
-        assert!(worst < 16.0 * 1.2e-16, "worst {worst:e}");
+        // The bound of TRIG_REANCHOR's doc (5e-15); measured 6.7e-16 (three ulps of 1).
+        assert!(worst < 5e-15, "worst {worst:e}");
         assert!(carried > 18_000, "carried only {carried} of 20000");
     }
 

@@ -254,6 +254,11 @@ impl Ins {
         self.time_s
     }
 
+    /// Navigation updates run since start.
+    pub fn updates(&self) -> u64 {
+        self.updates
+    }
+
     /// The solution at the last update (or the initial state).
     pub fn solution(&self) -> Solution {
         Solution {

@@ -28,10 +28,20 @@ pub(crate) fn slope_term_s(
         dtheta_rad.last(),
     ) {
         (Some(first), Some((last, head)), Some(theta_last)) if !head.is_empty() => {
-            let n = dvel_m_per_s.len() as f64;
             let theta_before_last = dtheta_total - theta_last;
             let last_in_start = last + theta_before_last.cross(last);
-            (last_in_start - first) * (n * n / (12.0 * (n - 1.0)))
+            // N²/(12(N − 1)) for N = 2 … 5, folded at compile time (no division per update).
+            let scale = match dvel_m_per_s.len() {
+                2 => 4.0 / 12.0,
+                3 => 9.0 / 24.0,
+                4 => 16.0 / 36.0,
+                5 => 25.0 / 48.0,
+                n => {
+                    let n = n as f64;
+                    n * n / (12.0 * (n - 1.0))
+                }
+            };
+            (last_in_start - first) * scale
         }
         (Some(only), _, _) => {
             // N = 1: the previous sample, taken into this interval's start frame.
