@@ -7,14 +7,11 @@
 
 use core::convert::Infallible;
 
-use nalgebra::Vector3;
 use rins_core::sensors::{ImuSample, ImuSensor, ImuStatus};
 
 use crate::imu::{ErrorModel, Synth};
 use crate::table::{SimTable, TickMotion};
 use crate::truth::Trajectory;
-
-type Vec3 = Vector3<f64>;
 
 /// Table, IMU and truth together.
 #[derive(Clone, Debug)]
@@ -94,13 +91,6 @@ impl Rig {
     /// The last sample delivered by [`Self::next_sample`].
     pub fn sample(&self) -> &ImuSample {
         &self.sample
-    }
-
-    /// The next sample, without the `ImuSensor` wrapping.
-    #[inline]
-    pub fn next_increments(&mut self) -> (Vec3, Vec3) {
-        let s = self.next_sample();
-        (Vec3::from(s.dtheta_rad), Vec3::from(s.dvel_m_per_s))
     }
 
     /// The next sample, kept in the rig: the loop reads it in place (a copy of it, just

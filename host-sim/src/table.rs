@@ -148,13 +148,7 @@ impl SimTable {
             .find(|f| pred(f) && self.time_s >= f.at_s())
     }
 
-    /// The motion over the present tick (set by the last command).
-    #[inline]
-    pub fn motion(&self) -> TickMotion {
-        self.motion
-    }
-
-    /// [`Self::motion`], in place.
+    /// The motion over the present tick (set by the last command), in place.
     #[inline]
     pub fn motion_ref(&self) -> &TickMotion {
         &self.motion
