@@ -1,6 +1,7 @@
 //! Round trips and every corruption's own error.
 
-use rins_core::ins::{InitialState, Ins, InsConfig};
+mod common;
+
 use rins_core::turntable::{TableFault, TableMode};
 use rins_telemetry::{
     decode, encode, write_frame, DecodeError, Frame, FrameSplitter, Message, StatusReport,
@@ -8,18 +9,10 @@ use rins_telemetry::{
 };
 
 fn solution_frame() -> Frame {
-    let init = InitialState {
-        lat_rad: 0.697,
-        lon_rad: 2.443,
-        height_m: 12.5,
-        table_angle_rad: 1.25,
-        ..InitialState::default()
-    };
-    let ins = Ins::new(InsConfig::default(), init).unwrap();
     Frame {
         seq: 7,
         sample: 1234,
-        msg: Message::Solution(ins.solution()),
+        msg: Message::Solution(common::solution()),
     }
 }
 

@@ -4,27 +4,18 @@
 //! are `cargo +nightly fuzz run telemetry` (fuzz/README.md).
 #![allow(missing_docs)]
 
+mod common;
 #[path = "../../../fuzz/src/mutate.rs"]
 mod mutate;
 #[path = "../../../fuzz/src/telemetry.rs"]
 mod telemetry;
 
-use rins_core::ins::{InitialState, Ins, InsConfig};
 use rins_core::turntable::{TableFault, TableMode};
 use rins_telemetry::{Frame, Message, StatusReport, MAX_PAYLOAD_LEN};
 
 /// Frames covering both messages, short and long varints, and the None/Some options.
 fn frames() -> Vec<Frame> {
-    let init = InitialState {
-        lat_rad: 0.697,
-        lon_rad: 2.443,
-        height_m: 12.5,
-        table_angle_rad: 1.25,
-        ..InitialState::default()
-    };
-    let solution = Ins::new(InsConfig::default(), init)
-        .expect("default configuration")
-        .solution();
+    let solution = common::solution();
     let mut out = Vec::new();
     for (i, seq) in [0u32, 1, 127, 128, 16_383, 16_384, u32::MAX]
         .into_iter()

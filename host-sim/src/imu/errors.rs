@@ -151,6 +151,7 @@ impl ErrorModel {
             return ([dtheta.x, dtheta.y, dtheta.z], [dvel.x, dvel.y, dvel.z]);
         }
         if self.bias_only {
+            // The same expression as `triad` (x + b·h), with b·h formed once per length.
             if self.bias_h.0 != h_s.to_bits() {
                 self.bias_h = (
                     h_s.to_bits(),
@@ -168,22 +169,12 @@ impl ErrorModel {
         ([g.x, g.y, g.z], [a.x, a.y, a.z])
     }
 
-    /// The measured (Δθ, Δv) of a sample of length `h_s` from the true ones.
+    /// The measured (Δθ, Δv) of a sample of length `h_s` from the true ones, every term
+    /// through `triad` (the general path; [`Self::measure`] is the loop's).
     #[inline]
     pub fn apply(&mut self, dtheta: Vec3, dvel: Vec3, h_s: f64) -> (Vec3, Vec3) {
         if self.perfect {
             return (dtheta, dvel);
-        }
-        if self.bias_only {
-            // The same expression as `triad` (x + b·h), with b·h formed once per length.
-            if self.bias_h.0 != h_s.to_bits() {
-                self.bias_h = (
-                    h_s.to_bits(),
-                    self.e.gyro.bias * h_s,
-                    self.e.accel.bias * h_s,
-                );
-            }
-            return (dtheta + self.bias_h.1, dvel + self.bias_h.2);
         }
         let (dtheta, dvel) = match &self.install_t {
             Some(c) => (c * dtheta, c * dvel),
