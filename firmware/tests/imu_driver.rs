@@ -133,3 +133,50 @@ fn the_16_bit_counter_extends_across_its_wrap() {
     assert_eq!(seqs, [65_534, 65_535, 65_536, 65_537]);
     spi.done();
 }
+
+#[test]
+fn a_restarted_part_counter_is_rejoined_by_the_loop_with_no_time_lost() {
+    use rins_core::ins::{InitialState, Ins, InsConfig};
+    // The part counts 100 … 104, restarts at 0 and counts on; a lone stray value (a flipped
+    // high bit) comes later. The driver passes the reset on as a number the loop refuses
+    // once and then rejoins; before, the 16-bit extension made it a forward gap of 65 432.
+    let raws: Vec<u16> = (100..105)
+        .chain(0..10)
+        .chain([0x4000 + 10])
+        .chain(11..20)
+        .collect();
+    let mut tx = Vec::new();
+    for raw in &raws {
+        tx.extend(burst(encode_burst(*raw, 0, [1000, -3, 12], [5, 7, 9_000])));
+    }
+    let mut spi = SpiMock::new(&tx);
+    let mut imu = Imu::new(spi.clone(), ImuConfig::default());
+    let init = InitialState {
+        lat_rad: 0.7,
+        ..InitialState::default()
+    };
+    let cfg = InsConfig {
+        imu_rate_hz: 1.0 / imu.dt_s(),
+        ..InsConfig::default()
+    };
+    let mut ins = Ins::new(cfg, init).unwrap();
+    let mut refused = 0;
+    for _ in &raws {
+        let s = imu.read_burst().unwrap();
+        if ins.feed_sample(&s, 0.0).is_err() {
+            refused += 1;
+        }
+    }
+    spi.done();
+    let st = ins.solution().status;
+    // Two refusals: the first reading after the restart and the stray value; both periods
+    // bridged, none lost, so the clock counts every reading.
+    assert_eq!(refused, 2, "{st:?}");
+    assert_eq!((st.filled_samples, st.lost_samples), (2, 0), "{st:?}");
+    let dt = imu.dt_s();
+    assert!(
+        (ins.time_s() - raws.len() as f64 * dt).abs() < 1e-12,
+        "{}",
+        ins.time_s()
+    );
+}

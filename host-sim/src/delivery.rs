@@ -12,6 +12,11 @@
 //! | `crc` | a sample flagged CRC_ERROR by the driver |
 //! | `stuck` | `samples` samples frozen at the last good values, flagged STALE by the sensor |
 //! | `frozen` | the same, but silently: status OK (the loop's frozen-data check must see it) |
+//! | `sequence-flip` | one sample whose sequence number has bit `bit` (0 … 31) flipped |
+//! | `counter-reset` | the sensor's counter restarts at 0 (every later number shifted) |
+//!
+//! Every sample goes out with the encoder angle read at its own end, also when it is held
+//! back (`swap`, `late`): a held sample is released by the fault that held it.
 
 use rins_core::sensors::{ImuSample, ImuStatus};
 
@@ -39,6 +44,10 @@ pub enum ImuFaultKind {
     Stuck,
     /// The sensor output freezes silently (status OK).
     Frozen,
+    /// One sample's sequence number has one bit flipped.
+    SequenceFlip,
+    /// The sensor's sample counter restarts at 0.
+    CounterReset,
 }
 
 /// One scripted IMU fault.
@@ -52,51 +61,66 @@ pub struct ImuFault {
     /// Samples affected (drop, saturated, stuck); default 1.
     #[serde(default = "one")]
     pub samples: u32,
+    /// The bit flipped by `sequence-flip`, 0 … 31; default 0.
+    #[serde(default)]
+    pub bit: u8,
 }
 
 fn one() -> u32 {
     1
 }
 
+/// A sample on its way to the loop, with the encoder angle read at its end (rad).
+pub type Delivered = (ImuSample, f64);
+
 /// The delivery layer between the IMU and the loop.
 #[derive(Clone, Debug, Default)]
 pub struct Delivery {
     faults: Vec<(ImuFault, u32)>,
-    held: Option<ImuSample>,
+    /// A sample held back, and the kind of fault that holds it.
+    held: Option<(Delivered, ImuFaultKind)>,
     last_good: Option<ImuSample>,
+    /// Subtracted from every sequence number after a counter reset.
+    seq_offset: u32,
     /// Samples withheld or corrupted so far.
     pub injected: u64,
 }
 
 impl Delivery {
-    /// A delivery layer with `faults`.
-    pub fn new(faults: &[ImuFault]) -> Self {
+    /// A delivery layer with `faults`, from a sensor whose counter starts at
+    /// `first_sequence`.
+    pub fn new(faults: &[ImuFault], first_sequence: u32) -> Self {
         Self {
             faults: faults.iter().map(|f| (*f, 0)).collect(),
+            seq_offset: 0u32.wrapping_sub(first_sequence),
             ..Self::default()
         }
     }
 
-    /// No fault is scripted: every sample passes untouched (the loop may skip the layer).
+    /// No fault is scripted and the counter starts at 0: every sample passes untouched (the
+    /// loop may skip the layer).
     pub fn is_transparent(&self) -> bool {
-        self.faults.is_empty()
+        self.faults.is_empty() && self.seq_offset == 0
     }
 
-    /// Passes the sample generated at `t_s` (its start time); appends what the loop receives
-    /// to `out` (in order).
-    pub fn deliver(&mut self, mut s: ImuSample, t_s: f64, out: &mut Vec<ImuSample>) {
+    /// Passes the sample generated at `t_s` (its start time), whose encoder angle at its end
+    /// is `angle_rad`; appends what the loop receives to `out` (in order).
+    pub fn deliver(
+        &mut self,
+        mut s: ImuSample,
+        angle_rad: f64,
+        t_s: f64,
+        out: &mut Vec<Delivered>,
+    ) {
         out.clear();
-        if let Some(h) = self.held.take() {
-            // A held sample goes out after (swap) or before (late) this one.
-            let late = self
-                .faults
-                .iter()
-                .any(|(f, _)| f.kind == ImuFaultKind::Late && f.at_s <= t_s);
-            if late {
+        s.seq = s.seq.wrapping_sub(self.seq_offset);
+        if let Some((h, kind)) = self.held.take() {
+            // A held sample goes out after this one (swap) or before it (late).
+            if kind == ImuFaultKind::Late {
                 out.push(h);
-                out.push(s);
+                out.push((s, angle_rad));
             } else {
-                out.push(s);
+                out.push((s, angle_rad));
                 out.push(h);
             }
             self.last_good = Some(s);
@@ -106,39 +130,40 @@ impl Delivery {
         for (f, used) in &mut self.faults {
             if t_s + 1e-12 >= f.at_s && *used < f.samples.max(1) {
                 *used += 1;
-                act = Some(f.kind);
+                act = Some(*f);
                 break;
             }
         }
-        let Some(kind) = act else {
+        let Some(fault) = act else {
             self.last_good = Some(s);
-            out.push(s);
+            out.push((s, angle_rad));
             return;
         };
         self.injected += 1;
+        let kind = fault.kind;
         match kind {
             ImuFaultKind::Drop => {}
             ImuFaultKind::Duplicate => {
-                out.push(s);
-                out.push(s);
+                out.push((s, angle_rad));
+                out.push((s, angle_rad));
                 self.last_good = Some(s);
             }
-            ImuFaultKind::Swap | ImuFaultKind::Late => self.held = Some(s),
+            ImuFaultKind::Swap | ImuFaultKind::Late => self.held = Some(((s, angle_rad), kind)),
             ImuFaultKind::Nan | ImuFaultKind::Inf => {
                 s.dtheta_rad[0] = if kind == ImuFaultKind::Nan {
                     f64::NAN
                 } else {
                     f64::INFINITY
                 };
-                out.push(s);
+                out.push((s, angle_rad));
             }
             ImuFaultKind::Saturated => {
                 s.status = ImuStatus(s.status.0 | ImuStatus::SATURATED);
-                out.push(s);
+                out.push((s, angle_rad));
             }
             ImuFaultKind::Crc => {
                 s.status = ImuStatus(s.status.0 | ImuStatus::CRC_ERROR);
-                out.push(s);
+                out.push((s, angle_rad));
             }
             ImuFaultKind::Stuck | ImuFaultKind::Frozen => {
                 let mut frozen = self.last_good.unwrap_or(s);
@@ -146,7 +171,19 @@ impl Delivery {
                 if kind == ImuFaultKind::Stuck {
                     frozen.status = ImuStatus(frozen.status.0 | ImuStatus::STALE);
                 }
-                out.push(frozen);
+                out.push((frozen, angle_rad));
+            }
+            ImuFaultKind::SequenceFlip => {
+                self.last_good = Some(s);
+                s.seq ^= 1u32 << (fault.bit & 31);
+                out.push((s, angle_rad));
+            }
+            ImuFaultKind::CounterReset => {
+                // This sample is number 0 of the restarted counter.
+                self.seq_offset = self.seq_offset.wrapping_add(s.seq);
+                s.seq = 0;
+                self.last_good = Some(s);
+                out.push((s, angle_rad));
             }
         }
     }

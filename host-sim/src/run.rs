@@ -78,6 +78,9 @@ pub struct Counters {
     pub table_faults: Vec<(f64, TableFault)>,
     /// Last loop error, if any.
     pub last_error: Option<String>,
+    /// The loop's clock minus true time at the end of the run (s): zero for a clean run (to
+    /// the rounding of summing the periods), off by whatever a fault put on or kept off it.
+    pub clock_error_s: f64,
 }
 
 /// `summary.json`.
@@ -238,7 +241,7 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
     let synth = Synth::new(axis, sc.lever_arm_s_m.into(), &sc.trajectory);
     let errors = ErrorModel::new(sc.errors, f.seed);
     let mut rig = Rig::new(sc.trajectory, table, synth, errors, dt, ts.samples_per_tick);
-    let mut delivery = Delivery::new(&f.imu.faults);
+    let mut delivery = Delivery::new(&f.imu.faults, f.imu.first_sequence);
     let transparent = delivery.is_transparent();
     let mut arrived = Vec::with_capacity(2);
     let moving = !sc.trajectory.is_static();
@@ -285,9 +288,9 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
         if transparent {
             rec.feed(&mut ins, rig.sample(), angle, is_last);
         } else {
-            delivery.deliver(*rig.sample(), t0, &mut arrived);
-            for sample in &arrived {
-                rec.feed(&mut ins, sample, angle, is_last);
+            delivery.deliver(*rig.sample(), angle, t0, &mut arrived);
+            for (sample, sample_angle) in &arrived {
+                rec.feed(&mut ins, sample, *sample_angle, is_last);
             }
         }
         if k & 0xffff == 0 {
@@ -302,6 +305,7 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
     counters.lost_samples = status.lost_samples;
     counters.imu_faults_injected = delivery.injected;
     counters.final_table_mode = Some(ctl.mode());
+    counters.clock_error_s = ins.time_s() - total as f64 * dt;
     Ok(RunOutput {
         summary: Summary {
             name: f.name.clone(),

@@ -202,3 +202,30 @@ fn body_attitude_stays_right_through_a_stall() {
         o.summary.max_abs.dpos_m
     );
 }
+
+#[test]
+fn late_and_swapped_samples_are_told_apart_from_a_clean_run() {
+    let clean = go(&tilted(""));
+    let fault = |kind: &str, at: f64| format!("\n[[imu.faults]]\nkind = \"{kind}\"\nat_s = {at}\n");
+    // A late sample arrives in order, with the encoder angle of its own end: the loop cannot
+    // and need not tell, and the run is bit-identical to the clean one.
+    let late = go(&tilted(&fault("late", 3600.0)));
+    let c = &late.summary.counters;
+    assert_eq!(c.imu_faults_injected, 1);
+    assert_eq!((c.refused_samples, c.filled_samples), (0, 0), "{c:?}");
+    assert_eq!(late.rows, clean.rows);
+    // A swap after a late one is still a swap (each hold is released by its own fault): the
+    // early sample bridges the one it overtook and the late one is refused as out of order.
+    let both = go(&tilted(&(fault("late", 3600.0) + &fault("swap", 3700.0))));
+    let c = &both.summary.counters;
+    assert_eq!(c.imu_faults_injected, 2);
+    assert_eq!(refused(&both, "OutOfOrder"), 1, "{c:?}");
+    assert_eq!((c.refused_samples, c.filled_samples), (1, 1), "{c:?}");
+    // The bridge is exact at constant table rate on a static body, so the swap costs
+    // nothing measurable either (the zero-error floor, well below 1 mm).
+    assert!(both.summary.max_abs.dpos_m < 1e-3);
+    assert_ne!(
+        both.rows, clean.rows,
+        "the bridged sample is not the genuine one"
+    );
+}

@@ -44,6 +44,18 @@ fn refused_and_lossless(bad: ImuSample, angle: f64, want: InsError) {
         before.nav,
         "state changed by a refused sample"
     );
+    // The whole loop (clock, buffer, bridge memory, tracker) is as it was, but for the
+    // refusal counter and, for a stray sequence number, the tracker's candidate.
+    if !matches!(
+        want,
+        InsError::OutOfOrder { .. } | InsError::SequenceGap { .. }
+    ) {
+        let (mut x, mut y) = (a.clone(), b.clone());
+        assert_eq!(x.solution().status.rejected_samples, 1);
+        x.reset_counters();
+        y.reset_counters();
+        assert_eq!(x, y, "a refused sample changed the loop");
+    }
     let ra = a.feed(&good(5), 0.0).unwrap();
     let rb = b.feed(&good(5), 0.0).unwrap();
     match (ra, rb) {
@@ -193,10 +205,11 @@ fn short_gap_is_bridged_and_flagged() {
 }
 
 #[test]
-fn long_gap_is_refused_and_the_counter_resynchronises() {
+fn long_gap_is_refused_and_the_counter_rejoins_at_the_next_sample() {
     let mut a = ins();
-    let before = a.solution();
-    // max_gap_fill = 2: a jump from 4 to 9 loses 5 samples (4 skipped and this one).
+    let before = a.clone();
+    // max_gap_fill = 2: a jump from 4 to 9 is refused and kept as a candidate: nothing else
+    // changes (a stray number must not move the clock).
     assert_eq!(
         a.feed(&good(9), 0.0),
         Err(InsError::SequenceGap {
@@ -205,11 +218,14 @@ fn long_gap_is_refused_and_the_counter_resynchronises() {
             lost: 5
         })
     );
-    assert_eq!(a.solution().nav, before.nav);
-    assert_eq!(a.solution().status.lost_samples, 5);
-    // The lost time is on the clock, and the next sample is taken.
-    assert!((a.solution().time_s - (before.time_s + 0.05)).abs() < 1e-15);
+    assert_eq!(a.solution().nav, before.solution().nav);
+    assert_eq!(a.time_s(), before.time_s());
+    assert_eq!(a.solution().status.lost_samples, 0);
+    // 10 follows the candidate: the gap was real. Its 5 periods (5 … 9) go on the clock
+    // unintegrated, and 10 is taken.
     assert!(a.feed(&good(10), 0.0).is_ok());
+    assert_eq!(a.solution().status.lost_samples, 5);
+    assert!((a.time_s() - (before.time_s() + 0.06)).abs() < 1e-15);
 }
 
 #[test]
@@ -410,4 +426,15 @@ fn feed_sample_is_feed_without_the_solution() {
         }
     }
     assert_eq!(a.solution(), b.solution());
+}
+
+#[test]
+fn a_duplicate_is_a_repeated_sequence_even_when_the_table_turned() {
+    // The sequence check comes before the frozen-data check: a duplicate delivered with a
+    // newer encoder angle is what it is, a repeated number, not frozen data.
+    let mut a = ins();
+    assert_eq!(
+        a.feed(&good(4), 1e-3),
+        Err(InsError::RepeatedSequence { seq: 4 })
+    );
 }

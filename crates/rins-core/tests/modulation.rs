@@ -198,3 +198,54 @@ fn reversing_bounds_the_scale_factor_attitude_error_continuous_grows_it() {
         "anisotropic reversing {worst:e} > {bound:e}"
     );
 }
+
+/// A sequence that walks +90° per cycle repeats only every four cycles: the averages are those
+/// of the true period (zero for the cos/sin terms, the cycle's mean rate), checked against a
+/// brute-force mean of the profile's own setpoints over the four cycles. Over one cycle alone
+/// (the old definition) ⟨cos θ⟩ is far from zero.
+#[test]
+fn a_walking_sequence_is_averaged_over_its_true_period() {
+    use rins_core::turntable::Segment;
+    let s = Schedule::new(
+        [0.0, 0.0, 1.0],
+        &[
+            Segment::Dwell { time_s: 30.0 },
+            Segment::Rotate {
+                angle_rad: 90.0 * DEG,
+                rate_rad_per_s: 10.0 * DEG,
+                accel_rad_per_s2: 5.0 * DEG,
+            },
+        ],
+    )
+    .unwrap();
+    let p = Profile::new(&s);
+    let one = CycleAverage::of_one_cycle(&p);
+    let avg = CycleAverage::of(&p);
+    assert!((avg.duration_s - 4.0 * one.duration_s).abs() < 1e-9);
+    assert!(
+        one.cos_mean.abs() > 0.3,
+        "one cycle alone is biased: {}",
+        one.cos_mean
+    );
+    // Brute force: the mean of the setpoints at 1 ms over four cycles (rectangle rule on a
+    // smooth periodic integrand: error far below 1e-6).
+    let dt = 1e-3;
+    let n = (avg.duration_s / dt).round() as u64;
+    let (mut c, mut sn, mut r) = (0.0, 0.0, 0.0);
+    for k in 0..n {
+        let sp = p.at((k as f64 + 0.5) * dt);
+        c += sp.angle_rad.cos();
+        sn += sp.angle_rad.sin();
+        r += sp.rate_rad_per_s;
+    }
+    let n = n as f64;
+    assert!(
+        (c / n - avg.cos_mean).abs() < 1e-6,
+        "{} vs {}",
+        c / n,
+        avg.cos_mean
+    );
+    assert!((sn / n - avg.sin_mean).abs() < 1e-6);
+    assert!((r / n - avg.rate_mean_rad_per_s).abs() < 1e-6);
+    assert!((avg.rate_mean_rad_per_s - 90.0 * DEG / one.duration_s).abs() < 1e-12);
+}

@@ -188,6 +188,9 @@ pub struct Mount {
     /// Scripted IMU delivery faults (`[[imu.faults]]`: kind, at_s, samples).
     #[serde(default)]
     pub faults: Vec<crate::delivery::ImuFault>,
+    /// The sensor's sample counter at the first sample (it wraps at 2³²).
+    #[serde(default)]
+    pub first_sequence: u32,
 }
 
 /// Rotation schemes.

@@ -494,6 +494,12 @@ pub(crate) fn resolve(f: ScenarioFile, src: &str, file: &str) -> Result<Scenario
             "faults",
             &format!("fault {}: at_s must be ≥ 0 and samples ≥ 1", i + 1),
         )?;
+        ctx.check(
+            fault.bit <= 31,
+            Some("imu"),
+            "faults",
+            &format!("fault {}: bit must be 0 … 31", i + 1),
+        )?;
     }
     let tau = nav.damping_time_constant_s;
     let vertical = match nav.vertical {

@@ -2,8 +2,9 @@
 //!
 //! The update needs sin L and cos L at the mid-interval and at its end. The latitude moves by
 //! δ ≤ 1e-6 rad per update for any vehicle, so `sin(L+δ) = sinL·cosδ + cosL·sinδ` with
-//! five-term series of sinδ and cosδ is exact to rounding (first dropped term δ⁶/720 <
-//! 1e-38), and the update takes no libm trigonometry.
+//! three-term series of sinδ (δ − δ³/6 + δ⁵/120) and cosδ (1 − δ²/2 + δ⁴/24) is exact to
+//! rounding (first dropped term δ⁶/720: 1.4e-39 at the 1e-6 rad of an update, 1.4e-21 at the
+//! series' 1e-3 rad limit), and the update takes no libm trigonometry.
 
 /// sin and cos of one angle.
 #[derive(Clone, Copy, Debug, PartialEq)]

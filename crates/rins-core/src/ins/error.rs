@@ -18,6 +18,8 @@ pub enum SampleField {
     Period,
     TableAngle,
     HeightReference,
+    /// The sensor compensation (ε̂, ∇̂) given to the loop.
+    Compensation,
 }
 
 /// Why a sample (or an update) was refused. The navigation state is untouched.

@@ -97,43 +97,119 @@ pub enum SeqVerdict {
         /// How many.
         missing: u32,
     },
+    /// The sample follows the refused candidate: the counter really moved (a reset, a wrap
+    /// of a narrower counter, or a gap longer than `max_gap_fill`). Accept the sample after
+    /// putting `lost` sample periods on the clock unintegrated and bridging `missing`.
+    Rejoin {
+        /// Sample periods lost (not integrated), the candidate's included when not bridged.
+        lost: u32,
+        /// Sample periods bridged before this one (the candidate's slot after a reset).
+        missing: u32,
+    },
     /// Refuse the sample.
     Refuse(InsError),
 }
 
 /// Tracks the wrapping sample counter of accepted samples.
+///
+/// A number outside the window `last + 1 … last + 1 + max_gap_fill` is refused and kept as a
+/// *candidate*; it is adopted only when the next sample follows it (candidate + 1). So a
+/// single corrupt number (a flipped bit) costs one sample, bridged by the next genuine one,
+/// and never moves the counter or the clock; a counter reset or a long gap is rejoined at
+/// the second sample of the new count. Forward of the last accepted number by d < 2³¹ the
+/// rejoin is a gap of d periods (put on the clock); behind it, a reset: the counter restarted
+/// with no time lost, and only the candidate's period is missing (bridged when
+/// `max_gap_fill` ≥ 1).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct SequenceTracker {
     last: Option<u32>,
+    candidate: Option<u32>,
 }
 
 impl SequenceTracker {
-    /// Judges `seq` and, unless it is refused as repeated or out of order, records it.
-    pub fn verdict(&mut self, seq: u32, max_gap_fill: u8) -> SeqVerdict {
+    /// Judges `seq` without recording it: the verdict and the tracker to keep if the sample
+    /// is taken (for a refusal: the tracker to keep anyway, holding the candidate).
+    pub fn judge(&self, seq: u32, max_gap_fill: u8) -> (SeqVerdict, Self) {
         let Some(last) = self.last else {
-            self.last = Some(seq);
-            return SeqVerdict::Next;
+            return (SeqVerdict::Next, Self::at(seq));
         };
         let expected = last.wrapping_add(1);
         let ahead = seq.wrapping_sub(last);
         if ahead == 0 {
-            return SeqVerdict::Refuse(InsError::RepeatedSequence { seq });
+            return (
+                SeqVerdict::Refuse(InsError::RepeatedSequence { seq }),
+                *self,
+            );
         }
-        if ahead > u32::MAX / 2 {
-            return SeqVerdict::Refuse(InsError::OutOfOrder { expected, got: seq });
-        }
-        self.last = Some(seq);
         let missing = ahead - 1;
-        if missing == 0 {
-            SeqVerdict::Next
-        } else if missing <= u32::from(max_gap_fill) {
-            SeqVerdict::Bridge { missing }
+        if missing <= u32::from(max_gap_fill) {
+            let verdict = if missing == 0 {
+                SeqVerdict::Next
+            } else {
+                SeqVerdict::Bridge { missing }
+            };
+            return (verdict, Self::at(seq));
+        }
+        if let Some(c) = self.candidate {
+            if seq == c.wrapping_add(1) {
+                let d = c.wrapping_sub(last);
+                let verdict = if d <= u32::MAX / 2 {
+                    SeqVerdict::Rejoin {
+                        lost: d,
+                        missing: 0,
+                    }
+                } else if max_gap_fill >= 1 {
+                    SeqVerdict::Rejoin {
+                        lost: 0,
+                        missing: 1,
+                    }
+                } else {
+                    SeqVerdict::Rejoin {
+                        lost: 1,
+                        missing: 0,
+                    }
+                };
+                return (verdict, Self::at(seq));
+            }
+            if seq == c {
+                return (
+                    SeqVerdict::Refuse(InsError::RepeatedSequence { seq }),
+                    *self,
+                );
+            }
+        }
+        let error = if ahead > u32::MAX / 2 {
+            InsError::OutOfOrder { expected, got: seq }
         } else {
-            SeqVerdict::Refuse(InsError::SequenceGap {
+            InsError::SequenceGap {
                 expected,
                 got: seq,
                 lost: ahead,
-            })
+            }
+        };
+        let keep = Self {
+            last: self.last,
+            candidate: Some(seq),
+        };
+        (SeqVerdict::Refuse(error), keep)
+    }
+
+    /// Judges `seq` and records what [`Self::judge`] says to keep.
+    pub fn verdict(&mut self, seq: u32, max_gap_fill: u8) -> SeqVerdict {
+        let (verdict, next) = self.judge(seq, max_gap_fill);
+        *self = next;
+        verdict
+    }
+
+    /// The last accepted number.
+    pub fn last(&self) -> Option<u32> {
+        self.last
+    }
+
+    fn at(seq: u32) -> Self {
+        Self {
+            last: Some(seq),
+            candidate: None,
         }
     }
 }

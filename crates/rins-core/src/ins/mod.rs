@@ -5,14 +5,20 @@
 //! [`Solution`]. Bad input gives a typed [`InsError`] and leaves the navigation state as it
 //! was; the loop never panics.
 //!
-//! Recovery from a skipped sequence number (documented behaviour): a gap of up to
-//! `max_gap_fill` samples is bridged by the last integrated sample turned by the table's
-//! rotation over the gap (the `bridge` module; exact for a static body at constant table rate),
-//! counted in [`SolutionStatus::filled_samples`]. A longer
-//! gap is refused with [`InsError::SequenceGap`]; the sample counter resynchronises to it
-//! and the lost time is added to the clock, so the next sample is accepted. A sample refused
-//! for any other reason is simply not integrated, so the one after it arrives one step
-//! ahead and is bridged the same way.
+//! Recovery of the sample counter (documented behaviour, [`guard::SequenceTracker`]): a gap
+//! of up to `max_gap_fill` samples is bridged by the last integrated sample turned by the
+//! table's rotation over the gap (the `bridge` module; exact for a static body at constant
+//! table rate), counted in [`SolutionStatus::filled_samples`]. A number outside that window
+//! is refused ([`InsError::SequenceGap`] ahead, [`InsError::OutOfOrder`] behind) and kept as
+//! a candidate: a single corrupt number costs that one sample, bridged by the next genuine
+//! one, and moves neither the counter nor the clock. When the next sample follows the
+//! candidate, the counter really moved: a gap ahead puts its periods on the clock
+//! ([`SolutionStatus::lost_samples`]); a jump behind is a counter reset, with no time lost
+//! and the candidate's period bridged. A sample refused for any other reason is simply not
+//! integrated, so the one after it arrives one step ahead and is bridged the same way.
+//!
+//! On any `Err` the loop is as it was (state, clock, buffer, bridge memory), but for the
+//! refusal counters and the tracker's candidate.
 
 mod bridge;
 mod config;
@@ -44,7 +50,7 @@ pub enum Step {
 
 /// The navigation loop object: configuration, mechanisation, sub-sample buffer and
 /// input bookkeeping. No heap; `size_of::<Ins>()` is reported in the README.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Ins {
     cfg: InsConfig,
     nominal_dt_s: f64,
@@ -58,9 +64,13 @@ pub struct Ins {
     table_rate_rad_per_s: f64,
     /// The last integrated sample (Δθ, Δv after compensation), for bridging gaps.
     prev_sample: Option<(Vec3, Vec3)>,
-    /// Δv of the last accepted sample as received (before the lever-arm compensation), for
-    /// the frozen-data check; its Δθ is `prev_sample.0`.
+    /// The last accepted sample as received (before any compensation), for the frozen-data
+    /// check.
+    prev_raw_dtheta: [f64; 3],
     prev_raw_dvel: [f64; 3],
+    /// Estimated gyro drift ε̂ (rad/s) and accelerometer bias ∇̂ (m/s²) in s, removed from
+    /// every accepted sample (the filter's feedback, physics.md §10).
+    sensor_comp: Option<(Vec3, Vec3)>,
     status: SolutionStatus,
 }
 
@@ -91,7 +101,9 @@ impl Ins {
             table_angle_rad: init.table_angle_rad,
             table_rate_rad_per_s: init.table_rate_rad_per_s,
             prev_sample: None,
+            prev_raw_dtheta: [0.0; 3],
             prev_raw_dvel: [0.0; 3],
+            sensor_comp: None,
             status: SolutionStatus::default(),
         })
     }
@@ -110,37 +122,46 @@ impl Ins {
 
     /// [`Self::feed`] without building the [`Solution`]: true when the update ran. A loop that
     /// needs only part of the solution reads it from [`Self::nav`] and [`Self::time_s`].
+    ///
+    /// On `Err` the whole loop is as it was (state, clock, sub-sample buffer, bridge memory),
+    /// except the refusal counters and the sequence tracker's candidate (module doc).
     pub fn feed_sample(
         &mut self,
         sample: &ImuSample,
         table_angle_rad: f64,
     ) -> Result<bool, InsError> {
-        let mut checked =
-            guard::check_sample(sample, table_angle_rad, &self.cfg, self.nominal_dt_s);
-        if checked.is_ok() && self.cfg.detect_frozen {
-            checked = self.check_frozen(sample, table_angle_rad);
-        }
-        if let Err(e) = checked {
+        let result = self.take_sample(sample, table_angle_rad);
+        if result.is_err() {
             self.status.rejected_samples = self.status.rejected_samples.saturating_add(1);
-            return Err(e);
         }
-        let copies = match self.seq.verdict(sample.seq, self.cfg.max_gap_fill) {
-            SeqVerdict::Next => 1,
-            SeqVerdict::Bridge { missing } => {
-                self.status.filled_samples = self.status.filled_samples.saturating_add(missing);
-                missing.saturating_add(1)
-            }
+        result
+    }
+
+    #[inline(always)]
+    fn take_sample(&mut self, sample: &ImuSample, table_angle_rad: f64) -> Result<bool, InsError> {
+        guard::check_sample(sample, table_angle_rad, &self.cfg, self.nominal_dt_s)?;
+        // The sequence first: a repeated or stray number is that, whatever its data.
+        let (verdict, seq_next) = self.seq.judge(sample.seq, self.cfg.max_gap_fill);
+        let (lost, missing) = match verdict {
+            SeqVerdict::Next => (0, 0),
+            SeqVerdict::Bridge { missing } => (0, missing),
+            SeqVerdict::Rejoin { lost, missing } => (lost, missing),
             SeqVerdict::Refuse(e) => {
-                if let InsError::SequenceGap { lost, .. } = e {
-                    self.status.lost_samples = self.status.lost_samples.saturating_add(lost);
-                    self.time_s += f64::from(lost) * self.nominal_dt_s;
-                }
-                self.status.rejected_samples = self.status.rejected_samples.saturating_add(1);
+                self.seq = seq_next;
                 return Err(e);
             }
         };
-        let dtheta = Vec3::from(sample.dtheta_rad);
+        if self.cfg.detect_frozen {
+            self.check_frozen(sample, table_angle_rad)?;
+        }
+        let mut dtheta = Vec3::from(sample.dtheta_rad);
         let mut dvel = Vec3::from(sample.dvel_m_per_s);
+        if let Some((drift, bias)) = &self.sensor_comp {
+            dtheta -= drift * sample.dt_s;
+            dvel -= bias * sample.dt_s;
+        }
+        let copies = missing.saturating_add(1);
+        let mut rate = self.table_rate_rad_per_s;
         let r_s = Vec3::from(self.cfg.lever_arm_s_m);
         if r_s != Vec3::zeros() {
             dvel -= lever_arm::size_effect_dv(
@@ -150,18 +171,20 @@ impl Ins {
                 table_angle_rad,
                 sample.dt_s,
                 copies,
-                &mut self.table_rate_rad_per_s,
+                &mut rate,
             );
         }
-        let angle_prev = self.table_angle_rad;
+        let updated = if missing == 0 && lost == 0 {
+            // The rule: one sample, one push; on a refused update nothing was committed.
+            self.integrate(dtheta, dvel, sample.dt_s)?
+        } else {
+            self.recover(lost, missing, (dtheta, dvel), table_angle_rad, sample.dt_s)?
+        };
+        self.seq = seq_next;
+        self.table_rate_rad_per_s = rate;
         self.table_angle_rad = table_angle_rad;
-        let missing = copies.saturating_sub(1);
-        let mut updated = false;
-        if missing > 0 {
-            updated = self.bridge_gap(missing, (dtheta, dvel), angle_prev, sample.dt_s)?;
-        }
-        updated |= self.integrate(dtheta, dvel, sample.dt_s)?;
         self.prev_sample = Some((dtheta, dvel));
+        self.prev_raw_dtheta = sample.dtheta_rad;
         self.prev_raw_dvel = sample.dvel_m_per_s;
         Ok(updated)
     }
@@ -169,9 +192,9 @@ impl Ins {
     /// [`InsError::FrozenData`] when `sample` repeats the last accepted one bit for bit
     /// although the table turned.
     fn check_frozen(&self, sample: &ImuSample, table_angle_rad: f64) -> Result<(), InsError> {
-        let same = self.prev_sample.is_some_and(|(th, _)| {
-            th == Vec3::from(sample.dtheta_rad) && self.prev_raw_dvel == sample.dvel_m_per_s
-        });
+        let same = self.prev_sample.is_some()
+            && self.prev_raw_dtheta == sample.dtheta_rad
+            && self.prev_raw_dvel == sample.dvel_m_per_s;
         let turn = crate::turntable::angle::wrap_pi(table_angle_rad - self.table_angle_rad);
         if same && libm::fabs(turn) > 1e-7 {
             return Err(InsError::FrozenData {
@@ -181,17 +204,45 @@ impl Ins {
         Ok(())
     }
 
-    /// Integrates `missing` rebuilt samples before `next` (see the `bridge` module): off the
-    /// hot path, so the common one-sample case stays tight.
+    /// A rejoined or bridged sequence (off the hot path): `lost` periods go on the clock,
+    /// `missing` rebuilt samples (the `bridge` module) and then `next` are integrated. On a
+    /// refused update the whole loop is put back as it was.
     #[cold]
     #[inline(never)]
-    fn bridge_gap(
+    fn recover(
         &mut self,
+        lost: u32,
         missing: u32,
         next: (Vec3, Vec3),
-        angle_prev_rad: f64,
+        angle_next_rad: f64,
         dt_s: f64,
     ) -> Result<bool, InsError> {
+        let saved = self.clone();
+        let result = self.bridge_and_integrate(lost, missing, next, angle_next_rad, dt_s);
+        match result {
+            Ok(updated) => {
+                self.status.lost_samples = self.status.lost_samples.saturating_add(lost);
+                self.status.filled_samples = self.status.filled_samples.saturating_add(missing);
+                Ok(updated)
+            }
+            Err(e) => {
+                let status = self.status;
+                *self = saved;
+                self.status.refused_updates = status.refused_updates;
+                Err(e)
+            }
+        }
+    }
+
+    fn bridge_and_integrate(
+        &mut self,
+        lost: u32,
+        missing: u32,
+        next: (Vec3, Vec3),
+        angle_next_rad: f64,
+        dt_s: f64,
+    ) -> Result<bool, InsError> {
+        self.time_s += f64::from(lost) * self.nominal_dt_s;
         let axis = Vec3::from(self.cfg.table_axis_b);
         let mut updated = false;
         for j in 1..=missing {
@@ -199,8 +250,8 @@ impl Ins {
                 Some(prev) => bridge::bridged(
                     &axis,
                     prev,
-                    angle_prev_rad,
                     self.table_angle_rad,
+                    angle_next_rad,
                     j,
                     missing,
                 ),
@@ -208,29 +259,109 @@ impl Ins {
             };
             updated |= self.integrate(th, dv, dt_s)?;
         }
+        updated |= self.integrate(next.0, next.1, dt_s)?;
         Ok(updated)
     }
 
-    /// Buffers one sample and runs the update when N are in; true when it ran.
+    /// Buffers one sample and runs the update when N are in; true when it ran. On a refused
+    /// update the buffer and the clock are as they were.
     #[inline(always)]
     fn integrate(&mut self, dtheta: Vec3, dvel: Vec3, dt_s: f64) -> Result<bool, InsError> {
+        let mark = self.subs.mark();
         self.subs.push(dtheta, dvel, dt_s);
-        self.time_s += dt_s;
         if self.subs.len() >= usize::from(self.cfg.samples_per_update) {
-            let result = self.mech.step(&self.subs.interval());
-            self.subs.clear();
-            match result {
-                Ok(()) => {
-                    self.updates += 1;
-                    return Ok(true);
-                }
-                Err(d) => {
-                    self.status.refused_updates = self.status.refused_updates.saturating_add(1);
-                    return Err(InsError::Diverged(d));
-                }
+            if let Err(d) = self.mech.step(&self.subs.interval()) {
+                self.subs.restore(mark);
+                self.status.refused_updates = self.status.refused_updates.saturating_add(1);
+                return Err(InsError::Diverged(d));
             }
+            self.subs.clear();
+            self.updates += 1;
+            self.time_s += dt_s;
+            return Ok(true);
         }
+        self.time_s += dt_s;
         Ok(false)
+    }
+
+    /// Sets the sensor compensation: the gyro drift ε̂ (rad/s) and accelerometer bias ∇̂
+    /// (m/s²), both in s, removed from every sample accepted from now on (physics.md §10's
+    /// feedback). Refused, with nothing changed, when not finite.
+    pub fn set_sensor_compensation(
+        &mut self,
+        drift_s_rad_per_s: [f64; 3],
+        bias_s_m_per_s2: [f64; 3],
+    ) -> Result<(), InsError> {
+        let all = drift_s_rad_per_s.iter().chain(bias_s_m_per_s2.iter());
+        if !all.clone().all(|x| x.is_finite()) {
+            return Err(InsError::NonFinite {
+                field: SampleField::Compensation,
+            });
+        }
+        self.sensor_comp = if all.clone().all(|x| *x == 0.0) {
+            None
+        } else {
+            Some((Vec3::from(drift_s_rad_per_s), Vec3::from(bias_s_m_per_s2)))
+        };
+        Ok(())
+    }
+
+    /// The sensor compensation in force: (ε̂ rad/s, ∇̂ m/s²) in s.
+    pub fn sensor_compensation(&self) -> ([f64; 3], [f64; 3]) {
+        self.sensor_comp
+            .map_or(([0.0; 3], [0.0; 3]), |(d, b)| (d.into(), b.into()))
+    }
+
+    /// Replaces the navigation state (an alignment result): nothing else changes. Refused,
+    /// with nothing changed, when not finite or beyond ±89.9° latitude.
+    pub fn reset_nav(&mut self, state: NavState) -> Result<(), InsError> {
+        self.mech.reset_state(state).map_err(InsError::Diverged)
+    }
+
+    /// Sets the body attitude `C_b^n` (an alignment result), keeping position and velocity:
+    /// `C_s^n = C_b^n · R(U, θ)` at the last encoder angle (physics.md §1).
+    pub fn set_attitude_b(&mut self, c_bn: &crate::Mat3) -> Result<(), InsError> {
+        let axis = Vec3::from(self.cfg.table_axis_b);
+        let q = quat_from_dcm(&(c_bn * rodrigues(&axis, self.table_angle_rad)));
+        let state = NavState {
+            q_sn: [q.w, q.i, q.j, q.k],
+            ..self.mech.state
+        };
+        self.reset_nav(state)
+    }
+
+    /// Removes an estimated error (computed − true, physics.md §10) from the state:
+    /// attitude `q_s^n ← q(φ) ⊗ q_s^n` (φ in n; `C̃ = (I − [φ×])C`), `v ← v − δv`,
+    /// `L ← L − δL`, `λ ← λ − δλ`, `h ← h − δh`. Refused, with nothing changed, when the
+    /// result is not finite or beyond ±89.9°.
+    pub fn apply_correction(
+        &mut self,
+        phi_n_rad: &Vec3,
+        dv_n_m_per_s: &Vec3,
+        dpos_rad_rad_m: &Vec3,
+    ) -> Result<(), InsError> {
+        let s = self.mech.state;
+        let q = crate::attitude::quat_from_rotvec(phi_n_rad) * s.quat();
+        let q = q * (1.0 / q.norm());
+        let v = s.v_n() - dv_n_m_per_s;
+        let state = NavState {
+            q_sn: [q.w, q.i, q.j, q.k],
+            v_n_m_per_s: [v.x, v.y, v.z],
+            lat_rad: s.lat_rad - dpos_rad_rad_m.x,
+            lon_rad: s.lon_rad - dpos_rad_rad_m.y,
+            height_m: s.height_m - dpos_rad_rad_m.z,
+        };
+        self.reset_nav(state)
+    }
+
+    /// Clears the recovery counters ([`SolutionStatus`]), e.g. once an operator has seen them.
+    pub fn reset_counters(&mut self) {
+        self.status = SolutionStatus::default();
+    }
+
+    /// The last encoder angle fed (rad).
+    pub fn table_angle_rad(&self) -> f64 {
+        self.table_angle_rad
     }
 
     /// External height (m) for the held and damped vertical channels.

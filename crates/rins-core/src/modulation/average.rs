@@ -7,6 +7,13 @@
 //! rate and use composite 5-point Gauss–Legendre quadrature on the acceleration phases
 //! (≤ 0.05 rad of table angle per panel: quadrature error far below 1e-14).
 //! The profile origin is taken as table angle 0.
+//!
+//! A sequence whose cycle does not return to its start angle (net angle r ≢ 0 mod 2π, e.g.
+//! a +90° walk) repeats only after q cycles with q·r ≡ 0: over that true period cycle k is
+//! cycle 0 turned by k·r, and `Σ_k cos(kr) = Σ_k sin(kr) = 0`, so `⟨cos θ⟩`, `⟨sin θ⟩` and
+//! the rate-weighted ones vanish exactly while `⟨θ̇⟩` is the cycle's. That is what
+//! [`CycleAverage::of`] returns, with the true period (or, when no q ≤ 10 000 closes it, the
+//! same long-run limits and an infinite period).
 
 use crate::attitude::skew;
 use crate::turntable::{Piece, Profile};
@@ -27,7 +34,8 @@ const PANEL_RAD: f64 = 0.05;
 /// Time averages over one cycle of a profile.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct CycleAverage {
-    /// Cycle duration T (s).
+    /// The averaging period T (s): one cycle, or the q cycles after which a sequence with a
+    /// net angle per cycle returns to its start (infinite when none up to 10 000 does).
     pub duration_s: f64,
     /// `⟨cos θ⟩`.
     pub cos_mean: f64,
@@ -73,8 +81,38 @@ fn integral_cos_sin(p: &Piece) -> (f64, f64) {
 }
 
 impl CycleAverage {
-    /// The averages over one repeating cycle of `profile` (the prologue is left out).
+    /// The averages over the true period of `profile`'s repeating part (the prologue is left
+    /// out; see the module doc for sequences with a net angle per cycle).
     pub fn of(profile: &Profile) -> Self {
+        let one = Self::of_one_cycle(profile);
+        let r = profile.cycle_net_rad();
+        if libm::fabs(r) <= 1e-12 {
+            return one;
+        }
+        let tau = core::f64::consts::TAU;
+        let mut q = 2.0;
+        let period = loop {
+            let turns = q * r / tau;
+            if libm::fabs(turns - libm::round(turns)) < 1e-9 {
+                break q * one.duration_s;
+            }
+            if q >= 10_000.0 {
+                break f64::INFINITY;
+            }
+            q += 1.0;
+        };
+        Self {
+            duration_s: period,
+            cos_mean: 0.0,
+            sin_mean: 0.0,
+            rate_cos_mean_rad_per_s: 0.0,
+            rate_sin_mean_rad_per_s: 0.0,
+            ..one
+        }
+    }
+
+    /// The averages over one cycle of `profile` as it runs from angle 0.
+    pub fn of_one_cycle(profile: &Profile) -> Self {
         let t = profile.cycle_s();
         let (mut c, mut s, mut r, mut rc, mut rs) = (0.0, 0.0, 0.0, 0.0, 0.0);
         for p in profile.cycle_pieces() {

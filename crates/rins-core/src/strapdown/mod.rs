@@ -17,6 +17,6 @@ pub mod vertical;
 
 pub use coning::{coning_rotation_vector, MAX_SUBSAMPLES};
 pub use sculling::velocity_increment_s;
-pub use subsamples::{Interval, Subsamples};
+pub use subsamples::{Interval, SubsampleMark, Subsamples};
 pub use update::{Diverged, Mechanisation, NavState};
 pub use vertical::Vertical;

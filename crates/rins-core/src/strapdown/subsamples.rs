@@ -3,8 +3,9 @@
 use super::coning::MAX_SUBSAMPLES;
 use crate::Vec3;
 
-/// Fixed-capacity buffer of the gyro and accelerometer increments of one update.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Fixed-capacity buffer of the gyro and accelerometer increments of one update. Two
+/// buffers are equal when they hold the same samples (slots past `len` do not count).
+#[derive(Clone, Copy, Debug)]
 pub struct Subsamples {
     dtheta_rad: [Vec3; MAX_SUBSAMPLES],
     dvel_m_per_s: [Vec3; MAX_SUBSAMPLES],
@@ -21,6 +22,20 @@ impl Default for Subsamples {
             dt_s: 0.0,
         }
     }
+}
+
+impl PartialEq for Subsamples {
+    fn eq(&self, other: &Self) -> bool {
+        let (a, b) = (self.interval(), other.interval());
+        a.dtheta_rad == b.dtheta_rad && a.dvel_m_per_s == b.dvel_m_per_s && a.dt_s == b.dt_s
+    }
+}
+
+/// A position in the buffer ([`Subsamples::mark`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SubsampleMark {
+    len: usize,
+    dt_s: f64,
 }
 
 /// A full interval, ready for the update.
@@ -77,6 +92,23 @@ impl Subsamples {
             dtheta_rad: self.dtheta_rad.get(..self.len).unwrap_or(&[]),
             dvel_m_per_s: self.dvel_m_per_s.get(..self.len).unwrap_or(&[]),
             dt_s: self.dt_s,
+        }
+    }
+
+    /// Where the buffer stands, for [`Self::restore`].
+    pub fn mark(&self) -> SubsampleMark {
+        SubsampleMark {
+            len: self.len,
+            dt_s: self.dt_s,
+        }
+    }
+
+    /// Drops the samples pushed since `mark` (the period total is restored exactly, not
+    /// recomputed).
+    pub fn restore(&mut self, mark: SubsampleMark) {
+        if mark.len <= self.len {
+            self.len = mark.len;
+            self.dt_s = mark.dt_s;
         }
     }
 

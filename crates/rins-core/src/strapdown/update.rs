@@ -115,6 +115,29 @@ impl Mechanisation {
         }
     }
 
+    /// Replaces the state (an alignment result or a filter correction): the latitude's
+    /// carried sine and cosine and its radius are re-derived, the extrapolation memory is kept.
+    /// Refused, with nothing changed, when the state is not finite or beyond ±89.9°.
+    pub fn reset_state(&mut self, state: NavState) -> Result<(), Diverged> {
+        if !state.is_finite() {
+            return Err(Diverged::NonFinite);
+        }
+        if libm::fabs(state.lat_rad) > MAX_ABS_LAT_RAD {
+            return Err(Diverged::PolarRegion);
+        }
+        self.lat_sc = SinCos::of(state.lat_rad);
+        self.inv_rm_h_prev_per_m = 1.0 / (radii_m(self.lat_sc.sin).meridian_m + state.height_m);
+        self.state = NavState {
+            lon_rad: wrap_pi(state.lon_rad),
+            ..state
+        };
+        if self.vertical == Vertical::Hold {
+            self.state.v_n_m_per_s[2] = 0.0;
+            self.height_ref_m = state.height_m;
+        }
+        Ok(())
+    }
+
     /// External height (m) for the held and damped vertical modes.
     pub fn set_height_reference(&mut self, height_m: f64) {
         self.height_ref_m = height_m;

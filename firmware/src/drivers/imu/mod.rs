@@ -40,19 +40,51 @@ pub enum ImuError<E> {
     BadRate(u32),
 }
 
+/// Forward steps of the part's counter taken as samples missed (the driver reads at every
+/// data-ready, so a longer silence is a stalled task or a dead part, not a gap to navigate
+/// through): 256 samples, 1.28 s at 200 Hz.
+pub const SEQ_WINDOW: u16 = 256;
+
 /// Extends the part's 16-bit sample counter to the loop's 32-bit one.
+///
+/// A step of 0 … [`SEQ_WINDOW`] extends the count (0 repeats the number: the loop refuses a
+/// repeat). Any other step is a stray value or a restarted counter; it is passed on as a
+/// number 2³⁰ *behind* the stream, which the loop refuses and keeps as a candidate. If the
+/// next reading follows it, the part really restarted: the count goes on from that number,
+/// and the loop, seeing the candidate confirmed behind it, rejoins as after a reset, with
+/// no time lost (`rins_core::ins::guard::SequenceTracker`). A lone stray value changes
+/// nothing. Without this a reset looked like a silent forward gap of up to 65 535 samples.
 #[derive(Clone, Copy, Debug, Default)]
 struct SeqExtender {
+    /// The last reading in the stream: (raw, extended).
     last: Option<(u16, u32)>,
+    /// A reading off the window, and the number passed on for it.
+    stray: Option<(u16, u32)>,
 }
 
 impl SeqExtender {
     fn extend(&mut self, raw: u16) -> u32 {
-        let seq = match self.last {
-            Some((r, s)) => s.wrapping_add(u32::from(raw.wrapping_sub(r))),
-            None => u32::from(raw),
+        let Some((r, s)) = self.last else {
+            self.last = Some((raw, u32::from(raw)));
+            return u32::from(raw);
         };
-        self.last = Some((raw, seq));
+        let step = raw.wrapping_sub(r);
+        if step <= SEQ_WINDOW {
+            let seq = s.wrapping_add(u32::from(step));
+            self.last = Some((raw, seq));
+            self.stray = None;
+            return seq;
+        }
+        if let Some((sr, sseq)) = self.stray {
+            if raw == sr.wrapping_add(1) {
+                let seq = sseq.wrapping_add(1);
+                self.last = Some((raw, seq));
+                self.stray = None;
+                return seq;
+            }
+        }
+        let seq = s.wrapping_sub(1 << 30).wrapping_add(u32::from(raw));
+        self.stray = Some((raw, seq));
         seq
     }
 }
