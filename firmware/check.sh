@@ -48,7 +48,8 @@ fi
 echo "identical: $(cut -c1-60 "$OUT/host-final.txt")…"
 
 echo "== telemetry capture decoded on the host"
-RINS_TELEMETRY_CAPTURE="$OUT/telemetry.bin" cargo test --target "$HOST" --test telemetry_capture -- --nocapture 2>&1 |
+# The test is #[ignore]d in the host-test step above (no capture yet); here it must run.
+RINS_TELEMETRY_CAPTURE="$OUT/telemetry.bin" cargo test --target "$HOST" --test telemetry_capture -- --ignored --nocapture 2>&1 |
   grep -E 'frames decoded|test result'
 
 echo "== bench (QEMU -icount shift=0: instructions)"

@@ -1,18 +1,32 @@
 //! Decodes the telemetry the QEMU run wrote to its UART (`RINS_TELEMETRY_CAPTURE=FILE`, set by
 //! check.sh) and checks it against the host run: every frame intact and on time, the
 //! injected overrun reported, and the last solution equal bit for bit to the host's.
-//! Without the variable there is nothing to decode and the test says so.
+//!
+//! The capture exists only after the QEMU run, so the test is `#[ignore]`d: a plain
+//! `cargo test --tests` (check.sh's host-test step, before QEMU has run) lists it as ignored,
+//! never as passed. check.sh runs it after QEMU with `--ignored` and the variable set; run
+//! that way, a missing variable or an unreadable capture fails the test.
 
 use rins_firmware::app::{replay, scenario};
 use rins_firmware::rins_telemetry::{FrameSplitter, Message};
 
 #[test]
+#[ignore = "needs the QEMU capture: RINS_TELEMETRY_CAPTURE=FILE cargo test ... -- --ignored (check.sh)"]
 fn qemu_telemetry_decodes_and_matches_the_host_run() {
     let Some(path) = std::env::var_os("RINS_TELEMETRY_CAPTURE") else {
-        eprintln!("RINS_TELEMETRY_CAPTURE not set: no capture to decode (check.sh sets it)");
-        return;
+        panic!(
+            "RINS_TELEMETRY_CAPTURE is not set: there is no capture to decode. Run check.sh \
+             (it sets it to target/check/telemetry.bin after the QEMU run), or set it to a \
+             capture written by the QEMU self-check"
+        );
     };
-    let bytes = std::fs::read(path).unwrap();
+    let bytes = std::fs::read(&path)
+        .unwrap_or_else(|e| panic!("cannot read the capture {}: {e}", path.to_string_lossy()));
+    assert!(
+        !bytes.is_empty(),
+        "the capture {} is empty",
+        path.to_string_lossy()
+    );
     let mut splitter = FrameSplitter::default();
     let frames: Vec<_> = bytes
         .iter()

@@ -12,7 +12,8 @@ mod mutate;
 mod scenario;
 
 use mutate::Rng;
-use rins_sim::scenario::builtin;
+use rins_core::turntable::{Schedule, ScheduleError, ScheduleField, ScheduleProblem};
+use rins_sim::scenario::{builtin, parse, ScenarioError};
 
 /// Values that sit on or beyond the documented limits, or are of the wrong type.
 const LITERALS: &[&str] = &[
@@ -143,6 +144,35 @@ fn tiny_table_rate_is_refused() {
         .find(|l| l.starts_with("rate_deg_per_s"))
         .expect("has a rate");
     let bad = src.replace(line, "rate_deg_per_s = 1e-306");
-    // The body panics on the accepted scenario's infinite cycle; a refusal passes.
-    scenario::check(&bad);
+    let line_no = 1 + bad
+        .lines()
+        .position(|l| l == "rate_deg_per_s = 1e-306")
+        .expect("replaced");
+    // The core refuses the rate itself, typed: segment 0 (the +360° turn), field Rate,
+    // TooSmall (not NotPositive: 1.7e-308 rad/s is positive; not TooLarge).
+    let w = 1e-306f64.to_radians();
+    assert!(w > 0.0);
+    assert_eq!(
+        Schedule::reversing([0.0, 0.0, 1.0], w, 5f64.to_radians()),
+        Err(ScheduleError {
+            segment: Some(0),
+            field: ScheduleField::Rate,
+            problem: ScheduleProblem::TooSmall,
+        })
+    );
+    // The parser reports that refusal at the rate's key and line, with the TooSmall text.
+    assert_eq!(
+        parse(&bad, scenario::FILE).err(),
+        Some(ScenarioError {
+            file: scenario::FILE.to_string(),
+            line: line_no,
+            key: "table.rate_deg_per_s".to_string(),
+            message: "is too small (at least 1e-6 rad/s or rad/s²)".to_string(),
+        })
+    );
+    // And the fuzz body (which panics on an accepted infinite cycle) sees a refusal.
+    assert!(
+        !scenario::check(&bad),
+        "a 1e-306 °/s table rate was accepted"
+    );
 }

@@ -15,34 +15,62 @@ fn builtin(name: &str) -> Scenario {
     scenario::load(name).unwrap()
 }
 
+/// Largest horizontal velocity error (m/s) and body attitude error (arcsec, the largest of
+/// pitch, roll and yaw) over the rows of errors.csv (one per `csv_interval_s`, 60 s; the
+/// summary keeps only position maxima).
+fn max_velocity_attitude(o: &RunOutput) -> (f64, f64) {
+    o.rows.iter().fold((0.0f64, 0.0f64), |(v, a), r| {
+        (
+            v.max(r.dve_m_per_s.hypot(r.dvn_m_per_s)),
+            a.max(r.dpitch_arcsec.abs())
+                .max(r.droll_arcsec.abs())
+                .max(r.dyaw_arcsec.abs()),
+        )
+    })
+}
+
 #[test]
 fn zero_error_floors_over_72_hours() {
     // Issue bounds: static < 0.05 m, tilted continuous 5 °/s < 1 m, reversing 1 °/s about z
     // < 0.05 m, moored ship < 10 m. Measured: 0 and 0 for static and reversing (position
-    // steps below one ulp of latitude), 2.7e-4 m for the tilted spin, and 0.09 m for the ship
+    // steps below one ulp of latitude), 2.2e-4 m for the tilted spin, and 0.09 m for the ship
     // (its rolling makes real coning and sculling at 100 Hz).
     // The second bound of each is the sensitive one: ten times the measured value or 1 mm,
     // which the physics.md §4 trap (metres) or a table-angle rounding drift (29 m, found
     // and fixed in SimTable) would break.
+    //
+    // A position of exactly 0 cannot fail its bound, so velocity (horizontal) and body
+    // attitude (largest of pitch, roll, yaw) are bounded too, over the errors.csv rows (one a
+    // minute). Measured (m/s; arcsec): static 9.4e-17; 1.9e-16 (rounding), reversing
+    // 7.2e-9; 4.0e-6, tilted 2.6e-8; 5.3e-6, ship 1.7e-5; 1.12. Bounds about 3× measured
+    // (the runs are deterministic; the margin is for rounding changes in the mechanisation,
+    // which move these floors far less); for the static case, whose floor is a few ulps,
+    // the static_run bounds 1e-12 m/s and 1e-9″ (README "Error floors").
     let cases = [
-        ("zero-error-static", 0.05, 1e-3),
-        ("zero-error-tilted", 1.0, 1e-3),
-        ("zero-error-reversing", 0.05, 1e-3),
-        ("zero-error-ship-moored", 10.0, 1.0),
+        ("zero-error-static", 0.05, 1e-3, 1e-12, 1e-9),
+        ("zero-error-tilted", 1.0, 1e-3, 8e-8, 1.6e-5),
+        ("zero-error-reversing", 0.05, 1e-3, 2e-8, 1.2e-5),
+        ("zero-error-ship-moored", 10.0, 1.0, 5e-5, 3.5),
     ];
-    cases.par_iter().for_each(|(name, issue, tight)| {
-        let o = go(&builtin(name));
-        let m = o.summary.max_abs.dpos_m;
-        println!("{name}: max position error {m:e} m over 72 h");
-        assert_eq!(o.summary.samples, 72 * 3600 * 100);
-        assert!(m < *issue && m < *tight, "{name}: {m} m");
-        assert_eq!(o.summary.counters.refused_samples, 0);
-        assert!(
-            o.summary.counters.table_faults.is_empty(),
-            "{:?}",
-            o.summary.counters
-        );
-    });
+    cases
+        .par_iter()
+        .for_each(|(name, issue, tight, dv_bound, att_bound)| {
+            let o = go(&builtin(name));
+            let m = o.summary.max_abs.dpos_m;
+            let (dv, att) = max_velocity_attitude(&o);
+            println!("{name}, 72 h: max δp {m:e} m, δv {dv:e} m/s, attitude {att:e}″");
+            assert_eq!(o.rows.len(), 72 * 60 + 1, "{name}: one row a minute");
+            assert!(dv < *dv_bound, "{name}: velocity {dv} m/s");
+            assert!(att < *att_bound, "{name}: attitude {att}″");
+            assert_eq!(o.summary.samples, 72 * 3600 * 100);
+            assert!(m < *issue && m < *tight, "{name}: {m} m");
+            assert_eq!(o.summary.counters.refused_samples, 0);
+            assert!(
+                o.summary.counters.table_faults.is_empty(),
+                "{:?}",
+                o.summary.counters
+            );
+        });
 }
 
 #[test]

@@ -480,7 +480,18 @@ proptest! {
     fn whole_tick_cycles_repeat_exactly((hz, tsegs) in tick_segments()) {
         let (segs, m) = build(hz, &tsegs);
         let s = Schedule::new(Z, &segs);
-        prop_assume!(s.is_ok(), "not a valid schedule (e.g. only zero dwells)");
+        // The generated segments are within every limit, so the only refusal is a cycle of
+        // zero dwells alone; decide it from the input and assert that outcome.
+        let zero_cycle = tsegs.iter().all(|t| matches!(t, TickSeg::Dwell(0)));
+        if zero_cycle {
+            prop_assert_eq!(s, Err(ScheduleError {
+                segment: None,
+                field: F::Segments,
+                problem: P::ZeroCycle,
+            }));
+            return Ok(());
+        }
+        prop_assert!(s.is_ok(), "{:?}: {:?}", segs, s);
         let s = s.unwrap_or_else(|_| unreachable!());
         let p = Profile::new(&s);
         let dt = 1.0 / f64::from(hz);
@@ -518,39 +529,71 @@ proptest! {
     }
 }
 
-/// Found by `arbitrary_inputs_are_refused_consistently`: validation has no lower bound on a
-/// rate, so a tiny positive rate (5e-324, or 1e-305 with a 6000 rad move) is accepted, the
-/// cruise time `angle/rate` (or a revolution, `2π/rate`) overflows to +inf and the cycle
-/// lasts forever. Then `t − 0·∞` is NaN: every setpoint of the first two cases below is NaN
-/// (angle and rate; the controller would command NaN), and the last one never leaves 0.
-/// Fixed: rates and accelerations below 1e-6 are now refused as `TooSmall`; this test keeps
-/// the three reproducers (accepted ⇒ finite cycle and setpoints; refused passes).
+/// The refusal the documentation gives for a one-segment list `seg` (None: accepted). The
+/// fields are checked in the order angle, rate, acceleration (a dwell has only its time).
+fn expected_single(seg: &Segment) -> Option<ScheduleError> {
+    [F::Angle, F::Rate, F::Accel, F::DwellTime]
+        .into_iter()
+        .find_map(|f| {
+            let v = field_value(seg, f)?;
+            expected_problem(seg, f, v).map(|problem| ScheduleError {
+                segment: Some(0),
+                field: f,
+                problem,
+            })
+        })
+}
+
+/// Found by `arbitrary_inputs_are_refused_consistently`: validation had no lower bound on a
+/// rate, so a tiny positive rate (5e-324, or 1e-305 with a 6000 rad move) was accepted, the
+/// cruise time `angle/rate` (or a revolution, `2π/rate`) overflowed to +inf and the cycle
+/// lasted forever. Then `t − 0·∞` is NaN: every setpoint of the first two cases below was
+/// NaN (angle and rate; the controller would command NaN), and the third never left 0.
+/// Fixed: rates and accelerations below 1e-6 are refused as `TooSmall`. The outcome of each
+/// case is decided from its input (`expected_problem`) and asserted: the three reproducers
+/// and a rate just below the bound are refused with `TooSmall` on the rate of segment 0;
+/// rates at the bound are accepted, with a finite cycle and finite setpoints.
 #[test]
-fn tiny_rate_is_accepted_but_gives_an_infinite_cycle() {
+fn tiny_rates_are_refused_and_the_bound_is_accepted() {
     let rotate = |angle_rad, rate_rad_per_s, accel_rad_per_s2| Segment::Rotate {
         angle_rad,
         rate_rad_per_s,
         accel_rad_per_s2,
     };
-    for seg in [
-        rotate(1.0, 5e-324, 1000.0),
-        Segment::Continuous {
-            rate_rad_per_s: 5e-324,
-            accel_rad_per_s2: 1000.0,
-        },
-        rotate(6000.0, 1e-305, 1.0),
-    ] {
-        match Schedule::new(Z, &[seg]) {
-            Ok(s) => {
-                let p = Profile::new(&s);
+    let spin = |rate_rad_per_s| Segment::Continuous {
+        rate_rad_per_s,
+        accel_rad_per_s2: 1000.0,
+    };
+    let cases = [
+        (rotate(1.0, 5e-324, 1000.0), false),
+        (spin(5e-324), false),
+        (rotate(6000.0, 1e-305, 1.0), false),
+        (rotate(1.0, 0.999_999e-6, 1.0), false),
+        (spin(-0.999_999e-6), false),
+        (rotate(1.0, 1e-6, 1.0), true),
+        (spin(-1e-6), true),
+    ];
+    for (seg, accepted) in cases {
+        let want = expected_single(&seg);
+        // The oracle agrees with the case table, so the assertion below is the right one.
+        assert_eq!(want.is_none(), accepted, "{seg:?}: {want:?}");
+        match want {
+            Some(e) => {
+                assert_eq!(e.problem, P::TooSmall, "{seg:?}");
+                assert_eq!(e.field, F::Rate, "{seg:?}");
+                assert_eq!(Schedule::new(Z, &[seg]), Err(e), "{seg:?}");
+            }
+            None => {
+                let s = Schedule::new(Z, &[seg]);
+                assert!(s.is_ok(), "{seg:?}: {s:?}");
+                let p = Profile::new(&s.unwrap());
                 let sp = p.at(1.0);
                 assert!(
                     p.cycle_s().is_finite() && sp.angle_rad.is_finite(),
-                    "{seg:?}: accepted, cycle {} s, setpoint at 1 s {sp:?}",
+                    "{seg:?}: cycle {} s, setpoint at 1 s {sp:?}",
                     p.cycle_s()
                 );
             }
-            Err(e) => assert_eq!(e.field, F::Rate, "{seg:?}"),
         }
     }
 }

@@ -15,13 +15,9 @@ const SERIES_MAX_ANGLE2: f64 = 1e-4;
 pub fn quat_from_rotvec(phi_rad: &Vec3) -> Quat {
     let x2 = phi_rad.norm_squared();
     let (c, s_over_x) = if x2 < SERIES_MAX_ANGLE2 {
-        (
-            1.0 - x2 * (1.0 / 8.0 - x2 * (1.0 / 384.0 - x2 * (1.0 / 46080.0))),
-            0.5 - x2 * (1.0 / 48.0 - x2 * (1.0 / 3840.0 - x2 * (1.0 / 645_120.0))),
-        )
+        half_angle_series(x2)
     } else {
-        let x = libm::sqrt(x2);
-        (libm::cos(0.5 * x), libm::sin(0.5 * x) / x)
+        half_angle_closed_form(x2)
     };
     Quat::new(
         c,
@@ -31,9 +27,28 @@ pub fn quat_from_rotvec(phi_rad: &Vec3) -> Quat {
     )
 }
 
+/// `(cos(x/2), sin(x/2)/x)` from `x2 = x²` by the series (the branch below
+/// [`SERIES_MAX_ANGLE2`]).
+#[inline(always)]
+fn half_angle_series(x2: f64) -> (f64, f64) {
+    (
+        1.0 - x2 * (1.0 / 8.0 - x2 * (1.0 / 384.0 - x2 * (1.0 / 46080.0))),
+        0.5 - x2 * (1.0 / 48.0 - x2 * (1.0 / 3840.0 - x2 * (1.0 / 645_120.0))),
+    )
+}
+
+/// `(cos(x/2), sin(x/2)/x)` from `x2 = x²` in closed form (the branch from
+/// [`SERIES_MAX_ANGLE2`] on; 0/0 at x = 0).
+#[inline(always)]
+fn half_angle_closed_form(x2: f64) -> (f64, f64) {
+    let x = libm::sqrt(x2);
+    (libm::cos(0.5 * x), libm::sin(0.5 * x) / x)
+}
+
 /// [`quat_from_rotvec`] for the tiny n-frame rotation of one update (|φ| ~ 1e-6 rad):
-/// `[1 − |φ|²/8, φ/2·(1 − |φ|²/24)]`, whose first dropped terms (|φ|⁴/384) are below
-/// 1e-26 for |φ| < 1e-4. Larger angles take the general path.
+/// `[1 − |φ|²/8, φ/2·(1 − |φ|²/24)]`, whose first dropped term |φ|⁴/384 is 2.6e-19 at the
+/// switch-over |φ| = 1e-4 and 2.6e-27 at an update's 1e-6 rad. Larger angles take the
+/// general path.
 #[inline]
 pub fn quat_from_small_rotvec(phi_rad: &Vec3) -> Quat {
     let x2 = phi_rad.norm_squared();
@@ -77,12 +92,52 @@ mod tests {
 
     #[test]
     fn series_and_closed_form_agree_at_the_switch() {
-        // Both branches evaluated just around |φ| = 0.01 rad must agree to rounding.
-        let below = Vec3::new(0.0099999, 0.0, 0.0);
-        let q = quat_from_rotvec(&below);
-        let x = below.norm();
-        assert!((q.w - libm::cos(x / 2.0)).abs() < 1e-16);
-        assert!((q.i - libm::sin(x / 2.0)).abs() < 1e-16);
+        // Both branches at the same |φ|² over 0.25…4 × the switch-over |φ|² = 1e-4
+        // (|φ| = 0.005…0.02 rad), and through the switch itself: they agree to 1 ulp of
+        // cos(x/2) ≈ 1 and sin(x/2)/x ≈ 1/2 (measured: within 1 ulp, and half an ulp fails;
+        // the series' first dropped terms are below 1e-21 here, libm's sin and cos are
+        // within an ulp, the division rounds once).
+        let ulp = |v: f64| f64::EPSILON * libm::fabs(v);
+        let check = |x2: f64| {
+            let (c_s, r_s) = half_angle_series(x2);
+            let (c_c, r_c) = half_angle_closed_form(x2);
+            assert!(
+                libm::fabs(c_s - c_c) <= 1.0 * ulp(c_c),
+                "cos: |φ|² {x2:e}: series {c_s:e}, closed form {c_c:e}"
+            );
+            assert!(
+                libm::fabs(r_s - r_c) <= 1.0 * ulp(r_c),
+                "sin/x: |φ|² {x2:e}: series {r_s:e}, closed form {r_c:e}"
+            );
+        };
+        for k in 0..=1000 {
+            check(SERIES_MAX_ANGLE2 * libm::pow(16.0, f64::from(k) / 1000.0) / 4.0);
+        }
+        // The ulps either side of the switch, and the switch.
+        let mut below = SERIES_MAX_ANGLE2;
+        let mut above = SERIES_MAX_ANGLE2;
+        for _ in 0..64 {
+            below = f64::from_bits(below.to_bits() - 1);
+            above = f64::from_bits(above.to_bits() + 1);
+            check(below);
+            check(above);
+        }
+        check(SERIES_MAX_ANGLE2);
+        // quat_from_rotvec takes the series just below the switch and the closed form from
+        // it on: each side is the branch's value, bit for bit.
+        let along = |x2: f64| Vec3::new(libm::sqrt(x2), 0.0, 0.0);
+        for (x2, series) in [(0.999_999e-4, true), (1e-4, false), (1.000_001e-4, false)] {
+            let phi = along(x2);
+            let n2 = phi.norm_squared();
+            assert_eq!(n2 < SERIES_MAX_ANGLE2, series, "{x2:e}");
+            let (c, r) = if series {
+                half_angle_series(n2)
+            } else {
+                half_angle_closed_form(n2)
+            };
+            let q = quat_from_rotvec(&phi);
+            assert_eq!((q.w, q.i), (c, r * phi.x), "{x2:e}");
+        }
     }
 
     #[test]

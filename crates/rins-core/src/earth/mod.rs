@@ -11,7 +11,7 @@ mod wgs84;
 
 pub use gravity::{normal_gravity_m_per_s2, FREE_AIR_GRADIENT_PER_S2};
 pub use radii::{radii_m, Radii};
-pub use rates::{omega_en_n, omega_ie_n};
+pub use rates::{omega_en_n, omega_en_n_with_inv, omega_ie_n};
 pub use sincos::{rotate_sin_cos, SinCos};
 pub use wgs84::{WGS84_A_M, WGS84_E2, WGS84_F, WGS84_OMEGA_IE_RAD_PER_S};
 
@@ -51,8 +51,6 @@ impl Earth {
         let inv_rm_h_per_m = 1.0 / rm_h_m;
         let inv_rn_h_per_m = 1.0 / rn_h_m;
         let sec_lat = 1.0 / cos_lat;
-        // ω_en^n = [−v_N/(R_M+h), v_E/(R_N+h), v_E tanL/(R_N+h)] (rates.rs), by multiplication.
-        let ve_rn = v_n.x * inv_rn_h_per_m;
         Self {
             sin_lat,
             cos_lat,
@@ -61,7 +59,8 @@ impl Earth {
             inv_rm_h_per_m,
             inv_rn_h_cos_per_m: inv_rn_h_per_m * sec_lat,
             omega_ie_n: omega_ie_n(sin_lat, cos_lat),
-            omega_en_n: Vec3::new(-v_n.y * inv_rm_h_per_m, ve_rn, ve_rn * sin_lat * sec_lat),
+            // ω_en^n (rates.rs), by multiplication with the reciprocals above.
+            omega_en_n: omega_en_n_with_inv(sin_lat, sec_lat, inv_rm_h_per_m, inv_rn_h_per_m, v_n),
             g_n: Vec3::new(
                 0.0,
                 0.0,
