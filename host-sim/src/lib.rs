@@ -8,6 +8,7 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+pub mod alignment;
 pub mod delivery;
 pub mod design;
 pub mod errors;

@@ -46,8 +46,14 @@ fn tick_label(v: f64, span: f64) -> String {
     }
 }
 
-/// Draws `panels` stacked vertically into the PNG `path` (written via a temporary name).
+/// Draws `panels` stacked vertically into the PNG `path` (written via a temporary name),
+/// against time in hours.
 pub fn draw(path: &Path, title: &str, panels: &[Panel]) -> Result<(), String> {
+    draw_x(path, title, "time (h)", panels)
+}
+
+/// [`draw`] with another x label.
+pub fn draw_x(path: &Path, title: &str, x_label: &str, panels: &[Panel]) -> Result<(), String> {
     let tmp = path.with_extension("tmp.png");
     {
         let h = 260 * panels.len().max(1) as u32 + 40;
@@ -90,7 +96,7 @@ pub fn draw(path: &Path, title: &str, panels: &[Panel]) -> Result<(), String> {
                 .map_err(|e| e.to_string())?;
             chart
                 .configure_mesh()
-                .x_desc("time (h)")
+                .x_desc(x_label)
                 .y_desc(p.y_label.as_str())
                 .y_label_formatter(&|v| tick_label(*v, y1 - y0))
                 .draw()

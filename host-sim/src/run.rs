@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use rins_core::attitude::Euler;
 use rins_core::earth::radii_m;
-use rins_core::ins::{InitialState, Ins, InsConfig, InsError, Solution};
+use rins_core::ins::{InitialState, Ins, InsConfig, Solution};
 use rins_core::motor::MotorDriver;
 use rins_core::sensors::ImuSample;
 use rins_core::strapdown::NavState;
@@ -13,6 +13,7 @@ use rins_core::strapdown::Vertical;
 use rins_core::turntable::{ControllerConfig, TableController, TableFault, TableMode};
 use serde::Serialize;
 
+use crate::alignment::{AlignRow, Aligned, AlignmentSummary};
 use crate::delivery::Delivery;
 use crate::errors::{RAD_TO_ARCMIN, RAD_TO_ARCSEC};
 use crate::imu::{ErrorModel, Synth};
@@ -116,6 +117,9 @@ pub struct Summary {
     pub max_abs: PositionErrors,
     /// Loop and table events.
     pub counters: Counters,
+    /// The alignment at the end of fine alignment (scenarios with `[align]`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub alignment: Option<AlignmentSummary>,
 }
 
 /// A finished run.
@@ -125,6 +129,8 @@ pub struct RunOutput {
     pub summary: Summary,
     /// One row per `csv_interval_s`, first and last update included.
     pub rows: Vec<Row>,
+    /// The alignment trace (every second until navigation starts); empty without `[align]`.
+    pub align_rows: Vec<AlignRow>,
 }
 
 /// Why a run could not start.
@@ -206,7 +212,7 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
     );
     let axis = ts.schedule.axis_b();
     let truth0 = sc.trajectory.at(0.0);
-    let mut angle = table.encoder_angle_rad().unwrap_or(0.0);
+    let angle = table.encoder_angle_rad().unwrap_or(0.0);
     let init = InitialState {
         lat_rad: truth0.lat_rad,
         lon_rad: truth0.lon_rad,
@@ -229,7 +235,6 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
         max_gap_fill: f.nav.max_gap_fill,
         ..InsConfig::default()
     };
-    let mut ins = Ins::new(cfg, init).map_err(|e| RunError::Config(format!("{e:?}")))?;
     let mut ctl = TableController::new(
         &ts.schedule,
         ControllerConfig {
@@ -242,8 +247,6 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
     let errors = ErrorModel::new(sc.errors, f.seed);
     let mut rig = Rig::new(sc.trajectory, table, synth, errors, dt, ts.samples_per_tick);
     let mut delivery = Delivery::new(&f.imu.faults, f.imu.first_sequence);
-    let transparent = delivery.is_transparent();
-    let mut arrived = Vec::with_capacity(2);
     let moving = !sc.trajectory.is_static();
     let needs_height = !matches!(sc.vertical, Vertical::Free);
     // Radii at the true latitude for the position error (re-evaluated when moving).
@@ -255,7 +258,6 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
     let mut max_abs = PositionErrors::default();
     // The update count and the position errors at the last update the loop saw.
     let mut last: Option<(u64, PositionErrors)> = None;
-    rows.push(row(&ins.solution(), &truth0, &PositionErrors::default()));
     next_row_s += f.csv_interval_s;
     let mut rec = Recorder {
         sc,
@@ -267,45 +269,42 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
         dt,
         csv_interval_s: f.csv_interval_s,
         next_row_s,
+        track_max: true,
         max_abs: &mut max_abs,
         rows: &mut rows,
         counters: &mut counters,
         last: &mut last,
     };
-    for k in 0..total {
-        if rig.at_tick_start() {
-            let rep = ctl.tick(rig.table_mut());
-            if let Some(fault) = rep.new_fault {
-                rec.counters.table_faults.push((rig.time_s(), fault));
-            }
+    let mut parts = Parts {
+        rig: &mut rig,
+        ctl: &mut ctl,
+        delivery: &mut delivery,
+        total,
+        progress,
+    };
+    let (status, time_s, align_rows, alignment) = match &sc.align {
+        None => {
+            let mut ins = Ins::new(cfg, init).map_err(|e| RunError::Config(format!("{e:?}")))?;
+            rec.first_row(&ins);
+            parts.drive(&mut rec, |rec, s, a, last| rec.feed(&mut ins, s, a, last));
+            (ins.solution().status, ins.time_s(), Vec::new(), None)
         }
-        let t0 = rig.time_s();
-        rig.next_sample();
-        if let Ok(a) = rig.table_mut().encoder_angle_rad() {
-            angle = a;
+        Some(a) => {
+            let ncfg = crate::alignment::navigator_config(sc, a, cfg, &truth0, angle);
+            let mut al = Aligned::new(sc, a, ncfg).map_err(RunError::Config)?;
+            rec.track_max = false;
+            parts.drive(&mut rec, |rec, s, ang, last| al.feed(rec, s, ang, last));
+            let (status, time_s) = (al.nav.ins().solution().status, al.nav.ins().time_s());
+            (status, time_s, al.rows, al.summary)
         }
-        let is_last = k + 1 == total;
-        if transparent {
-            rec.feed(&mut ins, rig.sample(), angle, is_last);
-        } else {
-            delivery.deliver(*rig.sample(), angle, t0, &mut arrived);
-            for (sample, sample_angle) in &arrived {
-                rec.feed(&mut ins, sample, *sample_angle, is_last);
-            }
-        }
-        if k & 0xffff == 0 {
-            progress(k, total);
-        }
-    }
-    progress(total, total);
+    };
     let fin = last.map_or(PositionErrors::default(), |(_, e)| e);
     let steps = last.map_or(0, |(n, _)| n);
-    let status = ins.solution().status;
     counters.filled_samples = status.filled_samples;
     counters.lost_samples = status.lost_samples;
     counters.imu_faults_injected = delivery.injected;
     counters.final_table_mode = Some(ctl.mode());
-    counters.clock_error_s = ins.time_s() - total as f64 * dt;
+    counters.clock_error_s = time_s - total as f64 * dt;
     Ok(RunOutput {
         summary: Summary {
             name: f.name.clone(),
@@ -322,14 +321,67 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
             final_: fin,
             max_abs,
             counters,
+            alignment,
         },
         rows,
+        align_rows,
     })
+}
+
+/// The simulated plant and the sample stream, driven sample by sample.
+struct Parts<'a> {
+    rig: &'a mut Rig,
+    ctl: &'a mut TableController,
+    delivery: &'a mut Delivery,
+    total: u64,
+    progress: &'a mut dyn FnMut(u64, u64),
+}
+
+impl Parts<'_> {
+    /// Runs every sample through `feed(recorder, sample, encoder angle, is_last)`.
+    #[inline]
+    fn drive(
+        &mut self,
+        rec: &mut Recorder<'_>,
+        mut feed: impl FnMut(&mut Recorder<'_>, &ImuSample, f64, bool),
+    ) {
+        let transparent = self.delivery.is_transparent();
+        let mut arrived = Vec::with_capacity(2);
+        let mut angle = self.rig.table_mut().encoder_angle_rad().unwrap_or(0.0);
+        let rig = &mut *self.rig;
+        for k in 0..self.total {
+            if rig.at_tick_start() {
+                let rep = self.ctl.tick(rig.table_mut());
+                if let Some(fault) = rep.new_fault {
+                    rec.counters.table_faults.push((rig.time_s(), fault));
+                }
+            }
+            let t0 = rig.time_s();
+            rig.next_sample();
+            if let Ok(a) = rig.table_mut().encoder_angle_rad() {
+                angle = a;
+            }
+            let is_last = k + 1 == self.total;
+            if transparent {
+                feed(rec, rig.sample(), angle, is_last);
+            } else {
+                self.delivery
+                    .deliver(*rig.sample(), angle, t0, &mut arrived);
+                for (sample, sample_angle) in &arrived {
+                    feed(rec, sample, *sample_angle, is_last);
+                }
+            }
+            if k & 0xffff == 0 {
+                (self.progress)(k, self.total);
+            }
+        }
+        (self.progress)(self.total, self.total);
+    }
 }
 
 /// What the loop does with each sample it hands to `Ins`: the error of every update against
 /// the truth, the CSV rows, the refusals.
-struct Recorder<'a> {
+pub(crate) struct Recorder<'a> {
     sc: &'a Scenario,
     moving: bool,
     needs_height: bool,
@@ -340,6 +392,8 @@ struct Recorder<'a> {
     dt: f64,
     csv_interval_s: f64,
     next_row_s: f64,
+    /// Keep the largest errors (off during alignment: they count from navigation on).
+    pub(crate) track_max: bool,
     max_abs: &'a mut PositionErrors,
     rows: &'a mut Vec<Row>,
     counters: &'a mut Counters,
@@ -350,41 +404,62 @@ impl Recorder<'_> {
     #[inline]
     fn feed(&mut self, ins: &mut Ins, sample: &ImuSample, angle: f64, is_last: bool) {
         match ins.feed_sample(sample, angle) {
-            Ok(true) => self.updated(ins, is_last),
+            Ok(true) => {
+                if let Some(h) = self.updated(ins, is_last) {
+                    let _ = ins.set_height_reference(h);
+                }
+            }
             Ok(false) => {}
             Err(e) => self.refused(&e),
         }
     }
 
+    /// The truth at `time_s` (the radii follow a moving body).
     #[inline]
-    fn updated(&mut self, ins: &mut Ins, is_last: bool) {
-        let time_s = ins.time_s();
-        let truth = if self.moving {
+    pub(crate) fn truth_at(&mut self, time_s: f64) -> BodyTruth {
+        if self.moving {
             let t = self.sc.trajectory.at(time_s);
             let r = radii_m(t.lat_rad.sin());
             self.rm = r.meridian_m;
             self.rn_cos = r.prime_vertical_m * t.lat_rad.cos();
-            if self.needs_height {
-                let _ = ins.set_height_reference(t.height_m);
-            }
             t
         } else {
             self.truth0
-        };
+        }
+    }
+
+    /// Records the update `ins` just ran; returns the height reference to give the loop
+    /// (a moving body with a held or damped vertical channel).
+    #[inline]
+    pub(crate) fn updated(&mut self, ins: &Ins, is_last: bool) -> Option<f64> {
+        let time_s = ins.time_s();
+        let truth = self.truth_at(time_s);
         let e = position_errors(ins.nav(), &truth, self.rm, self.rn_cos);
-        let m = &mut *self.max_abs;
-        m.dlat_arcmin = m.dlat_arcmin.max(e.dlat_arcmin.abs());
-        m.dlon_arcmin = m.dlon_arcmin.max(e.dlon_arcmin.abs());
-        m.dpos_m = m.dpos_m.max(e.dpos_m);
+        if self.track_max {
+            let m = &mut *self.max_abs;
+            m.dlat_arcmin = m.dlat_arcmin.max(e.dlat_arcmin.abs());
+            m.dlon_arcmin = m.dlon_arcmin.max(e.dlon_arcmin.abs());
+            m.dpos_m = m.dpos_m.max(e.dpos_m);
+        }
         if time_s >= self.next_row_s - 0.5 * self.dt || is_last {
             self.rows.push(row(&ins.solution(), &truth, &e));
             self.next_row_s += self.csv_interval_s;
         }
         *self.last = Some((ins.updates(), e));
+        (self.moving && self.needs_height).then_some(truth.height_m)
+    }
+
+    /// The first row (the state the loop starts from).
+    pub(crate) fn first_row(&mut self, ins: &Ins) {
+        self.rows.push(row(
+            &ins.solution(),
+            &self.truth0,
+            &PositionErrors::default(),
+        ));
     }
 
     #[cold]
-    fn refused(&mut self, e: &InsError) {
+    pub(crate) fn refused(&mut self, e: &dyn std::fmt::Debug) {
         let c = &mut *self.counters;
         c.refused_samples += 1;
         let name = format!("{e:?}");

@@ -12,6 +12,9 @@
 //! | [`turntable`] | §5 rotation schedules, the trapezoidal profile, the table controller |
 //! | [`modulation`] | §6 the optimal axis, cycle averages of C_s^b, residuals, scale factor |
 //! | [`ins`] | the fixed-rate loop that validates input and runs §4 every N samples |
+//! | [`align`] | §9 coarse alignment: static double vector, inertial-frame (swaying base) |
+//! | [`filter`] | §10 the 15-state error-state Kalman filter: model, updates, feedback |
+//! | [`navigator`] | §9–§10 the mode machine CoarseAlign → FineAlign → Navigate |
 //!
 //! Frames: n is ENU, b is RFU, s is the IMU frame riding on the table
 //! (`C_s^b = R(U, θ)`). Errors are computed − true.
@@ -32,11 +35,14 @@
     )
 )]
 
+pub mod align;
 pub mod attitude;
 pub mod earth;
+pub mod filter;
 pub mod ins;
 pub mod modulation;
 pub mod motor;
+pub mod navigator;
 pub mod sensors;
 pub mod strapdown;
 pub mod turntable;

@@ -32,6 +32,22 @@ pub const BUILTINS: &[(&str, &str)] = &[
         include_str!("../../scenarios/paper-3.4-sf-reversing.toml"),
     ),
     (
+        "align-static",
+        include_str!("../../scenarios/align-static.toml"),
+    ),
+    (
+        "align-static-continuous",
+        include_str!("../../scenarios/align-static-continuous.toml"),
+    ),
+    (
+        "align-static-four-position",
+        include_str!("../../scenarios/align-static-four-position.toml"),
+    ),
+    (
+        "align-moored",
+        include_str!("../../scenarios/align-moored.toml"),
+    ),
+    (
         "ship-moored",
         include_str!("../../scenarios/ship-moored.toml"),
     ),

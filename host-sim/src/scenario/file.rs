@@ -50,6 +50,80 @@ pub struct ScenarioFile {
     pub table: Table,
     /// Navigation loop.
     pub nav: Nav,
+    /// Initial alignment: when present the INS is never told the true attitude.
+    pub align: Option<AlignFile>,
+}
+
+/// Alignment bases.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum BaseName {
+    /// Static base: static coarse alignment, zero-velocity updates.
+    Static,
+    /// Moored (swaying) base: inertial-frame coarse alignment, known-position updates.
+    Moored,
+}
+
+/// `[align]`: coarse then fine alignment at the start of the run (physics.md §9–§10).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct AlignFile {
+    /// `static` or `moored`.
+    pub base: BaseName,
+    /// Coarse alignment time (s).
+    pub coarse_s: f64,
+    /// Fine alignment time (s).
+    pub fine_s: f64,
+    /// σ of each zero-velocity measurement component (m/s), static base.
+    #[serde(default = "default_zupt_sigma")]
+    pub zero_velocity_sigma_m_per_s: f64,
+    /// σ of the known-position measurement (m), moored base.
+    #[serde(default = "default_position_sigma")]
+    pub position_sigma_m: f64,
+    /// Error of the position the INS is given at power-on, [east, north] (m).
+    #[serde(default)]
+    pub position_error_m: [f64; 2],
+    /// Filter rate (Hz), 1 … 10.
+    #[serde(default = "default_filter_rate")]
+    pub filter_rate_hz: f64,
+    /// Leave fine alignment early when the heading σ falls below this (arcmin).
+    pub heading_sigma_done_arcmin: Option<f64>,
+    /// Prior σ of each gyro drift component (°/h).
+    #[serde(default = "default_drift_sigma")]
+    pub drift_sigma_deg_per_h: f64,
+    /// Prior σ of each accelerometer bias component (µg).
+    #[serde(default = "default_bias_sigma")]
+    pub bias_sigma_ug: f64,
+    /// Heading the INS assumes before its coarse solution (deg); any value works.
+    #[serde(default)]
+    pub yaw_guess_deg: f64,
+}
+
+fn default_zupt_sigma() -> f64 {
+    1e-3
+}
+fn default_position_sigma() -> f64 {
+    1.0
+}
+fn default_filter_rate() -> f64 {
+    2.0
+}
+fn default_drift_sigma() -> f64 {
+    0.01
+}
+fn default_bias_sigma() -> f64 {
+    100.0
+}
+
+/// `[nav] aiding`.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum AidingName {
+    /// Pure inertial after alignment.
+    #[default]
+    None,
+    /// Position fixes every `fix_interval_s`, σ `fix_sigma_m`.
+    Position,
 }
 
 /// `[site]`.
@@ -305,6 +379,19 @@ pub struct Nav {
     /// table rotation over the gap (rins-core's `ins::bridge`).
     #[serde(default = "two")]
     pub max_gap_fill: u8,
+    /// Aiding after alignment (needs `[align]`).
+    #[serde(default)]
+    pub aiding: AidingName,
+    /// Interval of the position fixes (s).
+    #[serde(default = "sixty")]
+    pub fix_interval_s: f64,
+    /// σ of each horizontal component of a fix (m); the fixes carry that noise.
+    #[serde(default = "default_fix_sigma")]
+    pub fix_sigma_m: f64,
+}
+
+fn default_fix_sigma() -> f64 {
+    5.0
 }
 
 fn two() -> u8 {

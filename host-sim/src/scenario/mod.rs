@@ -11,7 +11,7 @@ mod resolve;
 
 pub use error::ScenarioError;
 pub use file::ScenarioFile;
-pub use resolve::{Scenario, TableSetup};
+pub use resolve::{AlignSetup, Scenario, TableSetup};
 
 use error::{key_on_line, line_of, table_at};
 

@@ -65,6 +65,37 @@ pub struct Scenario {
     pub table: TableSetup,
     /// Vertical channel.
     pub vertical: Vertical,
+    /// Initial alignment, when the INS must find its own attitude.
+    pub align: Option<AlignSetup>,
+}
+
+/// The `[align]` section and the aiding, in SI units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AlignSetup {
+    /// Moored (swaying) base; else static.
+    pub moored: bool,
+    /// Coarse alignment (s).
+    pub coarse_s: f64,
+    /// Fine alignment (s).
+    pub fine_s: f64,
+    /// σ of a zero-velocity component (m/s).
+    pub zero_velocity_sigma_m_per_s: f64,
+    /// σ of the known quay position (m).
+    pub position_sigma_m: f64,
+    /// Error of the given initial position, [east, north] (m).
+    pub position_error_m: [f64; 2],
+    /// Filter period (s).
+    pub filter_period_s: f64,
+    /// Early end of fine alignment: heading σ (rad).
+    pub heading_sigma_done_rad: Option<f64>,
+    /// Prior σ of each drift component (rad/s).
+    pub drift_sigma_rad_per_s: f64,
+    /// Prior σ of each bias component (m/s²).
+    pub bias_sigma_m_per_s2: f64,
+    /// Heading assumed before the coarse solution (rad).
+    pub yaw_guess_rad: f64,
+    /// Position fixes after alignment: (interval s, σ m).
+    pub fixes: Option<(f64, f64)>,
 }
 
 struct Ctx<'a> {
@@ -517,6 +548,7 @@ pub(crate) fn resolve(f: ScenarioFile, src: &str, file: &str) -> Result<Scenario
             }
         }
     };
+    let align = align_setup(&ctx, &f)?;
     let table = TableSetup {
         max_rate_rad_per_s: (2.0 * schedule.max_rate_rad_per_s()).max(10.0 * DEG),
         max_accel_rad_per_s2: (4.0 * t.accel_deg_per_s2 * DEG).max(10.0 * DEG),
@@ -543,6 +575,103 @@ pub(crate) fn resolve(f: ScenarioFile, src: &str, file: &str) -> Result<Scenario
         lever_arm_s_m: a.lever_arm_m,
         table,
         vertical,
+        align,
         file: f,
     })
+}
+
+/// `[align]` and `[nav] aiding`, checked.
+fn align_setup(ctx: &Ctx<'_>, f: &ScenarioFile) -> Result<Option<AlignSetup>, ScenarioError> {
+    use super::file::{AidingName, BaseName};
+    let nav = &f.nav;
+    let Some(a) = &f.align else {
+        ctx.check(
+            nav.aiding == AidingName::None,
+            Some("nav"),
+            "aiding",
+            "position aiding needs an [align] section (the filter)",
+        )?;
+        return Ok(None);
+    };
+    let t = Some("align");
+    let total_s = f.duration_h * 3600.0;
+    ctx.check(
+        a.coarse_s.is_finite() && (10.0..=3600.0).contains(&a.coarse_s),
+        t,
+        "coarse_s",
+        "must be 10 … 3600 s",
+    )?;
+    ctx.check(
+        a.fine_s.is_finite() && a.fine_s > 0.0 && a.fine_s <= 86_400.0,
+        t,
+        "fine_s",
+        "must be in (0, 86400] s",
+    )?;
+    ctx.check(
+        a.coarse_s + a.fine_s <= total_s,
+        t,
+        "fine_s",
+        "coarse_s + fine_s must fit in duration_h (the whole run, alignment included)",
+    )?;
+    let positive =
+        |v: f64, key: &str| ctx.check(v.is_finite() && v > 0.0, t, key, "must be finite and > 0");
+    positive(a.zero_velocity_sigma_m_per_s, "zero_velocity_sigma_m_per_s")?;
+    positive(a.position_sigma_m, "position_sigma_m")?;
+    positive(a.drift_sigma_deg_per_h, "drift_sigma_deg_per_h")?;
+    positive(a.bias_sigma_ug, "bias_sigma_ug")?;
+    ctx.check(
+        a.filter_rate_hz.is_finite() && (1.0..=10.0).contains(&a.filter_rate_hz),
+        t,
+        "filter_rate_hz",
+        "must be 1 … 10 Hz",
+    )?;
+    ctx.check(
+        a.position_error_m
+            .iter()
+            .all(|x| x.is_finite() && x.abs() <= 1e5),
+        t,
+        "position_error_m",
+        "must be finite and within ±100 km",
+    )?;
+    if let Some(h) = a.heading_sigma_done_arcmin {
+        positive(h, "heading_sigma_done_arcmin")?;
+    }
+    ctx.check(
+        a.yaw_guess_deg.is_finite() && a.yaw_guess_deg.abs() <= 360.0,
+        t,
+        "yaw_guess_deg",
+        "must be finite, within ±360°",
+    )?;
+    let fixes = match nav.aiding {
+        AidingName::None => None,
+        AidingName::Position => {
+            ctx.check(
+                nav.fix_interval_s.is_finite() && nav.fix_interval_s >= 0.1,
+                Some("nav"),
+                "fix_interval_s",
+                "must be ≥ 0.1 s",
+            )?;
+            ctx.check(
+                nav.fix_sigma_m.is_finite() && nav.fix_sigma_m > 0.0,
+                Some("nav"),
+                "fix_sigma_m",
+                "must be finite and > 0",
+            )?;
+            Some((nav.fix_interval_s, nav.fix_sigma_m))
+        }
+    };
+    Ok(Some(AlignSetup {
+        moored: a.base == BaseName::Moored,
+        coarse_s: a.coarse_s,
+        fine_s: a.fine_s,
+        zero_velocity_sigma_m_per_s: a.zero_velocity_sigma_m_per_s,
+        position_sigma_m: a.position_sigma_m,
+        position_error_m: a.position_error_m,
+        filter_period_s: 1.0 / a.filter_rate_hz,
+        heading_sigma_done_rad: a.heading_sigma_done_arcmin.map(|m| m * DEG / 60.0),
+        drift_sigma_rad_per_s: a.drift_sigma_deg_per_h * DEG / 3600.0,
+        bias_sigma_m_per_s2: a.bias_sigma_ug * UG,
+        yaw_guess_rad: a.yaw_guess_deg * DEG,
+        fixes,
+    }))
 }

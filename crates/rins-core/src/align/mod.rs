@@ -1,0 +1,213 @@
+//! Coarse alignment, docs/physics.md §9: the body attitude `C_b^n` from a short span of IMU
+//! data at a known position, before the fine alignment of §10 ([`crate::filter`]).
+//!
+//! - [`StaticAlign`] (static base): double vector on the averaged specific force and body
+//!   rate in b, `f^n = [0, 0, g]`, `ω_ie^n = [0, ω cosL, ω sinL]`.
+//! - [`InertialAlign`] (moored, swaying base): the inertial-frame method; the body rates may
+//!   swamp ω_ie.
+//!
+//! **Encoder handling (both).** Each sample comes with the encoder angle at its start and
+//! its end. The static aligner turns Δθ_s, Δv_s into b with `C_s^b = R(U, θ_mid)` (θ_mid the
+//! mean of the two angles), rescales the components perpendicular to U by
+//! `1/sinc(Δθ_table/2)` (the mean of `R(U, θ(t))` over a sample at constant table rate, so
+//! the turn is exact for a static body) and removes the table's own rotation
+//! `(θ_end − θ_start)·U` from Δθ. The table may therefore turn, continuously or indexing,
+//! during the coarse alignment. The inertial aligner integrates the s frame itself and takes
+//! the table out with the encoder angles at the start and at the end,
+//! `C_b^{ib0}(t) = C_s^b(θ_0)·C_s^{is0}(t)·C_b^s(θ(t))` (see [`inertial_frame`]).
+//!
+//! Accuracy with drift ε and bias ∇ (static, table at rest; §9): level `φ_E = −∇_N/g`,
+//! `φ_N = ∇_E/g`, heading `φ_U = φ_N tanL − ε_E/(ω_ie cosL)`, where ∇, ε are the errors
+//! averaged in b over the span and then expressed in n; misalignment φ with
+//! `C̃ = (I − [φ×])C` (physics.md §1, computed − true).
+
+mod error;
+pub mod inertial_frame;
+pub mod static_base;
+
+pub use error::{AlignError, AlignField};
+pub use inertial_frame::InertialAlign;
+pub use static_base::StaticAlign;
+
+use crate::strapdown::update::MAX_ABS_LAT_RAD;
+use crate::{Mat3, Vec3};
+use serde::{Deserialize, Serialize};
+
+/// Thresholds of the coarse aligners. [`Default`] gives the documented values.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct AlignLimits {
+    /// Static only: largest RMS of the per-sample body rate about its mean (rad/s).
+    /// Default `20·ω_ie` ≈ 1.46e-3 rad/s: far above the per-sample noise of a navigation
+    /// gyro at 100 Hz (ARW 0.01 °/√h gives 3e-5 rad/s), far below a ship's sway.
+    pub max_rate_rms_rad_per_s: f64,
+    /// Static only: largest relative misfit `| |f̄| − g | / g` of the mean specific force.
+    /// Default 0.01.
+    pub max_gravity_misfit: f64,
+    /// Shortest span (s). Default 10 s.
+    pub min_time_s: f64,
+    /// Fewest samples. Default 100.
+    pub min_samples: u32,
+}
+
+impl Default for AlignLimits {
+    fn default() -> Self {
+        Self {
+            max_rate_rms_rad_per_s: 20.0 * crate::earth::WGS84_OMEGA_IE_RAD_PER_S,
+            max_gravity_misfit: 0.01,
+            min_time_s: 10.0,
+            min_samples: 100,
+        }
+    }
+}
+
+impl AlignLimits {
+    fn validate(&self) -> Result<(), AlignError> {
+        let ok = [
+            self.max_rate_rms_rad_per_s,
+            self.max_gravity_misfit,
+            self.min_time_s,
+        ]
+        .iter()
+        .all(|x| x.is_finite() && *x > 0.0);
+        if ok {
+            Ok(())
+        } else {
+            Err(AlignError::OutOfRange {
+                field: AlignField::Limits,
+            })
+        }
+    }
+}
+
+/// Checks the latitude and height common to both aligners.
+fn check_position(lat_rad: f64, height_m: f64) -> Result<(), AlignError> {
+    if !lat_rad.is_finite() {
+        return Err(AlignError::NonFinite {
+            field: AlignField::Latitude,
+        });
+    }
+    if libm::fabs(lat_rad) > MAX_ABS_LAT_RAD {
+        return Err(AlignError::Latitude { lat_rad });
+    }
+    if !height_m.is_finite() {
+        return Err(AlignError::NonFinite {
+            field: AlignField::Height,
+        });
+    }
+    if libm::fabs(height_m) >= 1e5 {
+        return Err(AlignError::OutOfRange {
+            field: AlignField::Height,
+        });
+    }
+    Ok(())
+}
+
+/// The table axis as a unit vector (within 1e-6 of unit length; normalised).
+fn check_axis(axis_b: &Vec3) -> Result<Vec3, AlignError> {
+    if !axis_b.iter().all(|x| x.is_finite()) {
+        return Err(AlignError::NonFinite {
+            field: AlignField::TableAxis,
+        });
+    }
+    let n = axis_b.norm();
+    if libm::fabs(n - 1.0) > 1e-6 {
+        return Err(AlignError::OutOfRange {
+            field: AlignField::TableAxis,
+        });
+    }
+    Ok(axis_b / n)
+}
+
+/// Checks one sample's increments, period and encoder angles.
+fn check_sample(
+    dtheta_s_rad: &Vec3,
+    dvel_s_m_per_s: &Vec3,
+    dt_s: f64,
+    angle_start_rad: f64,
+    angle_end_rad: f64,
+) -> Result<(), AlignError> {
+    let nf = |field| Err(AlignError::NonFinite { field });
+    if !dtheta_s_rad.iter().all(|x| x.is_finite()) {
+        return nf(AlignField::Dtheta);
+    }
+    if !dvel_s_m_per_s.iter().all(|x| x.is_finite()) {
+        return nf(AlignField::Dvel);
+    }
+    if !dt_s.is_finite() {
+        return nf(AlignField::Period);
+    }
+    if !(angle_start_rad.is_finite() && angle_end_rad.is_finite()) {
+        return nf(AlignField::TableAngle);
+    }
+    if dt_s <= 0.0 || dt_s > 1.0 {
+        return Err(AlignError::BadPeriod { dt_s });
+    }
+    Ok(())
+}
+
+/// `sin(x)/x` (series below 1e-2, where its first dropped term x⁶/5040 is < 2e-16).
+fn sinc(x: f64) -> f64 {
+    let x2 = x * x;
+    if x2 < 1e-4 {
+        1.0 - x2 * (1.0 / 6.0 - x2 * (1.0 / 120.0))
+    } else {
+        libm::sin(x) / x
+    }
+}
+
+/// One sample's increments turned from s into b (see the module doc): returns
+/// `(Δθ_b − (θ_end − θ_start)·U, Δv_b)`. Exact for a static body and a constant table rate
+/// over the sample: `∫R(U,θ(t))ᵀdt = T·[UUᵀ + sinc(Δ/2)·R(U,θ_mid)ᵀ(I − UUᵀ)]`.
+fn to_body(
+    axis_b: &Vec3,
+    dtheta_s_rad: &Vec3,
+    dvel_s_m_per_s: &Vec3,
+    angle_start_rad: f64,
+    angle_end_rad: f64,
+) -> (Vec3, Vec3) {
+    // The encoder angle may wrap (the simulator's and most encoders' read [0, 2π)): the turn
+    // over one sample is the short way round.
+    let turn = crate::turntable::angle::wrap_pi(angle_end_rad - angle_start_rad);
+    let c_sb = crate::attitude::rodrigues(axis_b, angle_start_rad + 0.5 * turn);
+    let inv_k = 1.0 / sinc(0.5 * turn);
+    let unsinc = |w: Vec3| {
+        let along = axis_b * axis_b.dot(&w);
+        along + (w - along) * inv_k
+    };
+    (
+        unsinc(c_sb * dtheta_s_rad) - axis_b * turn,
+        unsinc(c_sb * dvel_s_m_per_s),
+    )
+}
+
+/// Double vector (TRIAD): the rotation `C` with `C·b1 ∥ a1` exactly and `C·b2` in the plane
+/// of a1 and a2, built from the orthonormal triads (v1, v1×v2, (v1×v2)×v1) of both pairs,
+/// `C = [triad(a)]·[triad(b)]ᵀ`, then orthonormalised. `Degenerate` when either pair is
+/// parallel within 1e-12 rad.
+fn double_vector(a1: &Vec3, a2: &Vec3, b1: &Vec3, b2: &Vec3) -> Result<Mat3, AlignError> {
+    let triad = |v1: &Vec3, v2: &Vec3| -> Result<Mat3, AlignError> {
+        let n1 = v1.norm();
+        let x = v1.cross(v2);
+        let nx = x.norm();
+        let n2 = v2.norm();
+        if !(n1 > 0.0 && n2 > 0.0 && nx > 1e-12 * n1 * n2 && nx.is_finite()) {
+            return Err(AlignError::Degenerate);
+        }
+        let e1 = v1 / n1;
+        let e2 = x / nx;
+        let e3 = e2.cross(&e1);
+        Ok(Mat3::from_columns(&[e1, e2, e3]))
+    };
+    let c = triad(a1, a2)? * triad(b1, b2)?.transpose();
+    Ok(orthonormalise(&c))
+}
+
+/// Two steps of `C ← 1.5·C − 0.5·C·Cᵀ·C` (quadratic convergence to the nearest rotation).
+pub(crate) fn orthonormalise(c: &Mat3) -> Mat3 {
+    let mut m = *c;
+    for _ in 0..2 {
+        m = m * 1.5 - m * m.transpose() * m * 0.5;
+    }
+    m
+}

@@ -1,0 +1,232 @@
+//! Measurement updates of docs/physics.md §10, each a selection of states (H picks a
+//! contiguous block of x), with a diagonal R, a χ² gate and the Joseph form:
+//!
+//! - zero velocity: `z = v̂^n` (the true velocity is 0), H selects δv;
+//! - velocity: `z = v̂^n − v_ref`, H selects δv;
+//! - position: `z = [L̂ − L_fix, λ̂ − λ_fix, ĥ − h_fix]` (rad, rad, m; λ wrapped to ±π),
+//!   H selects δp, `σ_L = σ/(R_M+h)`, `σ_λ = σ/((R_N+h)cosL)` from a σ in metres.
+//!
+//! With a held vertical channel (or no height σ) only E/N (lat/lon) are used.
+//!
+//! Update with innovation `y = z − Hx`, `S = HPHᵀ + R`, `NIS = yᵀS⁻¹y`: when NIS exceeds
+//! the gate for its dimension ([`super::FilterConfig::chi2_gate`]) the result is
+//! [`Update::Rejected`] and nothing changes. Otherwise `K = PHᵀS⁻¹`, `x ← x + Ky` and
+//! `P ← (I − KH)P(I − KH)ᵀ + KRKᵀ`, evaluated for a selection H as
+//! `X = P − K·P[sel, :]`, `P ← X − X[:, sel]·Kᵀ + K R Kᵀ` (≈ 2 000 multiply-adds for three
+//! dimensions), then symmetrised and clamped as after a propagation.
+
+use super::error::{FilterError, FilterField};
+use super::eskf::{Eskf, POS, VEL};
+use super::model::{Mat15, Vec15};
+use crate::earth::radii_m;
+use crate::strapdown::update::MAX_ABS_LAT_RAD;
+use crate::Vec3;
+use nalgebra::{SMatrix, SVector};
+
+/// The outcome of a measurement that was well formed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Update {
+    /// Applied.
+    Accepted {
+        /// Normalised innovation squared.
+        nis: f64,
+    },
+    /// Refused by the χ² gate; x and P unchanged.
+    Rejected {
+        /// Normalised innovation squared.
+        nis: f64,
+        /// The gate it exceeded.
+        threshold: f64,
+    },
+}
+
+impl Update {
+    /// True when the measurement was applied.
+    pub fn is_accepted(&self) -> bool {
+        matches!(self, Self::Accepted { .. })
+    }
+}
+
+/// A geodetic position: latitude, longitude (rad), height (m).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct GeoPosition {
+    /// Latitude (rad).
+    pub lat_rad: f64,
+    /// Longitude (rad).
+    pub lon_rad: f64,
+    /// Ellipsoidal height (m).
+    pub height_m: f64,
+}
+
+impl GeoPosition {
+    fn check(&self) -> Result<(), FilterError> {
+        let nf = |field| Err(FilterError::NonFinite { field });
+        if !self.lat_rad.is_finite() {
+            return nf(FilterField::Latitude);
+        }
+        if !self.lon_rad.is_finite() {
+            return nf(FilterField::Longitude);
+        }
+        if !self.height_m.is_finite() {
+            return nf(FilterField::Height);
+        }
+        if libm::fabs(self.lat_rad) > MAX_ABS_LAT_RAD {
+            return Err(FilterError::OutOfRange {
+                field: FilterField::Latitude,
+            });
+        }
+        Ok(())
+    }
+}
+
+fn check_vec(v: &Vec3, field: FilterField) -> Result<(), FilterError> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(FilterError::NonFinite { field })
+    }
+}
+
+fn check_sigma(sigma: f64) -> Result<(), FilterError> {
+    if !sigma.is_finite() {
+        return Err(FilterError::NonFinite {
+            field: FilterField::Sigma,
+        });
+    }
+    if sigma <= 0.0 {
+        return Err(FilterError::OutOfRange {
+            field: FilterField::Sigma,
+        });
+    }
+    Ok(())
+}
+
+/// `a − b` wrapped to (−π, π].
+fn wrap_pi(x: f64) -> f64 {
+    libm::remainder(x, 2.0 * core::f64::consts::PI)
+}
+
+impl Eskf {
+    /// Zero-velocity update: the true velocity is zero, `z = v̂^n` (m/s), σ per axis.
+    pub fn zero_velocity(
+        &mut self,
+        v_n_m_per_s: &Vec3,
+        sigma_m_per_s: f64,
+    ) -> Result<Update, FilterError> {
+        self.velocity(v_n_m_per_s, &Vec3::zeros(), sigma_m_per_s)
+    }
+
+    /// Velocity update against a reference: `z = v̂^n − v_ref` (m/s), σ per axis.
+    pub fn velocity(
+        &mut self,
+        v_n_m_per_s: &Vec3,
+        v_ref_n_m_per_s: &Vec3,
+        sigma_m_per_s: f64,
+    ) -> Result<Update, FilterError> {
+        check_vec(v_n_m_per_s, FilterField::Velocity)?;
+        check_vec(v_ref_n_m_per_s, FilterField::Measurement)?;
+        check_sigma(sigma_m_per_s)?;
+        let z = v_n_m_per_s - v_ref_n_m_per_s;
+        let r = sigma_m_per_s * sigma_m_per_s;
+        if self.cfg.vertical_hold {
+            self.update_block::<2>(
+                VEL,
+                SVector::<f64, 2>::new(z.x, z.y),
+                SVector::<f64, 2>::new(r, r),
+            )
+        } else {
+            self.update_block::<3>(VEL, z, Vec3::new(r, r, r))
+        }
+    }
+
+    /// Position update: `z = p̂ − p_fix`, horizontal σ in metres; height used when
+    /// `sigma_height_m` is given and the vertical channel is not held.
+    pub fn position(
+        &mut self,
+        estimate: &GeoPosition,
+        fix: &GeoPosition,
+        sigma_horizontal_m: f64,
+        sigma_height_m: Option<f64>,
+    ) -> Result<Update, FilterError> {
+        estimate.check()?;
+        fix.check().map_err(|e| match e {
+            FilterError::NonFinite { .. } => FilterError::NonFinite {
+                field: FilterField::Measurement,
+            },
+            _ => FilterError::OutOfRange {
+                field: FilterField::Measurement,
+            },
+        })?;
+        check_sigma(sigma_horizontal_m)?;
+        if let Some(s) = sigma_height_m {
+            check_sigma(s)?;
+        }
+        let (s, c) = (libm::sin(estimate.lat_rad), libm::cos(estimate.lat_rad));
+        let r = radii_m(s);
+        let sl = sigma_horizontal_m / (r.meridian_m + estimate.height_m);
+        let sn = sigma_horizontal_m / ((r.prime_vertical_m + estimate.height_m) * c);
+        let dl = estimate.lat_rad - fix.lat_rad;
+        let dn = wrap_pi(estimate.lon_rad - fix.lon_rad);
+        match sigma_height_m {
+            Some(sh) if !self.cfg.vertical_hold => self.update_block::<3>(
+                POS,
+                Vec3::new(dl, dn, estimate.height_m - fix.height_m),
+                Vec3::new(sl * sl, sn * sn, sh * sh),
+            ),
+            _ => self.update_block::<2>(
+                POS,
+                SVector::<f64, 2>::new(dl, dn),
+                SVector::<f64, 2>::new(sl * sl, sn * sn),
+            ),
+        }
+    }
+
+    /// The generic update for `H` selecting states `start..start + M`, `R = diag(r)`
+    /// (module doc). On `Err` or `Rejected` nothing changed.
+    pub fn update_block<const M: usize>(
+        &mut self,
+        start: usize,
+        z: SVector<f64, M>,
+        r: SVector<f64, M>,
+    ) -> Result<Update, FilterError> {
+        if !z.iter().all(|v| v.is_finite()) {
+            return Err(FilterError::NonFinite {
+                field: FilterField::Measurement,
+            });
+        }
+        if !r.iter().all(|v| v.is_finite()) {
+            return Err(FilterError::NonFinite {
+                field: FilterField::Sigma,
+            });
+        }
+        if M == 0 || start + M > 15 || !r.iter().all(|v| *v > 0.0) {
+            return Err(FilterError::OutOfRange {
+                field: FilterField::Sigma,
+            });
+        }
+        let y = z - self.x.fixed_rows::<M>(start);
+        let s = self.p.fixed_view::<M, M>(start, start) + SMatrix::<f64, M, M>::from_diagonal(&r);
+        let s_inv = s.try_inverse().ok_or(FilterError::SingularInnovation)?;
+        let nis = (y.transpose() * s_inv * y).x;
+        if !nis.is_finite() || nis < 0.0 {
+            return Err(FilterError::SingularInnovation);
+        }
+        let threshold = self
+            .cfg
+            .chi2_gate
+            .get(M - 1)
+            .copied()
+            .unwrap_or(f64::INFINITY);
+        if nis > threshold {
+            return Ok(Update::Rejected { nis, threshold });
+        }
+        let k: SMatrix<f64, 15, M> = self.p.fixed_columns::<M>(start) * s_inv;
+        let x: Vec15 = self.x + k * y;
+        let x_p: Mat15 = self.p - k * self.p.fixed_rows::<M>(start);
+        let kr = k * SMatrix::<f64, M, M>::from_diagonal(&r);
+        let p: Mat15 = x_p - x_p.fixed_columns::<M>(start) * k.transpose() + kr * k.transpose();
+        self.commit(x, p)?;
+        Ok(Update::Accepted { nis })
+    }
+}

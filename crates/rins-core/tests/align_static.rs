@@ -1,0 +1,566 @@
+//! Static-base coarse alignment (docs/physics.md §9) against exact synthetic increments:
+//! perfect sensors give the truth to rounding whether the table rests or turns; drift and
+//! bias give the closed-form level and heading errors of §9; every refusal is typed.
+#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use rins_core::align::{AlignError, AlignField, AlignLimits, StaticAlign};
+use rins_core::earth::WGS84_OMEGA_IE_RAD_PER_S;
+use rins_core::{Mat3, Vec3};
+use synth::{misalignment, Angle, Truth, DEG, DEG_PER_H, UG};
+
+// ---- Truth synthesis (the same block in each of these test files) -------------------
+// A body at a fixed position with an analytic attitude C_b^n(t) = Rz(ψ)Rx(θp)Ry(γ)
+// (physics.md §1), each angle `a0 + A·sin(2πt/P + ϕ)`, on a table turning at a constant
+// rate (θ = θ0 + θ̇t). ω_ib^b = ω_nb^b(Euler rates) + C_n^b ω_ie^n, f^b = C_n^b·[0, 0, g]
+// (zero lever arm: the IMU stays on the spot), ω_is^s = C_b^s ω_ib^b + θ̇U, f^s = C_b^s f^b
+// (§5). Increments are the plain integrals over each sample by 5-point Gauss–Legendre:
+// for these smooth signals (periods ≥ 5 s, table ≤ 10 °/s, samples of 10 ms) the
+// quadrature error is below f64 rounding ((ω·dt)^10 ≈ 1e-30).
+#[allow(dead_code)]
+mod synth {
+    use rins_core::attitude::{dcm_from_euler, rodrigues, Euler};
+    use rins_core::earth::{normal_gravity_m_per_s2, omega_ie_n};
+    use rins_core::sensors::{ImuSample, ImuStatus};
+    use rins_core::{Mat3, Vec3};
+    use std::f64::consts::PI;
+
+    pub const DEG: f64 = PI / 180.0;
+    pub const DEG_PER_H: f64 = DEG / 3600.0;
+    pub const UG: f64 = 9.806_65e-6;
+
+    /// One Euler angle `a0 + amp·sin(2πt/period + phase)` (rad, s).
+    #[derive(Clone, Copy, Debug, Default)]
+    pub struct Angle {
+        pub a0: f64,
+        pub amp: f64,
+        pub period_s: f64,
+        pub phase: f64,
+    }
+
+    impl Angle {
+        pub fn fixed(a0: f64) -> Self {
+            Self {
+                a0,
+                ..Self::default()
+            }
+        }
+        fn at(&self, t: f64) -> (f64, f64) {
+            if self.amp == 0.0 {
+                return (self.a0, 0.0);
+            }
+            let w = 2.0 * PI / self.period_s;
+            (
+                self.a0 + self.amp * (w * t + self.phase).sin(),
+                self.amp * w * (w * t + self.phase).cos(),
+            )
+        }
+    }
+
+    #[derive(Clone, Copy, Debug)]
+    pub struct Truth {
+        pub lat_rad: f64,
+        pub lon_rad: f64,
+        pub height_m: f64,
+        pub pitch: Angle,
+        pub roll: Angle,
+        pub yaw: Angle,
+        pub axis_b: Vec3,
+        pub table0_rad: f64,
+        pub table_rate_rad_per_s: f64,
+        /// Optional table oscillation `amp·sin(2πt/period)` added to the angle (rad, s).
+        pub table_osc_amp_rad: f64,
+        pub table_osc_period_s: f64,
+        /// Sensor errors in s: gyro drift (rad/s), accelerometer bias (m/s²).
+        pub drift_s: Vec3,
+        pub bias_s: Vec3,
+        pub dt_s: f64,
+    }
+
+    impl Truth {
+        pub fn static_at(lat_rad: f64, euler_deg: [f64; 3]) -> Self {
+            Self {
+                lat_rad,
+                lon_rad: 140.0 * DEG,
+                height_m: 0.0,
+                pitch: Angle::fixed(euler_deg[0] * DEG),
+                roll: Angle::fixed(euler_deg[1] * DEG),
+                yaw: Angle::fixed(euler_deg[2] * DEG),
+                axis_b: Vec3::z(),
+                table0_rad: 0.0,
+                table_rate_rad_per_s: 0.0,
+                table_osc_amp_rad: 0.0,
+                table_osc_period_s: 1.0,
+                drift_s: Vec3::zeros(),
+                bias_s: Vec3::zeros(),
+                dt_s: 0.01,
+            }
+        }
+
+        pub fn gravity(&self) -> f64 {
+            normal_gravity_m_per_s2(self.lat_rad.sin(), self.height_m)
+        }
+
+        pub fn omega_ie_n(&self) -> Vec3 {
+            omega_ie_n(self.lat_rad.sin(), self.lat_rad.cos())
+        }
+
+        /// C_b^n and ω_nb^b at t.
+        pub fn body(&self, t: f64) -> (Mat3, Vec3) {
+            let (p, pd) = self.pitch.at(t);
+            let (r, rd) = self.roll.at(t);
+            let (y, yd) = self.yaw.at(t);
+            let c = dcm_from_euler(&Euler {
+                pitch_rad: p,
+                roll_rad: r,
+                yaw_rad: y,
+            });
+            let ry = rodrigues(&Vec3::y(), r);
+            let rx = rodrigues(&Vec3::x(), p);
+            let w = ry.transpose() * rx.transpose() * Vec3::new(0.0, 0.0, yd)
+                + ry.transpose() * Vec3::new(pd, 0.0, 0.0)
+                + Vec3::new(0.0, rd, 0.0);
+            (c, w)
+        }
+
+        pub fn c_bn(&self, t: f64) -> Mat3 {
+            self.body(t).0
+        }
+
+        pub fn table_angle(&self, t: f64) -> f64 {
+            let w = 2.0 * PI / self.table_osc_period_s;
+            self.table0_rad + self.table_rate_rad_per_s * t + self.table_osc_amp_rad * (w * t).sin()
+        }
+
+        pub fn table_rate(&self, t: f64) -> f64 {
+            let w = 2.0 * PI / self.table_osc_period_s;
+            self.table_rate_rad_per_s + self.table_osc_amp_rad * w * (w * t).cos()
+        }
+
+        /// C_s^n at t.
+        pub fn c_sn(&self, t: f64) -> Mat3 {
+            self.c_bn(t) * rodrigues(&self.axis_b, self.table_angle(t))
+        }
+
+        /// Error-free ω_is^s and f^s at t.
+        pub fn rates_s(&self, t: f64) -> (Vec3, Vec3) {
+            let (c, w_nb) = self.body(t);
+            let w_ib = w_nb + c.transpose() * self.omega_ie_n();
+            let f_b = c.transpose() * Vec3::new(0.0, 0.0, self.gravity());
+            let c_bs = rodrigues(&self.axis_b, self.table_angle(t)).transpose();
+            (c_bs * w_ib + self.axis_b * self.table_rate(t), c_bs * f_b)
+        }
+
+        /// Sample k (covering [k·dt, (k+1)·dt]) and the encoder angle at its end.
+        pub fn sample(&self, k: u64) -> (ImuSample, f64) {
+            const X: [f64; 5] = [
+                -0.906_179_845_938_664,
+                -0.538_469_310_105_683,
+                0.0,
+                0.538_469_310_105_683,
+                0.906_179_845_938_664,
+            ];
+            const W: [f64; 5] = [
+                0.236_926_885_056_189_1,
+                0.478_628_670_499_366_5,
+                0.568_888_888_888_888_9,
+                0.478_628_670_499_366_5,
+                0.236_926_885_056_189_1,
+            ];
+            let dt = self.dt_s;
+            let t0 = k as f64 * dt;
+            let (mut th, mut dv) = (Vec3::zeros(), Vec3::zeros());
+            for (x, w) in X.iter().zip(W) {
+                let (a, f) = self.rates_s(t0 + 0.5 * dt * (1.0 + x));
+                th += a * (0.5 * dt * w);
+                dv += f * (0.5 * dt * w);
+            }
+            th += self.drift_s * dt;
+            dv += self.bias_s * dt;
+            (
+                ImuSample {
+                    dtheta_rad: th.into(),
+                    dvel_m_per_s: dv.into(),
+                    dt_s: dt,
+                    seq: k as u32,
+                    status: ImuStatus::OK,
+                },
+                self.table_angle(t0 + dt),
+            )
+        }
+    }
+
+    /// φ (rad, n) of a computed C̃ against the true C: C̃ = (I − [φ×])C ⇒ φ = −rotvec(C̃Cᵀ).
+    pub fn misalignment(c_computed: &Mat3, c_true: &Mat3) -> Vec3 {
+        let q = rins_core::attitude::quat_from_dcm(&(c_computed * c_true.transpose()));
+        -rins_core::attitude::rotvec_from_quat(&q)
+    }
+}
+// ---- end of the truth synthesis ----------------------------------------------------
+
+const LAT: f64 = 39.95 * DEG;
+
+fn tilted_axis() -> Vec3 {
+    Vec3::new(-0.857, 0.0, 0.514).normalize()
+}
+
+fn truth() -> Truth {
+    Truth::static_at(LAT, [1.0, -2.0, 37.0])
+}
+
+/// Runs `seconds` of `truth` through a fresh aligner.
+fn align(truth: &Truth, seconds: f64) -> (StaticAlign, Result<Mat3, AlignError>) {
+    let mut a = StaticAlign::new(truth.lat_rad, truth.height_m, &truth.axis_b).unwrap();
+    let n = (seconds / truth.dt_s).round() as u64;
+    let mut angle = truth.table_angle(0.0);
+    for k in 0..n {
+        let (s, end) = truth.sample(k);
+        a.add(&s, angle, end).unwrap();
+        angle = end;
+    }
+    let r = a.solve();
+    (a, r)
+}
+
+fn table_cases() -> [(&'static str, Vec3, f64); 3] {
+    [
+        ("at rest", Vec3::z(), 0.0),
+        ("z at 5 °/s", Vec3::z(), 5.0 * DEG),
+        ("tilted axis at 5 °/s", tilted_axis(), 5.0 * DEG),
+    ]
+}
+
+#[test]
+fn perfect_sensors_give_the_truth_with_the_table_at_rest_or_turning() {
+    for (name, axis, rate) in table_cases() {
+        let t = Truth {
+            axis_b: axis,
+            table_rate_rad_per_s: rate,
+            table0_rad: 0.3,
+            ..truth()
+        };
+        let (a, c) = align(&t, 120.0);
+        let phi = misalignment(&c.unwrap(), &t.c_bn(0.0));
+        // 1e-9 rad: the increments are exact to rounding and the turn into b is exact for a
+        // constant table rate (the sinc rescaling); what is left is the rounding of 12 000
+        // sums (≈ 1e-13 relative of ω_ie, i.e. 1e-13 rad of heading).
+        assert!(phi.norm() < 1e-9, "{name}: φ = {phi:?}");
+        // The table's rotation is removed, so the body looks static: the rate RMS is at
+        // rounding level, far below the 20·ω_ie limit.
+        assert!(
+            a.rate_rms_rad_per_s() < 1e-9,
+            "{name}: {}",
+            a.rate_rms_rad_per_s()
+        );
+        println!("{name}: |φ| = {:.2e} rad", phi.norm());
+    }
+}
+
+/// The §9 closed forms with the errors as seen in b (`eps_b`, `bias_b`, averaged over the
+/// span) expressed in n: level `φ_E = −∇_N/g`, `φ_N = ∇_E/g`, heading
+/// `φ_U = φ_N tanL − ε_E/(ω_ie cosL)`.
+fn predicted(t: &Truth, eps_b: &Vec3, bias_b: &Vec3) -> Vec3 {
+    let c = t.c_bn(0.0);
+    let (e, b) = (c * eps_b, c * bias_b);
+    let g = t.gravity();
+    let phi_n = b.x / g;
+    Vec3::new(
+        -b.y / g,
+        phi_n,
+        phi_n * LAT.tan() - e.x / (WGS84_OMEGA_IE_RAD_PER_S * LAT.cos()),
+    )
+}
+
+/// `(1/T)∫₀ᵀ R(U, θ0 + θ̇t) dt`, the exact span average of C_s^b.
+fn mean_c_sb(axis: &Vec3, theta0: f64, rate: f64, span_s: f64) -> Mat3 {
+    let uu = axis * axis.transpose();
+    let (ic, is) = if rate == 0.0 {
+        (theta0.cos() * span_s, theta0.sin() * span_s)
+    } else {
+        let t1 = theta0 + rate * span_s;
+        (
+            (t1.sin() - theta0.sin()) / rate,
+            (theta0.cos() - t1.cos()) / rate,
+        )
+    };
+    (uu * span_s + (Mat3::identity() - uu) * ic + rins_core::attitude::skew(axis) * is) / span_s
+}
+
+#[test]
+fn drift_and_bias_give_the_closed_form_errors() {
+    let eps_s = Vec3::new(0.004, -0.006, 0.005) * DEG_PER_H;
+    let bias_s = Vec3::new(40.0, -60.0, 50.0) * UG;
+    for (name, axis, rate) in table_cases() {
+        let t = Truth {
+            axis_b: axis,
+            table_rate_rad_per_s: rate,
+            drift_s: eps_s,
+            bias_s,
+            ..truth()
+        };
+        let span = 120.0;
+        let (_, c) = align(&t, span);
+        let phi = misalignment(&c.unwrap(), &t.c_bn(0.0));
+        let m = mean_c_sb(&axis, 0.0, rate, span);
+        let want = predicted(&t, &(m * eps_s), &(m * bias_s));
+        println!(
+            "{name}: φ = {:?} ″, closed form {:?} ″",
+            phi / (DEG / 3600.0),
+            want / (DEG / 3600.0)
+        );
+        // 1 % (+1e-8 rad): the closed forms are first order; the neglected terms are
+        // products of two error angles (|φ| ≤ 5e-4 rad, i.e. ≤ 0.05 % relative) and the
+        // rounding floor of the perfect case.
+        for i in 0..3 {
+            let tol = 0.01 * want[i].abs() + 1e-8;
+            assert!(
+                (phi[i] - want[i]).abs() < tol,
+                "{name} axis {i}: {phi:?} vs {want:?}"
+            );
+        }
+    }
+    // At rest the heading term is the textbook one and dominates: check its size so the
+    // comparison above cannot pass on zeros (ε_E/(ω cosL) for these errors is ≈ 1.5′).
+    let t = Truth {
+        drift_s: eps_s,
+        bias_s,
+        ..truth()
+    };
+    let want = predicted(&t, &eps_s, &bias_s);
+    assert!(
+        want.z.abs() > 1e-4 && want.x.abs() > 1e-5 && want.y.abs() > 1e-5,
+        "{want:?}"
+    );
+}
+
+#[test]
+fn a_swaying_base_is_refused_as_not_static() {
+    let t = Truth {
+        roll: Angle {
+            a0: -2.0 * DEG,
+            amp: 5.0 * DEG,
+            period_s: 10.0,
+            phase: 0.0,
+        },
+        ..truth()
+    };
+    let (a, r) = align(&t, 60.0);
+    let limit = 20.0 * WGS84_OMEGA_IE_RAD_PER_S;
+    match r {
+        // RMS of a 5° × 2π/10 s sinusoidal rate: 0.0873·0.628/√2 ≈ 0.039 rad/s.
+        Err(AlignError::NotStatic {
+            rate_rms_rad_per_s,
+            limit_rad_per_s,
+        }) => {
+            assert!((limit_rad_per_s - limit).abs() < 1e-15);
+            assert!(
+                (rate_rms_rad_per_s / 0.0388 - 1.0).abs() < 0.02,
+                "{rate_rms_rad_per_s}"
+            );
+        }
+        other => panic!("expected NotStatic, got {other:?}"),
+    }
+    assert!(a.rate_rms_rad_per_s() > limit);
+}
+
+#[test]
+fn a_specific_force_off_gravity_is_refused() {
+    let t = truth();
+    let mut a = StaticAlign::new(LAT, 0.0, &Vec3::z()).unwrap();
+    for k in 0..2000 {
+        let (mut s, end) = t.sample(k);
+        for x in &mut s.dvel_m_per_s {
+            *x *= 1.02; // 2 % > the 1 % limit
+        }
+        a.add(&s, 0.0, end).unwrap();
+    }
+    match a.solve() {
+        Err(AlignError::SpecificForce {
+            magnitude_m_per_s2,
+            gravity_m_per_s2,
+        }) => assert!((magnitude_m_per_s2 / gravity_m_per_s2 - 1.02).abs() < 1e-9),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn too_little_data_is_refused_by_time_and_by_count() {
+    let (_, r) = align(&truth(), 5.0);
+    assert!(
+        matches!(
+            r,
+            Err(AlignError::TooLittleData {
+                samples: 500,
+                min_samples: 100,
+                ..
+            })
+        ),
+        "{r:?}"
+    );
+    // 12 s in 60 samples of 0.2 s: long enough, too few samples.
+    let t = Truth {
+        dt_s: 0.2,
+        ..truth()
+    };
+    let (_, r) = align(&t, 12.0);
+    assert!(
+        matches!(r, Err(AlignError::TooLittleData { samples: 60, .. })),
+        "{r:?}"
+    );
+}
+
+#[test]
+fn bad_input_is_typed_and_changes_nothing() {
+    let t = truth();
+    let mut a = StaticAlign::new(LAT, 0.0, &Vec3::z()).unwrap();
+    for k in 0..1500 {
+        let (s, end) = t.sample(k);
+        a.add(&s, 0.0, end).unwrap();
+    }
+    let before = a.clone();
+    let (good, _) = t.sample(1500);
+    let nan = f64::NAN;
+    let cases: [(Vec3, Vec3, f64, f64, AlignError); 7] = [
+        (
+            Vec3::new(nan, 0.0, 0.0),
+            Vec3::from(good.dvel_m_per_s),
+            0.01,
+            0.0,
+            AlignError::NonFinite {
+                field: AlignField::Dtheta,
+            },
+        ),
+        (
+            Vec3::from(good.dtheta_rad),
+            Vec3::new(0.0, f64::INFINITY, 0.0),
+            0.01,
+            0.0,
+            AlignError::NonFinite {
+                field: AlignField::Dvel,
+            },
+        ),
+        (
+            Vec3::from(good.dtheta_rad),
+            Vec3::from(good.dvel_m_per_s),
+            nan,
+            0.0,
+            AlignError::NonFinite {
+                field: AlignField::Period,
+            },
+        ),
+        (
+            Vec3::from(good.dtheta_rad),
+            Vec3::from(good.dvel_m_per_s),
+            0.01,
+            nan,
+            AlignError::NonFinite {
+                field: AlignField::TableAngle,
+            },
+        ),
+        (
+            Vec3::from(good.dtheta_rad),
+            Vec3::from(good.dvel_m_per_s),
+            0.0,
+            0.0,
+            AlignError::BadPeriod { dt_s: 0.0 },
+        ),
+        (
+            Vec3::from(good.dtheta_rad),
+            Vec3::from(good.dvel_m_per_s),
+            -0.01,
+            0.0,
+            AlignError::BadPeriod { dt_s: -0.01 },
+        ),
+        (
+            Vec3::from(good.dtheta_rad),
+            Vec3::from(good.dvel_m_per_s),
+            2.0,
+            0.0,
+            AlignError::BadPeriod { dt_s: 2.0 },
+        ),
+    ];
+    for (th, dv, dt, angle_end, want) in cases {
+        assert_eq!(a.add_increments(&th, &dv, dt, 0.0, angle_end), Err(want));
+        assert_eq!(a, before, "refused input changed the aligner");
+    }
+    assert_eq!(a.solve(), before.solve());
+}
+
+#[test]
+fn constructor_refusals() {
+    assert_eq!(
+        StaticAlign::new(89.95 * DEG, 0.0, &Vec3::z()).err(),
+        Some(AlignError::Latitude {
+            lat_rad: 89.95 * DEG
+        })
+    );
+    assert_eq!(
+        StaticAlign::new(f64::NAN, 0.0, &Vec3::z()).err(),
+        Some(AlignError::NonFinite {
+            field: AlignField::Latitude
+        })
+    );
+    assert_eq!(
+        StaticAlign::new(LAT, 0.0, &Vec3::new(0.0, 0.0, 1.1)).err(),
+        Some(AlignError::OutOfRange {
+            field: AlignField::TableAxis
+        })
+    );
+    assert_eq!(
+        StaticAlign::new(LAT, f64::INFINITY, &Vec3::z()).err(),
+        Some(AlignError::NonFinite {
+            field: AlignField::Height
+        })
+    );
+    let bad = AlignLimits {
+        min_time_s: -1.0,
+        ..AlignLimits::default()
+    };
+    assert_eq!(
+        StaticAlign::with_limits(LAT, 0.0, &Vec3::z(), bad).err(),
+        Some(AlignError::OutOfRange {
+            field: AlignField::Limits
+        })
+    );
+    // 89.9° itself is accepted (the documented bound is inclusive).
+    assert!(StaticAlign::new(89.9 * DEG, 0.0, &Vec3::z()).is_ok());
+}
+
+#[test]
+fn a_rate_parallel_to_the_specific_force_is_degenerate() {
+    // f ∥ ω: the double vector has no heading.
+    let mut a = StaticAlign::new(LAT, 0.0, &Vec3::z()).unwrap();
+    let g = truth().gravity();
+    for _ in 0..2000 {
+        let th = Vec3::new(0.0, 0.0, 5e-7);
+        let dv = Vec3::new(0.0, 0.0, g * 0.01);
+        a.add_increments(&th, &dv, 0.01, 0.0, 0.0).unwrap();
+    }
+    assert_eq!(a.solve(), Err(AlignError::Degenerate));
+}
+
+#[test]
+fn an_encoder_that_wraps_at_two_pi_is_read_the_short_way_round() {
+    // The simulator's and most encoders' angle lives in [0, 2π): a sample crossing 2π → 0
+    // must count as a small turn, not −2π (which once refused a turning table as
+    // `NotStatic` with an 8 rad/s "rate").
+    let t = Truth {
+        table_rate_rad_per_s: 6.0 * DEG,
+        table0_rad: 0.3,
+        ..truth()
+    };
+    let wrap = |a: f64| a.rem_euclid(core::f64::consts::TAU);
+    let mut plain = StaticAlign::new(t.lat_rad, t.height_m, &t.axis_b).unwrap();
+    let mut wrapped = StaticAlign::new(t.lat_rad, t.height_m, &t.axis_b).unwrap();
+    let mut angle = t.table_angle(0.0);
+    // 120 s at 6 °/s: the encoder wraps twice.
+    for k in 0..12_000 {
+        let (s, end) = t.sample(k);
+        plain.add(&s, angle, end).unwrap();
+        wrapped.add(&s, wrap(angle), wrap(end)).unwrap();
+        angle = end;
+    }
+    let (a, b) = (plain.solve().unwrap(), wrapped.solve().unwrap());
+    // The same turns and the same mid-sample angles up to 2π's rounding: 1e-12.
+    assert!((a - b).abs().max() < 1e-12, "{}", (a - b).abs().max());
+    assert!(wrapped.rate_rms_rad_per_s() < 1e-9);
+}

@@ -1,0 +1,567 @@
+//! The alignment mode machine (docs/physics.md §9, §10) on exact synthetic data: from an
+//! identity attitude guess it aligns a static body; with drift and bias and the table at
+//! rest it ends at §9's unobservable limit (and its P says so); with the table turning it
+//! beats the limit and estimates the drift and bias perpendicular to the axis.
+#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use rins_core::earth::WGS84_OMEGA_IE_RAD_PER_S;
+use rins_core::filter::Update;
+use rins_core::ins::{ConfigProblem, InsConfig};
+use rins_core::navigator::{
+    Base, Mode, Navigator, NavigatorConfig, NavigatorConfigError, NavigatorError, NavigatorField,
+};
+use rins_core::Vec3;
+use synth::{misalignment, Angle, Truth, DEG, DEG_PER_H, UG};
+
+// ---- Truth synthesis (the same block in each of these test files) -------------------
+// A body at a fixed position with an analytic attitude C_b^n(t) = Rz(ψ)Rx(θp)Ry(γ)
+// (physics.md §1), each angle `a0 + A·sin(2πt/P + ϕ)`, on a table turning at a constant
+// rate (θ = θ0 + θ̇t). ω_ib^b = ω_nb^b(Euler rates) + C_n^b ω_ie^n, f^b = C_n^b·[0, 0, g]
+// (zero lever arm: the IMU stays on the spot), ω_is^s = C_b^s ω_ib^b + θ̇U, f^s = C_b^s f^b
+// (§5). Increments are the plain integrals over each sample by 5-point Gauss–Legendre:
+// for these smooth signals (periods ≥ 5 s, table ≤ 10 °/s, samples of 10 ms) the
+// quadrature error is below f64 rounding ((ω·dt)^10 ≈ 1e-30).
+#[allow(dead_code)]
+mod synth {
+    use rins_core::attitude::{dcm_from_euler, rodrigues, Euler};
+    use rins_core::earth::{normal_gravity_m_per_s2, omega_ie_n};
+    use rins_core::sensors::{ImuSample, ImuStatus};
+    use rins_core::{Mat3, Vec3};
+    use std::f64::consts::PI;
+
+    pub const DEG: f64 = PI / 180.0;
+    pub const DEG_PER_H: f64 = DEG / 3600.0;
+    pub const UG: f64 = 9.806_65e-6;
+
+    /// One Euler angle `a0 + amp·sin(2πt/period + phase)` (rad, s).
+    #[derive(Clone, Copy, Debug, Default)]
+    pub struct Angle {
+        pub a0: f64,
+        pub amp: f64,
+        pub period_s: f64,
+        pub phase: f64,
+    }
+
+    impl Angle {
+        pub fn fixed(a0: f64) -> Self {
+            Self {
+                a0,
+                ..Self::default()
+            }
+        }
+        fn at(&self, t: f64) -> (f64, f64) {
+            if self.amp == 0.0 {
+                return (self.a0, 0.0);
+            }
+            let w = 2.0 * PI / self.period_s;
+            (
+                self.a0 + self.amp * (w * t + self.phase).sin(),
+                self.amp * w * (w * t + self.phase).cos(),
+            )
+        }
+    }
+
+    #[derive(Clone, Copy, Debug)]
+    pub struct Truth {
+        pub lat_rad: f64,
+        pub lon_rad: f64,
+        pub height_m: f64,
+        pub pitch: Angle,
+        pub roll: Angle,
+        pub yaw: Angle,
+        pub axis_b: Vec3,
+        pub table0_rad: f64,
+        pub table_rate_rad_per_s: f64,
+        /// Optional table oscillation `amp·sin(2πt/period)` added to the angle (rad, s).
+        pub table_osc_amp_rad: f64,
+        pub table_osc_period_s: f64,
+        /// Sensor errors in s: gyro drift (rad/s), accelerometer bias (m/s²).
+        pub drift_s: Vec3,
+        pub bias_s: Vec3,
+        pub dt_s: f64,
+    }
+
+    impl Truth {
+        pub fn static_at(lat_rad: f64, euler_deg: [f64; 3]) -> Self {
+            Self {
+                lat_rad,
+                lon_rad: 140.0 * DEG,
+                height_m: 0.0,
+                pitch: Angle::fixed(euler_deg[0] * DEG),
+                roll: Angle::fixed(euler_deg[1] * DEG),
+                yaw: Angle::fixed(euler_deg[2] * DEG),
+                axis_b: Vec3::z(),
+                table0_rad: 0.0,
+                table_rate_rad_per_s: 0.0,
+                table_osc_amp_rad: 0.0,
+                table_osc_period_s: 1.0,
+                drift_s: Vec3::zeros(),
+                bias_s: Vec3::zeros(),
+                dt_s: 0.01,
+            }
+        }
+
+        pub fn gravity(&self) -> f64 {
+            normal_gravity_m_per_s2(self.lat_rad.sin(), self.height_m)
+        }
+
+        pub fn omega_ie_n(&self) -> Vec3 {
+            omega_ie_n(self.lat_rad.sin(), self.lat_rad.cos())
+        }
+
+        /// C_b^n and ω_nb^b at t.
+        pub fn body(&self, t: f64) -> (Mat3, Vec3) {
+            let (p, pd) = self.pitch.at(t);
+            let (r, rd) = self.roll.at(t);
+            let (y, yd) = self.yaw.at(t);
+            let c = dcm_from_euler(&Euler {
+                pitch_rad: p,
+                roll_rad: r,
+                yaw_rad: y,
+            });
+            let ry = rodrigues(&Vec3::y(), r);
+            let rx = rodrigues(&Vec3::x(), p);
+            let w = ry.transpose() * rx.transpose() * Vec3::new(0.0, 0.0, yd)
+                + ry.transpose() * Vec3::new(pd, 0.0, 0.0)
+                + Vec3::new(0.0, rd, 0.0);
+            (c, w)
+        }
+
+        pub fn c_bn(&self, t: f64) -> Mat3 {
+            self.body(t).0
+        }
+
+        pub fn table_angle(&self, t: f64) -> f64 {
+            let w = 2.0 * PI / self.table_osc_period_s;
+            self.table0_rad + self.table_rate_rad_per_s * t + self.table_osc_amp_rad * (w * t).sin()
+        }
+
+        pub fn table_rate(&self, t: f64) -> f64 {
+            let w = 2.0 * PI / self.table_osc_period_s;
+            self.table_rate_rad_per_s + self.table_osc_amp_rad * w * (w * t).cos()
+        }
+
+        /// C_s^n at t.
+        pub fn c_sn(&self, t: f64) -> Mat3 {
+            self.c_bn(t) * rodrigues(&self.axis_b, self.table_angle(t))
+        }
+
+        /// Error-free ω_is^s and f^s at t.
+        pub fn rates_s(&self, t: f64) -> (Vec3, Vec3) {
+            let (c, w_nb) = self.body(t);
+            let w_ib = w_nb + c.transpose() * self.omega_ie_n();
+            let f_b = c.transpose() * Vec3::new(0.0, 0.0, self.gravity());
+            let c_bs = rodrigues(&self.axis_b, self.table_angle(t)).transpose();
+            (c_bs * w_ib + self.axis_b * self.table_rate(t), c_bs * f_b)
+        }
+
+        /// Sample k (covering [k·dt, (k+1)·dt]) and the encoder angle at its end.
+        pub fn sample(&self, k: u64) -> (ImuSample, f64) {
+            const X: [f64; 5] = [
+                -0.906_179_845_938_664,
+                -0.538_469_310_105_683,
+                0.0,
+                0.538_469_310_105_683,
+                0.906_179_845_938_664,
+            ];
+            const W: [f64; 5] = [
+                0.236_926_885_056_189_1,
+                0.478_628_670_499_366_5,
+                0.568_888_888_888_888_9,
+                0.478_628_670_499_366_5,
+                0.236_926_885_056_189_1,
+            ];
+            let dt = self.dt_s;
+            let t0 = k as f64 * dt;
+            let (mut th, mut dv) = (Vec3::zeros(), Vec3::zeros());
+            for (x, w) in X.iter().zip(W) {
+                let (a, f) = self.rates_s(t0 + 0.5 * dt * (1.0 + x));
+                th += a * (0.5 * dt * w);
+                dv += f * (0.5 * dt * w);
+            }
+            th += self.drift_s * dt;
+            dv += self.bias_s * dt;
+            (
+                ImuSample {
+                    dtheta_rad: th.into(),
+                    dvel_m_per_s: dv.into(),
+                    dt_s: dt,
+                    seq: k as u32,
+                    status: ImuStatus::OK,
+                },
+                self.table_angle(t0 + dt),
+            )
+        }
+    }
+
+    /// φ (rad, n) of a computed C̃ against the true C: C̃ = (I − [φ×])C ⇒ φ = −rotvec(C̃Cᵀ).
+    pub fn misalignment(c_computed: &Mat3, c_true: &Mat3) -> Vec3 {
+        let q = rins_core::attitude::quat_from_dcm(&(c_computed * c_true.transpose()));
+        -rins_core::attitude::rotvec_from_quat(&q)
+    }
+}
+// ---- end of the truth synthesis ----------------------------------------------------
+
+const LAT: f64 = 39.9461 * DEG;
+const ARCMIN: f64 = DEG / 60.0;
+const ARCSEC: f64 = DEG / 3600.0;
+
+fn config(t: &Truth, coarse_s: f64, fine_s: f64) -> NavigatorConfig {
+    NavigatorConfig {
+        ins: InsConfig {
+            table_axis_b: t.axis_b.into(),
+            ..InsConfig::default()
+        },
+        coarse_s,
+        fine_s,
+        table_angle_rad: t.table0_rad,
+        ..NavigatorConfig::at(t.lat_rad, t.lon_rad, t.height_m)
+    }
+}
+
+struct End {
+    /// φ (rad, n) of the loop at the end of fine alignment.
+    phi: Vec3,
+    nav: Navigator,
+    fine_end_s: f64,
+}
+
+/// Feeds `t` until the navigator leaves fine alignment; returns the error at that instant.
+fn align(t: &Truth, cfg: NavigatorConfig) -> End {
+    let mut nav = Navigator::new(cfg).unwrap();
+    let mut k = 0u64;
+    loop {
+        let (s, angle) = t.sample(k);
+        k += 1;
+        let step = nav.feed(&s, angle).unwrap();
+        if step.transition && step.mode == Mode::Navigate {
+            break;
+        }
+        assert!(k < 10_000_000, "never reached Navigate");
+    }
+    let time = nav.ins().time_s();
+    let c_sn = rins_core::attitude::dcm_from_quat(&nav.ins().nav().quat());
+    End {
+        phi: misalignment(&c_sn, &t.c_sn(time)),
+        nav,
+        fine_end_s: time,
+    }
+}
+
+#[test]
+fn perfect_data_aligns_from_an_identity_guess() {
+    let t = Truth::static_at(LAT, [1.0, -2.0, 37.0]);
+    let end = align(&t, config(&t, 120.0, 900.0));
+    let r = end.nav.report();
+    println!("perfect: φ = {:?}″, report {r:?}", end.phi / ARCSEC);
+    assert_eq!(r.mode, Mode::Navigate);
+    // 1020 s ± one filter step.
+    assert!((end.fine_end_s - 1020.0).abs() < 0.6, "{}", end.fine_end_s);
+    // 1e-7 rad (0.02″): the coarse solution is exact to 1e-13 rad and the filter sees
+    // nothing but the loop's algorithmic floor (≈ 1e-9 m/s of velocity over 15 min).
+    assert!(end.phi.norm() < 1e-7, "{:?}", end.phi);
+    // Nothing to estimate: drift below 1e-4 of 0.005 °/h, bias below 1e-3 µg.
+    let d = Vec3::from(r.drift_s_rad_per_s).norm();
+    let b = Vec3::from(r.bias_s_m_per_s2).norm();
+    assert!(d < 1e-4 * 0.005 * DEG_PER_H && b < 1e-3 * UG, "{d} {b}");
+    assert!(r.counters.zero_velocity_accepted > 1700 && r.counters.zero_velocity_rejected == 0);
+}
+
+fn errors() -> Truth {
+    Truth {
+        drift_s: Vec3::repeat(0.005 * DEG_PER_H),
+        bias_s: Vec3::repeat(50.0 * UG),
+        ..Truth::static_at(LAT, [0.0, 0.0, 0.0])
+    }
+}
+
+#[test]
+fn table_at_rest_ends_at_the_unobservable_limit_and_says_so() {
+    let t = errors();
+    let cfg = config(&t, 120.0, 900.0);
+    let end = align(&t, cfg);
+    let r = end.nav.report();
+    let g = t.gravity();
+    // §9 closed forms (yaw 0, level: n = b = s): φ_E = −∇_N/g, φ_N = ∇_E/g,
+    // φ_U = φ_N tanL − ε_E/(ω_ie cosL) = 0.144′ − 1.491′ = −1.35′.
+    let want = Vec3::new(
+        -t.bias_s.y / g,
+        t.bias_s.x / g,
+        t.bias_s.x / g * LAT.tan() - t.drift_s.x / (WGS84_OMEGA_IE_RAD_PER_S * LAT.cos()),
+    );
+    println!(
+        "at rest: φ = ({:.2}″, {:.2}″, {:.4}′), closed form ({:.2}″, {:.2}″, {:.4}′)",
+        end.phi.x / ARCSEC,
+        end.phi.y / ARCSEC,
+        end.phi.z / ARCMIN,
+        want.x / ARCSEC,
+        want.y / ARCSEC,
+        want.z / ARCMIN
+    );
+    assert!(
+        (want.z / ARCMIN + 1.35).abs() < 0.01,
+        "closed form {}",
+        want.z / ARCMIN
+    );
+    // 15 %: the brief's bound. The fine filter cannot move the unobservable combinations,
+    // so the coarse solution's errors (which are exactly these closed forms) persist; what
+    // moves is the observable part (ε_N, ε_U drive φ_N and φ_U, which the filter tracks).
+    for i in 0..3 {
+        assert!(
+            (end.phi[i] / want[i] - 1.0).abs() < 0.15,
+            "axis {i}: {:?} vs {want:?}",
+            end.phi
+        );
+    }
+    // Honest P. The unobservable heading error is ε_E/(ω cosL) − φ_N tanL, so P cannot get
+    // below the priors' floor σ_floor = √((σ_ε/(ω cosL))² + (tanL·σ_∇/g)²) (1.50′ for the
+    // default priors 0.005 °/h and 50 µg). Assert (a) σ_heading in [0.95, 1.5]× that floor
+    // (it approaches it from above — gyrocompassing from the 1° prior with the default ARW
+    // is not finished after 900 s — and must not collapse below it; 0.95 allows for the
+    // ω_en and δL couplings the formula leaves out) and (b) σ_heading ≥ 0.5·|φ_U|: the
+    // truth here is a 1-σ draw of the priors, so a σ below half of the actual error would
+    // be a filter claiming to beat the unobservable limit.
+    let fc = rins_core::filter::FilterConfig::default();
+    let floor = ((fc.sigma0_drift_rad_per_s / (WGS84_OMEGA_IE_RAD_PER_S * LAT.cos())).powi(2)
+        + (LAT.tan() * fc.sigma0_bias_m_per_s2 / g).powi(2))
+    .sqrt();
+    let sh = r.sigma_heading_rad.unwrap();
+    let sl = r.sigma_level_rad.unwrap();
+    println!(
+        "σ_heading {:.3}′ (floor {:.3}′), σ_level ({:.2}″, {:.2}″), ε̂ {:?} °/h, ∇̂ {:?} µg",
+        sh / ARCMIN,
+        floor / ARCMIN,
+        sl[0] / ARCSEC,
+        sl[1] / ARCSEC,
+        Vec3::from(r.drift_s_rad_per_s) / DEG_PER_H,
+        Vec3::from(r.bias_s_m_per_s2) / UG
+    );
+    assert!(
+        sh > 0.95 * floor && sh < 1.5 * floor,
+        "σ_heading {sh} vs floor {floor}"
+    );
+    assert!(sh >= 0.5 * end.phi.z.abs());
+    // Level: σ cannot beat σ_∇/g (10.3″) either.
+    assert!(
+        sl[0] >= 0.5 * end.phi.x.abs() && sl[1] >= 0.5 * end.phi.y.abs(),
+        "{sl:?}"
+    );
+}
+
+/// The filter told the truth about the data: noise-free increments on a quay with no
+/// vibration. ARW and VRW 1/20 of the defaults (1e-4 °/√h, 1 µg/√Hz) and a 0.1 mm/s
+/// zero-velocity σ. With the default VRW (20 µg/√Hz) the velocity random walk over one
+/// table revolution (2e-4 m/s/√s·√60 s ≈ 1.5e-3 m/s) would swamp the drift's signature,
+/// a tilt oscillation of amplitude ε_h/θ̇ (3.4e-8/0.105 ≈ 3e-7 rad, i.e. 3e-5 m/s of
+/// velocity at 6 °/s): the filter would (correctly) learn nothing about ε_x, ε_y.
+fn quiet_imu(cfg: &mut NavigatorConfig) {
+    for x in cfg.filter.arw_rad_per_sqrt_s.iter_mut() {
+        *x /= 20.0;
+    }
+    for x in cfg.filter.vrw_m_per_s_per_sqrt_s.iter_mut() {
+        *x /= 20.0;
+    }
+    cfg.base = Base::Static {
+        zero_velocity_sigma_m_per_s: 1e-4,
+    };
+}
+
+fn report_line(name: &str, end: &End, limit: f64) {
+    let r = end.nav.report();
+    println!(
+        "{name}: φ = ({:.3}″, {:.3}″, {:.4}′), limit {:.3}′; ε̂ {:?} °/h; ∇̂ {:?} µg; σ_heading {:.4}′; σ_ε {:?} °/h; σ_∇ {:?} µg",
+        end.phi.x / ARCSEC,
+        end.phi.y / ARCSEC,
+        end.phi.z / ARCMIN,
+        limit / ARCMIN,
+        Vec3::from(r.drift_s_rad_per_s) / DEG_PER_H,
+        Vec3::from(r.bias_s_m_per_s2) / UG,
+        r.sigma_heading_rad.unwrap() / ARCMIN,
+        Vec3::from(r.sigma_drift_s_rad_per_s.unwrap()) / DEG_PER_H,
+        Vec3::from(r.sigma_bias_s_m_per_s2.unwrap()) / UG,
+    );
+}
+
+#[test]
+fn turning_table_beats_the_limit_and_estimates_the_bias() {
+    let rate = 6.0 * DEG;
+    let t = Truth {
+        table_rate_rad_per_s: rate,
+        ..errors()
+    };
+    let mut cfg = config(&t, 120.0, 1800.0);
+    quiet_imu(&mut cfg);
+    let end = align(&t, cfg);
+    let r = end.nav.report();
+    let limit = t.drift_s.x / (WGS84_OMEGA_IE_RAD_PER_S * LAT.cos());
+    report_line("z at 6 °/s", &end, limit);
+    // Heading ≥ 10× below ε_E/(ω cosL) (the brief's bound).
+    assert!(end.phi.z.abs() < 0.1 * limit.abs(), "{:?}", end.phi);
+    // At a constant rate about the vertical, the drift perpendicular to the axis is NOT
+    // separable from the bias: it tilts the platform by (1/θ̇)[z×]R_z(θ̇t)ε, i.e. a specific
+    // force error −(g/θ̇)·R_z(θ̇t)·ε — exactly the signature of a bias −(g/θ̇)ε in s. The
+    // filter explains the data with ∇̂_⊥ = ∇_⊥ − (g/θ̇)ε_⊥ (0.23 µg here; its ∇ prior is
+    // 200× its ε prior in these units) and leaves ε_⊥ at its prior. Check both: ∇̂ against
+    // that closed form within 0.05 µg (the equivalence is first order; Earth-rate and
+    // transport couplings are 1e-3 of it), and σ_ε,⊥ ≥ 0.9 of the prior (no false claim).
+    let b = Vec3::from(r.bias_s_m_per_s2);
+    let g = t.gravity();
+    let sd = Vec3::from(r.sigma_drift_s_rad_per_s.unwrap());
+    for i in 0..2 {
+        let want = t.bias_s[i] - g / rate * t.drift_s[i];
+        assert!(
+            (b[i] - want).abs() < 0.05 * UG,
+            "∇̂[{i}] {} µg vs {} µg",
+            b[i] / UG,
+            want / UG
+        );
+        assert!((b[i] / t.bias_s[i] - 1.0).abs() < 0.2, "∇̂[{i}] within 20 %");
+        assert!(
+            sd[i] > 0.9 * 0.005 * DEG_PER_H,
+            "σ_ε[{i}] {}",
+            sd[i] / DEG_PER_H
+        );
+    }
+}
+
+#[test]
+fn reversing_table_also_separates_the_drift() {
+    // A varying table rate breaks the equivalence above (the factor g/θ̇ changes): the
+    // table swings ±180° with a 120 s period (peak 9.4 °/s, reversing every 60 s).
+    let t = Truth {
+        table_osc_amp_rad: 180.0 * DEG,
+        table_osc_period_s: 120.0,
+        ..errors()
+    };
+    let mut cfg = config(&t, 120.0, 1800.0);
+    quiet_imu(&mut cfg);
+    let end = align(&t, cfg);
+    let r = end.nav.report();
+    let limit = t.drift_s.x / (WGS84_OMEGA_IE_RAD_PER_S * LAT.cos());
+    report_line("z reversing ±180°", &end, limit);
+    assert!(end.phi.z.abs() < 0.1 * limit.abs(), "{:?}", end.phi);
+    // The brief's bound: drift and bias perpendicular to the axis within 20 %.
+    let d = Vec3::from(r.drift_s_rad_per_s);
+    let b = Vec3::from(r.bias_s_m_per_s2);
+    for i in 0..2 {
+        assert!((d[i] / t.drift_s[i] - 1.0).abs() < 0.2, "ε̂[{i}] {d:?}");
+        assert!((b[i] / t.bias_s[i] - 1.0).abs() < 0.2, "∇̂[{i}] {b:?}");
+    }
+}
+
+#[test]
+fn configuration_and_call_errors_are_typed() {
+    let t = Truth::static_at(LAT, [0.0, 0.0, 0.0]);
+    let mut cfg = config(&t, 120.0, 900.0);
+    cfg.filter_period_s = 5.0;
+    assert_eq!(
+        Navigator::new(cfg).err(),
+        Some(NavigatorConfigError::Field {
+            field: NavigatorField::FilterPeriod,
+            problem: ConfigProblem::OutOfRange
+        })
+    );
+    let mut cfg = config(&t, 120.0, 900.0);
+    cfg.coarse_s = f64::NAN;
+    assert_eq!(
+        Navigator::new(cfg).err(),
+        Some(NavigatorConfigError::Field {
+            field: NavigatorField::CoarseTime,
+            problem: ConfigProblem::NonFinite
+        })
+    );
+    let mut cfg = config(&t, 120.0, 900.0);
+    cfg.base = Base::Moored {
+        position_sigma_m: 0.0,
+    };
+    assert!(matches!(
+        Navigator::new(cfg).err(),
+        Some(NavigatorConfigError::Field {
+            field: NavigatorField::PositionSigma,
+            ..
+        })
+    ));
+    let mut cfg = config(&t, 120.0, 900.0);
+    cfg.filter.vertical_hold = false;
+    assert!(matches!(
+        Navigator::new(cfg).err(),
+        Some(NavigatorConfigError::Field {
+            field: NavigatorField::FilterVertical,
+            ..
+        })
+    ));
+    let mut cfg = config(&t, 120.0, 900.0);
+    cfg.ins.imu_rate_hz = -1.0;
+    assert!(matches!(
+        Navigator::new(cfg).err(),
+        Some(NavigatorConfigError::Ins(_))
+    ));
+
+    // A fix before the filter runs; a bad sample; a swaying base refused at the end of
+    // coarse (the span restarts).
+    let mut nav = Navigator::new(config(&t, 20.0, 900.0)).unwrap();
+    assert_eq!(
+        nav.position_fix(LAT, 0.1, 0.0, 5.0),
+        Err(NavigatorError::FilterNotRunning)
+    );
+    let (mut s, a) = t.sample(0);
+    s.dtheta_rad[0] = f64::NAN;
+    assert!(matches!(nav.feed(&s, a), Err(NavigatorError::Ins(_))));
+    let sway = Truth {
+        roll: Angle {
+            a0: 0.0,
+            amp: 5.0 * DEG,
+            period_s: 10.0,
+            phase: 0.0,
+        },
+        ..t
+    };
+    let mut refused = None;
+    for k in 0..2100 {
+        let (s, a) = sway.sample(k);
+        if let Err(e) = nav.feed(&s, a) {
+            refused = Some((k, e));
+            break;
+        }
+    }
+    let (k, e) = refused.expect("the static coarse alignment must refuse a swaying base");
+    assert!(
+        matches!(
+            e,
+            NavigatorError::Align(rins_core::align::AlignError::NotStatic { .. })
+        ),
+        "{e:?}"
+    );
+    assert_eq!(k, 1999, "refused at the first update after 20 s");
+    assert_eq!(nav.mode(), Mode::CoarseAlign);
+    assert_eq!(nav.counters().coarse_refused, 1);
+}
+
+#[test]
+fn navigate_mode_takes_gated_position_fixes() {
+    let t = Truth::static_at(LAT, [0.5, 0.3, -20.0]);
+    let mut nav = Navigator::new(config(&t, 30.0, 60.0)).unwrap();
+    let mut k = 0u64;
+    while nav.mode() != Mode::Navigate {
+        let (s, a) = t.sample(k);
+        nav.feed(&s, a).unwrap();
+        k += 1;
+    }
+    for _ in 0..500 {
+        let (s, a) = t.sample(k);
+        nav.feed(&s, a).unwrap();
+        k += 1;
+    }
+    // The truth: accepted. 1 km off with σ 5 m: rejected, nothing fed back.
+    let u = nav.position_fix(t.lat_rad, t.lon_rad, 0.0, 5.0).unwrap();
+    assert!(u.is_accepted(), "{u:?}");
+    let before = *nav.ins().nav();
+    let u = nav
+        .position_fix(t.lat_rad + 1000.0 / 6.36e6, t.lon_rad, 0.0, 5.0)
+        .unwrap();
+    assert!(matches!(u, Update::Rejected { .. }), "{u:?}");
+    assert_eq!(*nav.ins().nav(), before);
+    assert!(nav.position_fix(f64::NAN, 0.0, 0.0, 5.0).is_err());
+    let c = nav.counters();
+    assert_eq!((c.position_accepted, c.position_rejected), (1, 1));
+}
