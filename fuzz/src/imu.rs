@@ -15,7 +15,7 @@ use std::rc::Rc;
 
 use embedded_hal::spi::{ErrorKind, ErrorType, Operation, SpiDevice};
 use rins_core::sensors::{ImuSensor, ImuStatus};
-use rins_firmware::drivers::imu::{encode_burst, regs, Imu, ImuConfig, ImuError};
+use rins_firmware::drivers::imu::{encode_burst, regs, Imu, ImuConfig, ImuError, SEQ_WINDOW};
 
 /// Bytes of one record: control byte and frame.
 pub const RECORD_LEN: usize = 1 + regs::BURST_LEN;
@@ -131,8 +131,11 @@ pub fn check(data: &[u8]) -> Counts {
     }
     assert_eq!(imu.dt_s(), dt);
     // The model of the 32-bit sample counter: the first valid frame's raw value, then +
-    // the wrapping 16-bit difference per valid frame (faulty ones included).
+    // the wrapping 16-bit step per valid frame (faulty ones included) while the step is
+    // 0 … SEQ_WINDOW; a reading off that window goes out 2³⁰ behind the stream and is adopted
+    // only if the next reading follows it (a restarted part counter).
     let mut last: Option<(u16, u32)> = None;
+    let mut stray: Option<(u16, u32)> = None;
     for rec in rest.chunks(RECORD_LEN) {
         let ctl = rec[0];
         let mut frame = [0u8; regs::BURST_LEN];
@@ -179,10 +182,28 @@ pub fn check(data: &[u8]) -> Counts {
             continue;
         }
         let seq = match last {
-            Some((raw, s)) => s.wrapping_add(u32::from(seq_raw.wrapping_sub(raw))),
-            None => u32::from(seq_raw),
+            None => {
+                last = Some((seq_raw, u32::from(seq_raw)));
+                u32::from(seq_raw)
+            }
+            Some((raw, s)) => {
+                let step = seq_raw.wrapping_sub(raw);
+                if step <= SEQ_WINDOW {
+                    let n = s.wrapping_add(u32::from(step));
+                    (last, stray) = (Some((seq_raw, n)), None);
+                    n
+                } else if let Some((_, sn)) = stray.filter(|(sr, _)| seq_raw == sr.wrapping_add(1))
+                {
+                    let n = sn.wrapping_add(1);
+                    (last, stray) = (Some((seq_raw, n)), None);
+                    n
+                } else {
+                    let n = s.wrapping_sub(1 << 30).wrapping_add(u32::from(seq_raw));
+                    stray = Some((seq_raw, n));
+                    n
+                }
+            }
         };
-        last = Some((seq_raw, seq));
         if status & regs::status::FAULT_MASK != 0 {
             assert_eq!(r, Err(ImuError::DeviceFault(ImuStatus(status))));
             counts.fault += 1;

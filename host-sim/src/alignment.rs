@@ -186,7 +186,10 @@ pub struct AlignmentSummary {
     pub level_sigma_arcsec: [f64; 2],
     /// The true misalignment φ_E, φ_N (arcsec).
     pub level_error_arcsec: [f64; 2],
-    /// Measurements accepted and refused by the χ² gate.
+    /// NEES of the attitude: `φᵀ P_φφ⁻¹ φ` with the true φ (χ² with 3 degrees of freedom
+    /// when the filter is consistent); null when P is singular.
+    pub attitude_nees: Option<f64>,
+    /// Measurements accepted by the χ² gate.
     pub measurements_accepted: u32,
     /// Measurements refused by the χ² gate.
     pub measurements_rejected: u32,
@@ -211,6 +214,11 @@ pub fn summary(
     let row = trace_row(nav, truth);
     let c = rep.counters;
     let scale = |v: [f64; 3], k: f64| v.map(|x| x / k);
+    let phi = misalignment_n_rad(&nav.c_bn(), &truth.attitude);
+    let nees = nav
+        .filter()
+        .and_then(|f| f.attitude_covariance().try_inverse())
+        .map(|p_inv| (phi.transpose() * p_inv * phi)[(0, 0)]);
     AlignmentSummary {
         heading_error_arcmin: wrap_pi(a.yaw_rad - t.yaw_rad) * RAD_TO_ARCMIN,
         pitch_error_arcsec: wrap_pi(a.pitch_rad - t.pitch_rad) * RAD_TO_ARCSEC,
@@ -223,6 +231,7 @@ pub fn summary(
         end_s: nav.ins().time_s(),
         level_sigma_arcsec: row.sigma_level_arcsec,
         level_error_arcsec: row.phi_level_arcsec,
+        attitude_nees: nees,
         measurements_accepted: c.zero_velocity_accepted + c.position_accepted,
         measurements_rejected: c.zero_velocity_rejected + c.position_rejected,
     }

@@ -1,4 +1,4 @@
-//! `rins-sim design-axis`: the optimal axis for a drift and a bias (physics.md §6) and the
+//! `rins-sim design-axis`: the optimal axis for a drift and a bias (docs/physics.md §6) and the
 //! residual of each sensor error for every preset scheme about it, from the core's
 //! modulation analysis.
 

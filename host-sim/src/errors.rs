@@ -1,4 +1,4 @@
-//! Navigation errors, computed − true (physics.md §1).
+//! Navigation errors, computed − true (docs/physics.md §1).
 
 use rins_core::attitude::{dcm_from_euler, quat_from_dcm, Euler};
 use rins_core::earth::radii_m;

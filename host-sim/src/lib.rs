@@ -2,7 +2,7 @@
 //!
 //! It feeds the very code that runs on the turntable controller (`rins-core`) with
 //! synthetic IMU data on a PC. So far it has:
-//! - [`imu::StaticSpinImu`]: exact increments (physics.md §5) of a static body on the
+//! - [`imu::StaticSpinImu`]: exact increments (docs/physics.md §5) of a static body on the
 //!   rotating Earth, the IMU turning at a constant rate about a table axis U;
 //! - [`static_run`]: the whole loop over such a run, with its navigation errors.
 #![forbid(unsafe_code)]

@@ -1,5 +1,5 @@
 //! `rins-sim paper`: every experiment of the paper's §3, run in parallel, compared with the
-//! numbers the paper states and with the first-order prediction of physics.md §7.
+//! numbers the paper states and with the first-order prediction of docs/physics.md §7.
 //!
 //! Prediction: the longitude error grows at the component of the cycle-averaged n-frame
 //! drift along the Earth's spin axis, `δλ(t) ≈ (ε̄^n·[0, cos L, sin L])·t`, where
@@ -336,7 +336,7 @@ fn markdown(reports: &[&CaseReport], hours: f64) -> String {
         s,
         "# The paper's §3, reproduced ({hours} h, 100 Hz, lat 39.9461°)\n"
     );
-    let _ = writeln!(s, "Errors are computed − true. \"first order\" is physics.md §7: the cycle-averaged drift along the Earth's spin axis, integrated.\n");
+    let _ = writeln!(s, "Errors are computed − true. \"first order\" is docs/physics.md §7: the cycle-averaged drift along the Earth's spin axis, integrated.\n");
     let _ = writeln!(s, "| case | paper | ours: final δλ (′) | first order δλ (′) | ours vs first order | ours: max \\|δL\\| (′) | ours: final / max δp (m) | paper δL / δλ / δp |");
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
     for r in reports {

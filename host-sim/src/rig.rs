@@ -95,7 +95,7 @@ impl Rig {
 
     /// The next sample, kept in the rig: the loop reads it in place (a copy of it, just
     /// written, would wait on store forwarding every sample).
-    #[inline]
+    #[inline(always)]
     pub fn next_sample(&mut self) -> &ImuSample {
         // The tick's own motion is read in place (its fields were just written one by one by
         // the servo command; a packed copy of them would wait on store forwarding).

@@ -338,8 +338,11 @@ struct Parts<'a> {
 }
 
 impl Parts<'_> {
-    /// Runs every sample through `feed(recorder, sample, encoder angle, is_last)`.
-    #[inline]
+    /// Runs every sample through `feed(recorder, sample, encoder angle, is_last)`. One copy
+    /// per consumer, each its own function: inlined into `run`, the two copies made it too
+    /// big for the controller tick and the rig's sample to be inlined into the loop (+6 %
+    /// instructions per sample, measured with callgrind).
+    #[inline(never)]
     fn drive(
         &mut self,
         rec: &mut Recorder<'_>,

@@ -36,7 +36,7 @@ fn zero_error_floors_over_72_hours() {
     // steps below one ulp of latitude), 2.2e-4 m for the tilted spin, and 0.09 m for the ship
     // (its rolling makes real coning and sculling at 100 Hz).
     // The second bound of each is the sensitive one: ten times the measured value or 1 mm,
-    // which the physics.md §4 trap (metres) or a table-angle rounding drift (29 m, found
+    // which the docs/physics.md §4 trap (metres) or a table-angle rounding drift (29 m, found
     // and fixed in SimTable) would break.
     //
     // A position of exactly 0 cannot fail its bound, so velocity (horizontal) and body
@@ -75,7 +75,7 @@ fn zero_error_floors_over_72_hours() {
 
 #[test]
 fn paper_cases_follow_the_first_order_prediction() {
-    // physics.md §7: δλ(72 h) ≈ (ε̄ⁿ·[0, cos L, sin L])·t. Issue bound 2 %; measured within
+    // docs/physics.md §7: δλ(72 h) ≈ (ε̄ⁿ·[0, cos L, sin L])·t. Issue bound 2 %; measured within
     // 0.3 % for every case with a secular term (the rest is the bounded Schuler and 24 h
     // response, which nearly vanishes after three sidereal days).
     let with_trend = [

@@ -1,4 +1,4 @@
-//! The vertical channel against closed forms (physics.md §3).
+//! The vertical channel against closed forms (docs/physics.md §3).
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
 use rins_core::attitude::Euler;
@@ -80,9 +80,11 @@ fn held_channel_stays_at_the_reference() {
 
 #[test]
 fn loop_object_stays_small() {
-    // Pinned footprint: 720 bytes measured on x86-64 (the same on thumbv7em, f64-aligned):
-    // 608 for issue 2's loop, +32 for the lever arm and table rate, +56 for the last sample
-    // kept to bridge gaps, +24 for its raw Δv (frozen-data check). Growth over 10 % fails.
+    // Pinned footprint: 784 bytes measured on x86-64 (the same on thumbv7em, f64-aligned):
+    // 608 for the loop, +32 for the lever arm and table rate, +56 for the last sample kept to
+    // bridge gaps, +24 for its raw Δv (frozen-data check), +56 for the filter's sensor
+    // compensation (ε̂, ∇̂) and +8 for the sequence tracker's candidate. Growth over 10 % of
+    // the 720 bytes it was pinned at fails.
     assert!(
         std::mem::size_of::<Ins>() <= 792,
         "{}",

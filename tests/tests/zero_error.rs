@@ -1,5 +1,5 @@
 //! Zero-error runs: perfect sensors, exact increments. Their error floor is the quality of
-//! the mechanisation (physics.md §4, §7), so every mechanisation change meets them first.
+//! the mechanisation (docs/physics.md §4, §7), so every mechanisation change meets them first.
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
 use rins_core::ins::InsConfig;
@@ -42,7 +42,7 @@ fn static_72h_at_100hz_is_exact() {
 
 #[test]
 fn tilted_axis_trap_72h_at_5_deg_per_s() {
-    // physics.md §4: U = (−1, 0, 1)/√2 at 5 °/s. Without the second-order rotation term the
+    // docs/physics.md §4: U = (−1, 0, 1)/√2 at 5 °/s. Without the second-order rotation term the
     // two-sample update leaves a T³ω²f/6 ≈ 0.36 µg bias: measured 3.2 m peak (the "few
     // metres" of a mature C++ toolbox). With it the velocity error stays below 1.6e-8 m/s,
     // whose Schuler position amplitude v/ω_s ≈ 1e-5 m; the stored position does not move

@@ -1,9 +1,9 @@
 //! # rins-core — the navigation core of a rotary strapdown INS
 //!
 //! `#![no_std]`, no allocation, no panics on any input. The module tree follows
-//! `shared/design/physics.md`:
+//! `docs/physics.md`:
 //!
-//! | module | physics.md |
+//! | module | docs/physics.md |
 //! |---|---|
 //! | [`attitude`] | §1 frames, quaternions, DCMs, Euler angles, Rodrigues |
 //! | [`earth`] | §2 WGS-84 radii, rates and normal gravity |

@@ -438,3 +438,26 @@ fn a_duplicate_is_a_repeated_sequence_even_when_the_table_turned() {
         Err(InsError::RepeatedSequence { seq: 4 })
     );
 }
+
+#[test]
+fn frozen_data_is_caught_with_the_sensor_compensation_on() {
+    // The filter's ε̂, ∇̂ are removed from every sample; a bit-identical raw repeat is still a
+    // repeat after that, and is refused while the table turns.
+    let mut a = ins();
+    a.set_sensor_compensation([1e-8, -2e-8, 3e-8], [1e-4, 0.0, -1e-4])
+        .unwrap();
+    assert!(a.feed(&good(5), 0.0).is_ok());
+    assert!(matches!(
+        a.feed(&good(6), 1e-3),
+        Err(InsError::FrozenData { .. })
+    ));
+    // A non-finite compensation is refused and changes nothing.
+    let before = a.clone();
+    assert_eq!(
+        a.set_sensor_compensation([f64::NAN, 0.0, 0.0], [0.0; 3]),
+        Err(InsError::NonFinite {
+            field: SampleField::Compensation
+        })
+    );
+    assert_eq!(a, before);
+}

@@ -1,5 +1,5 @@
 //! Classical coning motion against the theoretical residual of the N = 2 algorithm
-//! (physics.md §4).
+//! (docs/physics.md §4).
 //!
 //! Body attitude `q(t) = [cos(α/2), sin(α/2)·(0, cosΩt, sinΩt)]`; body rate
 //! `ω = [−2Ω sin²(α/2), −Ω sinα sinΩt, Ω sinα cosΩt]`, whose increments are closed form.

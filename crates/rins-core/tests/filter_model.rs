@@ -14,7 +14,7 @@ use synth::{misalignment, Truth, DEG, DEG_PER_H, UG};
 
 // ---- Truth synthesis (the same block in each of these test files) -------------------
 // A body at a fixed position with an analytic attitude C_b^n(t) = Rz(ψ)Rx(θp)Ry(γ)
-// (physics.md §1), each angle `a0 + A·sin(2πt/P + ϕ)`, on a table turning at a constant
+// (docs/physics.md §1), each angle `a0 + A·sin(2πt/P + ϕ)`, on a table turning at a constant
 // rate (θ = θ0 + θ̇t). ω_ib^b = ω_nb^b(Euler rates) + C_n^b ω_ie^n, f^b = C_n^b·[0, 0, g]
 // (zero lever arm: the IMU stays on the spot), ω_is^s = C_b^s ω_ib^b + θ̇U, f^s = C_b^s f^b
 // (§5). Increments are the plain integrals over each sample by 5-point Gauss–Legendre:

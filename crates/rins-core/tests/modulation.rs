@@ -1,5 +1,5 @@
 //! Modulation analysis: cycle averages of C_s^b, residuals along the optimal axis, and the
-//! scale-factor terms of continuous and reversing rotation (physics.md §6, issue 3 §4).
+//! scale-factor terms of continuous and reversing rotation (docs/physics.md §6, issue 3 §4).
 
 use core::f64::consts::{PI, TAU};
 
@@ -69,7 +69,7 @@ proptest! {
         prop_assert!(r.bias_b.norm() < 1e-12 * bias_s.norm());
     }
 
-    /// Scale factor under continuous rotation: ⟨θ̇C_s^b⟩MU = U(UᵀMU)θ̇ (physics.md §6), for any
+    /// Scale factor under continuous rotation: ⟨θ̇C_s^b⟩MU = U(UᵀMU)θ̇ (docs/physics.md §6), for any
     /// axis and error matrix; under reversing it averages to zero over the ± pair.
     #[test]
     fn scale_factor_drift(u in unit(), k in proptest::array::uniform9(-10e-6f64..10e-6), w in 0.01f64..0.5) {

@@ -1,4 +1,4 @@
-//! Property tests of the attitude algebra (physics.md §1, issue 6 §3).
+//! Property tests of the attitude algebra (docs/physics.md §1, issue 6 §3).
 //!
 //! Every tolerance is stated in units of `EPS` (f64 machine epsilon, 2.2e-16, one ulp of 1)
 //! scaled by the magnitudes involved, with the count of rounding steps it covers. Each
@@ -236,7 +236,7 @@ proptest! {
         prop_assert!((a.imag() - b.imag()).norm() <= 2.0 * EPS * b.imag().norm());
     }
 
-    /// C_b^n = Rz(ψ)·Rx(θp)·Ry(γ) (physics.md §1), built here from Rodrigues about the axes:
+    /// C_b^n = Rz(ψ)·Rx(θp)·Ry(γ) (docs/physics.md §1), built here from Rodrigues about the axes:
     /// three products of entries ≤ 1 with ≤ 32·EPS each: 128·EPS. A swapped order or a
     /// wrong sign of any angle is an O(1) difference.
     #[test]

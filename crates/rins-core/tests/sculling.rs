@@ -1,5 +1,5 @@
 //! Classical sculling motion against the theoretical residual of the N = 2 algorithm
-//! (physics.md §4).
+//! (docs/physics.md §4).
 //!
 //! Angular oscillation `ω_x = αΩ cosΩt` (so the body is at `R_x(α sinΩt)`, exactly) in phase
 //! with a specific force `f_y = A sinΩt`: the non-rotating frame sees a rectified

@@ -1,5 +1,5 @@
 //! The simulated plant for the QEMU board: a static body on the rotating Earth, the IMU
-//! spinning about a tilted table axis at a constant rate (physics.md §5), seen through the
+//! spinning about a tilted table axis at a constant rate (docs/physics.md §5), seen through the
 //! same SPI frames as the real parts, so the real drivers decode them on the target.
 //!
 //! - [`truth`]: the exact closed-form increments and the true table angle;

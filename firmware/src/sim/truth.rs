@@ -1,7 +1,7 @@
 //! Exact increments of a static body with the IMU turning about U at a constant rate.
 //!
 //! With θ(t) = θ0 + θ̇t and `C_b^s = R(U, −θ) = cosθ·I + (1 − cosθ)·UUᵀ − sinθ·[U×]`
-//! (physics.md §1, §5), a constant vector w in b integrates over one sample to
+//! (docs/physics.md §1, §5), a constant vector w in b integrates over one sample to
 //! `∫C_b^s w dt = S_c·w + (t_s − S_c)·U(U·w) − S_s·(U×w)`, where
 //! `S_c = t_s·cosθ_m·sinc(θ̇t_s/2)`, `S_s = t_s·sinθ_m·sinc(θ̇t_s/2)` and θ_m is the angle at
 //! mid-sample. Then `Δθ = ∫C_b^s ω_ib^b dt + θ̇t_s·U` and `Δv = ∫C_b^s f^b dt`.

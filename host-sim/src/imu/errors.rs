@@ -145,7 +145,7 @@ impl ErrorModel {
     /// [`Self::apply`] as the arrays of an `ImuSample`, the common biases-only case in plain
     /// scalars (nalgebra's 24-byte vectors go through the stack in ways that stall store
     /// forwarding; this runs once per sample).
-    #[inline]
+    #[inline(always)]
     pub fn measure(&mut self, dtheta: &Vec3, dvel: &Vec3, h_s: f64) -> ([f64; 3], [f64; 3]) {
         if self.perfect {
             return ([dtheta.x, dtheta.y, dtheta.z], [dvel.x, dvel.y, dvel.z]);

@@ -1,4 +1,4 @@
-//! Exact increments of a static body, IMU spinning about U at a constant rate (physics.md §5).
+//! Exact increments of a static body, IMU spinning about U at a constant rate (docs/physics.md §5).
 //!
 //! `ω_is^s(t) = C_b^s(t)·ω_ib^b + θ̇·U` and `f^s(t) = C_b^s(t)·f^b` with
 //! `C_b^s = R(U, −θ) = cosθ·I + (1 − cosθ)·UUᵀ − sinθ·[U×]`, θ = θ0 + θ̇t. Over a sample
@@ -59,7 +59,7 @@ impl StaticSpinImu {
     }
 
     /// Puts the accelerometers at `r_s_m` (in s, m) from the table axis: at constant rate they
-    /// also sense the centripetal `θ̇²·U×(U×r)` (physics.md §5), constant in s.
+    /// also sense the centripetal `θ̇²·U×(U×r)` (docs/physics.md §5), constant in s.
     pub fn with_lever_arm(mut self, r_s_m: [f64; 3]) -> Self {
         let u = &self.axis_b;
         let w = self.rate_rad_per_s;

@@ -1,4 +1,4 @@
-//! True increments of an IMU riding a turntable on a moving body (physics.md §5).
+//! True increments of an IMU riding a turntable on a moving body (docs/physics.md §5).
 //!
 //! Over one sample `[t0, t0 + h]` the table turns as `θ(τ) = θ0 + θ̇0·τ + ½θ̈τ²` (one servo
 //! tick of constant acceleration). With `C_b^s = R(U, −θ)`:

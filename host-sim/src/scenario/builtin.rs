@@ -48,6 +48,10 @@ pub const BUILTINS: &[(&str, &str)] = &[
         include_str!("../../scenarios/align-moored.toml"),
     ),
     (
+        "align-optimal-axis-72h",
+        include_str!("../../scenarios/align-optimal-axis-72h.toml"),
+    ),
+    (
         "ship-moored",
         include_str!("../../scenarios/ship-moored.toml"),
     ),

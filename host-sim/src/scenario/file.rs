@@ -34,7 +34,7 @@ pub struct ScenarioFile {
     pub csv_interval_s: f64,
     /// Initial true position.
     pub site: Site,
-    /// Initial true body attitude (physics.md §1); for a ship, its mean attitude and heading.
+    /// Initial true body attitude (docs/physics.md §1); for a ship, its mean attitude and heading.
     pub attitude: Attitude,
     /// Body motion; static when absent.
     #[serde(default)]
@@ -64,7 +64,7 @@ pub enum BaseName {
     Moored,
 }
 
-/// `[align]`: coarse then fine alignment at the start of the run (physics.md §9–§10).
+/// `[align]`: coarse then fine alignment at the start of the run (docs/physics.md §9–§10).
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct AlignFile {

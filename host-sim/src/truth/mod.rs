@@ -1,5 +1,5 @@
 //! The truth: where the body is, how it is oriented, and what ideal sensors on it feel
-//! (physics.md §3 run backwards).
+//! (docs/physics.md §3 run backwards).
 //!
 //! - [`ship`]: a static body or a ship moored / under way with sinusoidal roll, pitch, yaw,
 //!   heave, sway and surge;

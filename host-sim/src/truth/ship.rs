@@ -4,7 +4,7 @@
 //! Position is defined through the displacement `d(t)` in the level heading frame (surge
 //! forward, sway to the right, heave up) plus `speed·t` forward:
 //! `L = L0 + d_N/(R_M0 + h0)`, `λ = λ0 + d_E/((R_N0 + h0)·cos L0)`, `h = h0 + heave`.
-//! From these the truth follows exactly (physics.md §2–§3):
+//! From these the truth follows exactly (docs/physics.md §2–§3):
 //! `v_N = L̇(R_M(L) + h)`, `v_E = λ̇(R_N(L) + h)cos L`, `v_U = ḣ`, their derivatives with
 //! `dR_M/dL`, `dR_N/dL`; `f^n = v̇ + (2ω_ie + ω_en)×v − g^n` with the core's own gravity;
 //! `ω_ib^b = C_n^b(ω_ie + ω_en) + ω_nb^b` with `ω_nb^b` from the Euler rates of

@@ -19,7 +19,7 @@
 //! Accuracy with drift ε and bias ∇ (static, table at rest; §9): level `φ_E = −∇_N/g`,
 //! `φ_N = ∇_E/g`, heading `φ_U = φ_N tanL − ε_E/(ω_ie cosL)`, where ∇, ε are the errors
 //! averaged in b over the span and then expressed in n; misalignment φ with
-//! `C̃ = (I − [φ×])C` (physics.md §1, computed − true).
+//! `C̃ = (I − [φ×])C` (docs/physics.md §1, computed − true).
 
 mod error;
 pub mod inertial_frame;

@@ -1,4 +1,4 @@
-//! Direction cosine matrices and their link to quaternions, physics.md §1.
+//! Direction cosine matrices and their link to quaternions, docs/physics.md §1.
 
 use crate::{Mat3, Quat, Vec3};
 

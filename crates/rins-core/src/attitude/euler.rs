@@ -1,10 +1,10 @@
-//! Euler angles (output only), physics.md §1: `C_b^n = Rz(ψ)·Rx(θp)·Ry(γ)` with n = ENU,
+//! Euler angles (output only), docs/physics.md §1: `C_b^n = Rz(ψ)·Rx(θp)·Ry(γ)` with n = ENU,
 //! b = RFU; pitch θp about x, roll γ about y, yaw ψ about z (counter-clockwise from above).
 
 use crate::Mat3;
 use serde::{Deserialize, Serialize};
 
-/// Pitch, roll and yaw of `C_b^n` in radians (physics.md §1).
+/// Pitch, roll and yaw of `C_b^n` in radians (docs/physics.md §1).
 #[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Euler {

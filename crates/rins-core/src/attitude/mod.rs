@@ -1,4 +1,4 @@
-//! Attitude algebra, physics.md §1.
+//! Attitude algebra, docs/physics.md §1.
 //!
 //! Conventions: a DCM `C_a^b` maps coordinates in frame a to frame b; the quaternion
 //! `q_a^b` represents the same rotation (`v^b = q ⊗ v^a ⊗ q*`), Hamilton product.

@@ -1,11 +1,11 @@
-//! Rodrigues' formula, physics.md §1: `R(U, θ) = cosθ·I + (1 − cosθ)·U·Uᵀ + sinθ·[U×]`.
+//! Rodrigues' formula, docs/physics.md §1: `R(U, θ) = cosθ·I + (1 − cosθ)·U·Uᵀ + sinθ·[U×]`.
 
 use crate::attitude::skew;
 use crate::{Mat3, Vec3};
 
 /// Rotation by `angle_rad` about the unit vector `axis` (active, right-handed).
 ///
-/// With the table axis U and the encoder angle θ this is `C_s^b` (physics.md §1).
+/// With the table axis U and the encoder angle θ this is `C_s^b` (docs/physics.md §1).
 #[inline]
 pub fn rodrigues(axis: &Vec3, angle_rad: f64) -> Mat3 {
     let (s, c) = (libm::sin(angle_rad), libm::cos(angle_rad));

@@ -1,4 +1,4 @@
-//! Rotation vector ↔ quaternion, physics.md §1: `q(φ) = [cos(|φ|/2), φ/|φ|·sin(|φ|/2)]`.
+//! Rotation vector ↔ quaternion, docs/physics.md §1: `q(φ) = [cos(|φ|/2), φ/|φ|·sin(|φ|/2)]`.
 
 use crate::{Quat, Vec3};
 
@@ -6,7 +6,7 @@ use crate::{Quat, Vec3};
 /// |φ|⁸/10⁷ ≈ 1e-23 at the bound), and it avoids the 0/0 of the closed form.
 const SERIES_MAX_ANGLE2: f64 = 1e-4;
 
-/// Quaternion of the rotation vector `phi_rad` (physics.md §1). Unit length to rounding.
+/// Quaternion of the rotation vector `phi_rad` (docs/physics.md §1). Unit length to rounding.
 ///
 /// Small angles use the series `cos(x/2) = 1 − x²/8 + x⁴/384 − x⁶/46080` and
 /// `sin(x/2)/x = 1/2 − x²/48 + x⁴/3840 − x⁶/645120`, which is also the fast path of the

@@ -1,4 +1,4 @@
-//! Normal gravity, physics.md §2: Somigliana's closed form on the ellipsoid,
+//! Normal gravity, docs/physics.md §2: Somigliana's closed form on the ellipsoid,
 //! `g0(L) = 9.7803253359·(1 + 0.00193185265241 sin²L)/sqrt(1 − e² sin²L)`, with the
 //! free-air height correction.
 

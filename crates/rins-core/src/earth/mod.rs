@@ -1,4 +1,4 @@
-//! Earth model, WGS-84, physics.md §2.
+//! Earth model, WGS-84, docs/physics.md §2.
 //!
 //! [`Earth`] gathers everything the mechanisation needs at one point (radii, rates, gravity),
 //! so the update evaluates it once, at the mid-interval.
@@ -17,7 +17,7 @@ pub use wgs84::{WGS84_A_M, WGS84_E2, WGS84_F, WGS84_OMEGA_IE_RAD_PER_S};
 
 use crate::Vec3;
 
-/// Earth quantities at one position and velocity (physics.md §2).
+/// Earth quantities at one position and velocity (docs/physics.md §2).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Earth {
     /// sin L.

@@ -1,4 +1,4 @@
-//! Radii of curvature, physics.md §2:
+//! Radii of curvature, docs/physics.md §2:
 //! `R_M = a(1 − e²)/(1 − e² sin²L)^{3/2}`, `R_N = a/(1 − e² sin²L)^{1/2}`.
 
 use super::{WGS84_A_M, WGS84_E2};

@@ -1,4 +1,4 @@
-//! Earth and transport rates in n (ENU), physics.md §2:
+//! Earth and transport rates in n (ENU), docs/physics.md §2:
 //! `ω_ie^n = [0, ω_ie cosL, ω_ie sinL]`,
 //! `ω_en^n = [−v_N/(R_M+h), v_E/(R_N+h), v_E tanL/(R_N+h)]`.
 

@@ -1,4 +1,4 @@
-//! WGS-84 defining constants (NIMA TR8350.2), physics.md §2.
+//! WGS-84 defining constants (NIMA TR8350.2), docs/physics.md §2.
 
 /// Semi-major axis a (m).
 pub const WGS84_A_M: f64 = 6_378_137.0;

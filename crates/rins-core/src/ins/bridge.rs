@@ -4,7 +4,7 @@
 //! rotation since it: missing sample j (1 … n) is `R(U, −δ_j)·x_prev` for both Δθ and Δv, with
 //! `δ_j = j/(n+1)·wrap(θ_next − θ_prev)` from the encoder (constant table rate over the gap).
 //! For a static body on a table at constant rate this is exact: the s-frame increments of
-//! constant b-frame rates and forces only rotate about U (physics.md §5), and the table-rate
+//! constant b-frame rates and forces only rotate about U (docs/physics.md §5), and the table-rate
 //! term θ̇·U·t_s is invariant under that rotation. Plain repetition of the next sample would
 //! leave the rotating gravity's change: measured 5 cm of Schuler error per bridged sample at
 //! 5 °/s on a tilted axis, and 65 m for 50 samples. On a moving body the b-frame change over

@@ -71,7 +71,7 @@ pub struct InitialState {
     pub height_m: f64,
     /// Velocity in n, ENU (m/s).
     pub v_enu_m_per_s: [f64; 3],
-    /// Body attitude, physics.md §1.
+    /// Body attitude, docs/physics.md §1.
     pub attitude_b: Euler,
     /// Table angle θ at start (rad).
     pub table_angle_rad: f64,

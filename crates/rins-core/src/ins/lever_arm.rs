@@ -1,4 +1,4 @@
-//! Size-effect (lever-arm) compensation of the accelerometers (physics.md §5).
+//! Size-effect (lever-arm) compensation of the accelerometers (docs/physics.md §5).
 //!
 //! Accelerometers at r (in s) from the table axis sense, besides the body's specific force,
 //! `θ̈·U×r + θ̇²·U×(U×r)`. Over a sample of length t_s that is

@@ -1,7 +1,7 @@
 //! The fixed-rate navigation loop.
 //!
 //! [`Ins`] is fed every IMU sample with the table angle. It validates the sample
-//! ([`guard`]), collects N of them, runs the mechanisation (physics.md §4) and returns the
+//! ([`guard`]), collects N of them, runs the mechanisation (docs/physics.md §4) and returns the
 //! [`Solution`]. Bad input gives a typed [`InsError`] and leaves the navigation state as it
 //! was; the loop never panics.
 //!
@@ -64,12 +64,12 @@ pub struct Ins {
     table_rate_rad_per_s: f64,
     /// The last integrated sample (Δθ, Δv after compensation), for bridging gaps.
     prev_sample: Option<(Vec3, Vec3)>,
-    /// The last accepted sample as received (before any compensation), for the frozen-data
-    /// check.
-    prev_raw_dtheta: [f64; 3],
+    /// Δv of the last accepted sample as received (before the lever-arm compensation), for
+    /// the frozen-data check; its Δθ (after the sensor compensation, which is the same for
+    /// the same raw Δθ and period) is `prev_sample.0`.
     prev_raw_dvel: [f64; 3],
     /// Estimated gyro drift ε̂ (rad/s) and accelerometer bias ∇̂ (m/s²) in s, removed from
-    /// every accepted sample (the filter's feedback, physics.md §10).
+    /// every accepted sample (the filter's feedback, docs/physics.md §10).
     sensor_comp: Option<(Vec3, Vec3)>,
     status: SolutionStatus,
 }
@@ -80,7 +80,7 @@ impl Ins {
         let axis_b = cfg.validate()?;
         cfg.table_axis_b = [axis_b.x, axis_b.y, axis_b.z];
         init.validate()?;
-        // C_s^n = C_b^n · C_s^b, with C_s^b = R(U, θ0) (physics.md §1).
+        // C_s^n = C_b^n · C_s^b, with C_s^b = R(U, θ0) (docs/physics.md §1).
         let c_sn = dcm_from_euler(&init.attitude_b) * rodrigues(&axis_b, init.table_angle_rad);
         let q = quat_from_dcm(&c_sn);
         let state = NavState {
@@ -101,7 +101,6 @@ impl Ins {
             table_angle_rad: init.table_angle_rad,
             table_rate_rad_per_s: init.table_rate_rad_per_s,
             prev_sample: None,
-            prev_raw_dtheta: [0.0; 3],
             prev_raw_dvel: [0.0; 3],
             sensor_comp: None,
             status: SolutionStatus::default(),
@@ -151,14 +150,14 @@ impl Ins {
                 return Err(e);
             }
         };
-        if self.cfg.detect_frozen {
-            self.check_frozen(sample, table_angle_rad)?;
-        }
         let mut dtheta = Vec3::from(sample.dtheta_rad);
         let mut dvel = Vec3::from(sample.dvel_m_per_s);
         if let Some((drift, bias)) = &self.sensor_comp {
             dtheta -= drift * sample.dt_s;
             dvel -= bias * sample.dt_s;
+        }
+        if self.cfg.detect_frozen {
+            self.check_frozen(&dtheta, sample, table_angle_rad)?;
         }
         let copies = missing.saturating_add(1);
         let mut rate = self.table_rate_rad_per_s;
@@ -184,17 +183,23 @@ impl Ins {
         self.table_rate_rad_per_s = rate;
         self.table_angle_rad = table_angle_rad;
         self.prev_sample = Some((dtheta, dvel));
-        self.prev_raw_dtheta = sample.dtheta_rad;
         self.prev_raw_dvel = sample.dvel_m_per_s;
         Ok(updated)
     }
 
     /// [`InsError::FrozenData`] when `sample` repeats the last accepted one bit for bit
-    /// although the table turned.
-    fn check_frozen(&self, sample: &ImuSample, table_angle_rad: f64) -> Result<(), InsError> {
-        let same = self.prev_sample.is_some()
-            && self.prev_raw_dtheta == sample.dtheta_rad
-            && self.prev_raw_dvel == sample.dvel_m_per_s;
+    /// although the table turned (`dtheta` is its Δθ after the sensor compensation, compared
+    /// with the last one's: the same raw Δθ over the same period gives the same bits; in the
+    /// one sample after the compensation changes a repeat goes unseen, the next is caught).
+    fn check_frozen(
+        &self,
+        dtheta: &Vec3,
+        sample: &ImuSample,
+        table_angle_rad: f64,
+    ) -> Result<(), InsError> {
+        let same = self
+            .prev_sample
+            .is_some_and(|(th, _)| th == *dtheta && self.prev_raw_dvel == sample.dvel_m_per_s);
         let turn = crate::turntable::angle::wrap_pi(table_angle_rad - self.table_angle_rad);
         if same && libm::fabs(turn) > 1e-7 {
             return Err(InsError::FrozenData {
@@ -285,7 +290,7 @@ impl Ins {
     }
 
     /// Sets the sensor compensation: the gyro drift ε̂ (rad/s) and accelerometer bias ∇̂
-    /// (m/s²), both in s, removed from every sample accepted from now on (physics.md §10's
+    /// (m/s²), both in s, removed from every sample accepted from now on (docs/physics.md §10's
     /// feedback). Refused, with nothing changed, when not finite.
     pub fn set_sensor_compensation(
         &mut self,
@@ -319,7 +324,7 @@ impl Ins {
     }
 
     /// Sets the body attitude `C_b^n` (an alignment result), keeping position and velocity:
-    /// `C_s^n = C_b^n · R(U, θ)` at the last encoder angle (physics.md §1).
+    /// `C_s^n = C_b^n · R(U, θ)` at the last encoder angle (docs/physics.md §1).
     pub fn set_attitude_b(&mut self, c_bn: &crate::Mat3) -> Result<(), InsError> {
         let axis = Vec3::from(self.cfg.table_axis_b);
         let q = quat_from_dcm(&(c_bn * rodrigues(&axis, self.table_angle_rad)));
@@ -330,7 +335,7 @@ impl Ins {
         self.reset_nav(state)
     }
 
-    /// Removes an estimated error (computed − true, physics.md §10) from the state:
+    /// Removes an estimated error (computed − true, docs/physics.md §10) from the state:
     /// attitude `q_s^n ← q(φ) ⊗ q_s^n` (φ in n; `C̃ = (I − [φ×])C`), `v ← v − δv`,
     /// `L ← L − δL`, `λ ← λ − δλ`, `h ← h − δh`. Refused, with nothing changed, when the
     /// result is not finite or beyond ±89.9°.

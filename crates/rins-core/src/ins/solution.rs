@@ -46,7 +46,7 @@ pub struct Solution {
 }
 
 impl Solution {
-    /// `q_b^n = q_s^n ⊗ q_b^s`, with `C_b^s = R(U, −θ)` (physics.md §1).
+    /// `q_b^n = q_s^n ⊗ q_b^s`, with `C_b^s = R(U, −θ)` (docs/physics.md §1).
     pub fn q_bn(&self) -> Quat {
         let u = Vec3::from(self.table_axis_b);
         self.nav.quat() * quat_from_rotvec(&(u * -self.table_angle_rad))

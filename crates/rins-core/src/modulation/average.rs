@@ -1,4 +1,4 @@
-//! Cycle averages of `C_s^b = R(U, θ(t))` over one cycle of a profile (physics.md §6).
+//! Cycle averages of `C_s^b = R(U, θ(t))` over one cycle of a profile (docs/physics.md §6).
 //!
 //! Rodrigues is linear in cos θ and sin θ for a fixed U, so
 //! `⟨C_s^b⟩ = ⟨cos θ⟩(I − UUᵀ) + UUᵀ + ⟨sin θ⟩[U×]`, and likewise with the weight θ̇ (the

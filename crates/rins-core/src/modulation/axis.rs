@@ -1,4 +1,4 @@
-//! The optimal table axis, physics.md §6.
+//! The optimal table axis, docs/physics.md §6.
 //!
 //! Turning at a constant rate about U leaves the constant part `U·(Uᵀε)` of a gyro drift ε
 //! in b (and `U·(Uᵀ∇)` of an accelerometer bias ∇). Both vanish iff U ⟂ ε and U ⟂ ∇, so
@@ -72,7 +72,7 @@ pub fn optimal_axis(epsilon: &Vec3, nabla: &Vec3) -> OptimalAxis {
 }
 
 /// Constant (unmodulated) part in b of a sensor-frame error `x_s` under continuous rotation
-/// about the unit `axis`: `⟨C_s^b⟩·x = U·(Uᵀx)` (physics.md §6).
+/// about the unit `axis`: `⟨C_s^b⟩·x = U·(Uᵀx)` (docs/physics.md §6).
 pub fn constant_residual_b(axis: &Vec3, x_s: &Vec3) -> Vec3 {
     axis * axis.dot(x_s)
 }
@@ -92,7 +92,7 @@ mod tests {
         // Residuals below 1e-12 of the input (issue 3).
         assert!(constant_residual_b(&axis, &eps).norm() < 1e-12 * eps.norm());
         assert!(constant_residual_b(&axis, &nabla).norm() < 1e-12 * nabla.norm());
-        // A z axis leaves the whole z drift (physics.md §6).
+        // A z axis leaves the whole z drift (docs/physics.md §6).
         let z = constant_residual_b(&Vec3::z(), &eps);
         assert!((z - Vec3::new(0.0, 0.0, 0.005)).norm() < 1e-18);
     }

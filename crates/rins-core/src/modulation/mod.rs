@@ -1,4 +1,4 @@
-//! Rotation modulation analysis, physics.md §6.
+//! Rotation modulation analysis, docs/physics.md §6.
 //!
 //! - [`axis`]: the optimal axis `±(ε×∇)/|ε×∇|` (or its family) and the closed-form residual
 //!   `U(Uᵀx)` of continuous rotation;

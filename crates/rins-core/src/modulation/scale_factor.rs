@@ -1,4 +1,4 @@
-//! Scale-factor and misalignment terms driven by the table rate (physics.md §6).
+//! Scale-factor and misalignment terms driven by the table rate (docs/physics.md §6).
 //!
 //! The table rate θ̇U reaches the gyros, so a scale-factor error δK (diagonal) or a
 //! misalignment E (together M = δK + E, in s) adds `M·U·θ̇` in s, `C_s^b·M·U·θ̇` in b.
@@ -6,7 +6,7 @@
 use crate::{Mat3, Vec3};
 
 /// Continuous rotation at `rate_rad_per_s`: the constant b-frame drift `U(UᵀMU)·θ̇` (rad/s)
-/// left by the gyro error matrix `m_s` (physics.md §6).
+/// left by the gyro error matrix `m_s` (docs/physics.md §6).
 pub fn scale_factor_drift_b(axis: &Vec3, m_s: &Mat3, rate_rad_per_s: f64) -> Vec3 {
     axis * (axis.dot(&(m_s * axis)) * rate_rad_per_s)
 }

@@ -57,7 +57,7 @@ pub struct NavigatorReport {
     pub mode: Mode,
     /// Time since power-on (s).
     pub time_s: f64,
-    /// Body attitude (physics.md §1).
+    /// Body attitude (docs/physics.md §1).
     pub attitude_b: Euler,
     /// σ of the level misalignments φ_E, φ_N from P (rad); `None` before the filter runs.
     pub sigma_level_rad: Option<[f64; 2]>,

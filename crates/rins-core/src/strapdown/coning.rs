@@ -1,4 +1,4 @@
-//! Attitude increment with coning compensation, physics.md §4.
+//! Attitude increment with coning compensation, docs/physics.md §4.
 //!
 //! One update consumes N gyro increments Δθ_1 … Δθ_N. The rotation vector of the interval is
 //! `φ = Δθ + (Σ_{i<N} k_i Δθ_i) × Δθ_N` (the "cross with the last sample" form of the
@@ -48,7 +48,7 @@ pub(crate) fn weighted_and_last(samples: &[Vec3], previous: &Vec3) -> (Vec3, Vec
     }
 }
 
-/// Rotation vector φ of one update interval (physics.md §4, coning compensation).
+/// Rotation vector φ of one update interval (docs/physics.md §4, coning compensation).
 ///
 /// `dtheta_rad` holds the N gyro increments of this interval, `previous_rad` the total Δθ of
 /// the previous interval (used only when N = 1).

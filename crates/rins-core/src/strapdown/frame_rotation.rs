@@ -1,6 +1,6 @@
-//! Rotation of the navigation frame during an update, to second order (physics.md §4).
+//! Rotation of the navigation frame during an update, to second order (docs/physics.md §4).
 //!
-//! physics.md writes `Δv_sf^n = [I − ½ζ×]·C_s^n(k−1)·Δv_sf^s` with ζ = ω_in^n·T. Expanding
+//! docs/physics.md writes `Δv_sf^n = [I − ½ζ×]·C_s^n(k−1)·Δv_sf^s` with ζ = ω_in^n·T. Expanding
 //! `∫ C_{n(k−1)}^{n(t)} C_s^n(k−1) X(τ) dτ` (X the specific force in the interval-start s
 //! frame) one order further adds
 //! - `(1/6)·ζ × (ζ × Δv^n)`, and

@@ -1,4 +1,4 @@
-//! The discrete two-speed strapdown mechanisation, physics.md §3–§4.
+//! The discrete two-speed strapdown mechanisation, docs/physics.md §3–§4.
 //!
 //! - [`subsamples`]: the N incremental IMU samples of one update;
 //! - [`coning`]: attitude increment φ with multi-sample coning compensation;

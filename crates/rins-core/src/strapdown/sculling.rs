@@ -1,17 +1,17 @@
-//! Specific-force velocity increment in the s frame of the interval start, physics.md §4.
+//! Specific-force velocity increment in the s frame of the interval start, docs/physics.md §4.
 //!
 //! `Δv_sf^s = Δv + Δv_rot + Δv_scul` with
 //! - rotation `Δv_rot = ½·Δθ × Δv + (1/6)·Δθ × (Δθ × Δv)`; the second-order term is the next
 //!   term of the exact rotation compensation (Savage, *Strapdown Analytics*, §7.2.2.2,
 //!   `(1 − sin α/α)/α²·α×(α×υ)`), and it removes the `T³ω²f` velocity bias that a spinning
-//!   IMU otherwise integrates into metres of position error (physics.md §4, the trap);
+//!   IMU otherwise integrates into metres of position error (docs/physics.md §4, the trap);
 //! - sculling `Δv_scul = (Σ_{i<N} k_i Δθ_i) × Δv_N + (Σ_{i<N} k_i Δv_i) × Δθ_N`, the same
 //!   weights as coning; for N = 2, `(2/3)(Δθ1 × Δv2 + Δv1 × Δθ2)`.
 
 use super::coning::weighted_and_last;
 use crate::Vec3;
 
-/// Velocity increment in the interval-start s frame (m/s), physics.md §4.
+/// Velocity increment in the interval-start s frame (m/s), docs/physics.md §4.
 ///
 /// `prev_dtheta_rad` / `prev_dvel_m_per_s` are the previous interval's totals (N = 1 only).
 #[inline]

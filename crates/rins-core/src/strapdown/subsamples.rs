@@ -1,4 +1,4 @@
-//! The sub-samples of one navigation update (physics.md §4: T = N·t_s).
+//! The sub-samples of one navigation update (docs/physics.md §4: T = N·t_s).
 
 use super::coning::MAX_SUBSAMPLES;
 use crate::Vec3;

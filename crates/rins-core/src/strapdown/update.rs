@@ -1,4 +1,4 @@
-//! One navigation update, physics.md §4 (n = ENU):
+//! One navigation update, docs/physics.md §4 (n = ENU):
 //!
 //! - Earth and transport rates, gravity and Coriolis at the mid-interval, from the
 //!   extrapolated position and velocity;
@@ -159,7 +159,7 @@ impl Mechanisation {
         let s = &self.state;
         let v0 = s.v_n();
 
-        // Mid-interval extrapolation (physics.md §4): v_{k−½} = v_{k−1} + ½·a_{k−1}·T.
+        // Mid-interval extrapolation (docs/physics.md §4): v_{k−½} = v_{k−1} + ½·a_{k−1}·T.
         // Equal intervals (the rule) give exactly 0.5 without the division.
         let a_prev_scale = if t == self.dt_prev_s {
             0.5

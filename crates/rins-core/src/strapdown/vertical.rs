@@ -1,4 +1,4 @@
-//! The vertical channel, physics.md §3: free (diverges with the gravity gradient), held at a
+//! The vertical channel, docs/physics.md §3: free (diverges with the gravity gradient), held at a
 //! reference height, or damped by a third-order loop on an external height reference.
 //!
 //! Damped loop (error e = h − h_ref): `ḣ = v_U − k1·e`, `v̇_U = a_U − k2·e − δa`,

@@ -234,6 +234,7 @@ impl TableController {
 
     /// One control tick: check the motor and encoder, then command the next setpoint (or the
     /// safe state).
+    #[inline(always)]
     pub fn tick<M: MotorDriver>(&mut self, motor: &mut M) -> TickReport {
         let mut fault = match motor.status() {
             Ok(s) => match s.fault {

@@ -1,5 +1,5 @@
 //! The turntable: rotation schedules, the profile they command, and the controller that
-//! drives a [`crate::motor::MotorDriver`] along it (physics.md §5–§6, issue 3).
+//! drives a [`crate::motor::MotorDriver`] along it (docs/physics.md §5–§6, issue 3).
 //!
 //! - [`schedule`]: what to do, as validated data (presets and user sequences);
 //! - [`profile`]: the trapezoidal angle/rate/acceleration profile, exactly periodic;
