@@ -461,3 +461,28 @@ fn frozen_data_is_caught_with_the_sensor_compensation_on() {
     );
     assert_eq!(a, before);
 }
+
+#[test]
+fn a_repeat_with_the_table_at_rest_at_any_angle_is_not_frozen() {
+    // The check looks at the turn since the last sample, not at the angle itself: parked at
+    // 1 rad a still, noiseless IMU may repeat itself; across the ±π wrap a tiny turn is
+    // tiny; a real 2 rad turn with a repeated sample is frozen data.
+    let init = InitialState {
+        lat_rad: 0.7,
+        ..InitialState::default()
+    };
+    for parked in [1.0, core::f64::consts::PI - 1e-9] {
+        let mut a = Ins::new(InsConfig::default(), init).unwrap();
+        assert!(a.feed(&good(0), parked).is_ok(), "{parked}");
+        assert!(a.feed(&good(1), parked).is_ok(), "{parked}");
+        let across = a.feed(&good(2), -parked);
+        if parked > 3.0 {
+            assert!(across.is_ok(), "{parked}: {across:?}");
+        } else {
+            assert!(
+                matches!(across, Err(InsError::FrozenData { .. })),
+                "{parked}: {across:?}"
+            );
+        }
+    }
+}
