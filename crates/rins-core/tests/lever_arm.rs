@@ -10,7 +10,7 @@ use rins_core::Vec3;
 
 const DT_S: f64 = 0.01;
 /// Table rate (rad/s): 30 °/s, so the centripetal term is 0.027 m/s² at 0.1 m.
-const W: f64 = 0.5236;
+const W: f64 = core::f64::consts::FRAC_PI_6;
 
 fn clean(seq: u32) -> ImuSample {
     ImuSample {

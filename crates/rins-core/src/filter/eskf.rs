@@ -3,15 +3,17 @@
 //! [`super::measurement`].
 //!
 //! Propagation exploits the block structure `Φ = [[A, B], [0, D]]` (A 9×9, B 9×6, D
-//! diagonal; [`super::model`]): with `P = [[P_nn, P_ns], [P_sn, P_ss]]`,
-//! `M = A P_ns + B P_ss`, `N = A P_nn + B P_sn`, the new blocks are `P_nn ← N Aᵀ + M Bᵀ`,
-//! `P_ns ← M D`, `P_ss ← D P_ss D` (≈ 3 200 multiply-adds instead of 6 750 for the dense
-//! `Φ P Φᵀ`), then `P += Q`. After every step P is symmetrised, its diagonal clamped at
-//! ≥ 0, and the step is refused (nothing changed) when anything is not finite.
+//! diagonal; [`super::model`]) and the held vertical channel: on the NA active navigation
+//! states (7 held, 9 free) and the six sensor states, `U = Φ_n P = [A P_nn + B P_sn,
+//! A P_ns + B P_ss]`, then `P_nn ← U Φ_nᵀ` (upper triangle only), `P_ns ← U_s D`,
+//! `P_ss ← D P_ss D` (≈ 1 600 multiply-adds held, 2 800 free, instead of 6 750 for the
+//! dense `Φ P Φᵀ`), plus Q. P is kept exactly symmetric (each new entry is computed once and
+//! mirrored), its diagonal clamped at ≥ 0, and the step is refused (nothing changed) when
+//! anything new is not finite.
 
 use super::config::{FilterConfig, FilterConfigError, FilterConfigField};
 use super::error::{FilterError, FilterField};
-use super::model::{self, Mat15, Mat9, Mat9x6, Propagation, Vec15};
+use super::model::{self, Mat15, Propagation, Vec15};
 use crate::earth::radii_m;
 use crate::strapdown::update::MAX_ABS_LAT_RAD;
 use crate::{Mat3, Vec3};
@@ -114,49 +116,11 @@ impl Eskf {
         step.validate()?;
         let tr = model::transition(step, &self.cfg);
         let q = model::noise(step, &self.cfg);
-        let (a, b, d) = (&tr.a, &tr.b, &tr.d);
-
-        let x_n = self.x.fixed_rows::<9>(0);
-        let x_s = self.x.fixed_rows::<6>(9);
-        let mut x = Vec15::zeros();
-        x.fixed_rows_mut::<9>(0).copy_from(&(a * x_n + b * x_s));
-        x.fixed_rows_mut::<6>(9).copy_from(&x_s.component_mul(d));
-
-        let p_nn: Mat9 = self.p.fixed_view::<9, 9>(0, 0).into_owned();
-        let p_ns: Mat9x6 = self.p.fixed_view::<9, 6>(0, 9).into_owned();
-        let p_ss: SMatrix<f64, 6, 6> = self.p.fixed_view::<6, 6>(9, 9).into_owned();
-        let m = a * p_ns + b * p_ss;
-        let n = a * p_nn + b * p_ns.transpose();
-        let mut new_nn = n * a.transpose() + m * b.transpose();
-        let new_ns = m * SMatrix::<f64, 6, 6>::from_diagonal(d);
-        let mut new_ss = p_ss;
-        for (j, dj) in d.iter().enumerate() {
-            for (i, di) in d.iter().enumerate() {
-                if let Some(e) = new_ss.get_mut((i, j)) {
-                    *e *= di * dj;
-                }
-            }
+        if self.cfg.vertical_hold {
+            propagate_active::<7, 13>(&NAV_HOLD, &mut self.x, &mut self.p, &tr, &q)?;
+        } else {
+            propagate_active::<9, 15>(&NAV_FREE, &mut self.x, &mut self.p, &tr, &q)?;
         }
-        {
-            let mut blk = new_nn.fixed_view_mut::<3, 3>(0, 0);
-            blk += q.q_phi;
-        }
-        {
-            let mut blk = new_nn.fixed_view_mut::<3, 3>(3, 3);
-            blk += q.q_vel;
-        }
-        for (i, qi) in q.q_sensor.iter().enumerate() {
-            if let Some(e) = new_ss.get_mut((i, i)) {
-                *e += qi;
-            }
-        }
-        let mut p = Mat15::zeros();
-        p.fixed_view_mut::<9, 9>(0, 0).copy_from(&new_nn);
-        p.fixed_view_mut::<9, 6>(0, 9).copy_from(&new_ns);
-        p.fixed_view_mut::<6, 9>(9, 0)
-            .copy_from(&new_ns.transpose());
-        p.fixed_view_mut::<6, 6>(9, 9).copy_from(&new_ss);
-        self.commit(x, p)?;
         self.steps = self.steps.saturating_add(1);
         Ok(())
     }
@@ -294,6 +258,164 @@ impl Eskf {
     pub fn attitude_covariance(&self) -> Mat3 {
         self.p.fixed_view::<3, 3>(PHI, PHI).into_owned()
     }
+}
+
+/// The navigation states that move with the held vertical channel (δv_U and δh, whose rows
+/// and columns of P are zero, left out).
+const NAV_HOLD: [usize; 7] = [0, 1, 2, 3, 4, 6, 7];
+/// All nine navigation states (free vertical channel).
+const NAV_FREE: [usize; 9] = [0, 1, 2, 3, 4, 5, 6, 7, 8];
+
+/// `m(i, j)`; the callers' indices come from the constant lists above, always in range.
+fn at<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>, i: usize, j: usize) -> f64 {
+    m.get((i, j)).copied().unwrap_or(0.0)
+}
+
+/// Sets `P(i, j)` and `P(j, i)`.
+fn set_sym(p: &mut Mat15, i: usize, j: usize, v: f64) {
+    if let Some(e) = p.get_mut((i, j)) {
+        *e = v;
+    }
+    if let Some(e) = p.get_mut((j, i)) {
+        *e = v;
+    }
+}
+
+/// The step of [`Eskf::propagate`] on the NA active navigation states `nav` and the six
+/// sensor states (NC = NA + 6), the held ones' rows and columns of P staying zero. With
+/// the active part `P_c` and `Φ_n = [A B]` (its active navigation rows and columns),
+/// `U = Φ_n P_c = [A P_nn + B P_sn, A P_ns + B P_ss]` and the new blocks are
+/// `P_nn ← U Φ_nᵀ + Q_nn` (upper triangle, mirrored: P stays exactly symmetric),
+/// `P_ns ← U_s D`, `P_ss ← D P_ss D + Q_ss`; negative diagonals are clamped to 0 and
+/// nothing is written unless everything new is finite.
+fn propagate_active<const NA: usize, const NC: usize>(
+    nav: &[usize; NA],
+    x: &mut Vec15,
+    p: &mut Mat15,
+    tr: &model::Transition,
+    q: &model::Noise,
+) -> Result<(), FilterError> {
+    let idx: [usize; NC] = core::array::from_fn(|c| match nav.get(c) {
+        Some(&i) => i,
+        None => DRIFT + c - NA,
+    });
+    let phi: [[f64; NC]; NA] = core::array::from_fn(|r| {
+        let i = nav.get(r).copied().unwrap_or(0);
+        core::array::from_fn(|c| match nav.get(c) {
+            Some(&j) => at(&tr.a, i, j),
+            None => at(&tr.b, i, c - NA),
+        })
+    });
+    let cols = &p.data.0;
+    let mut pc = [[0.0; NC]; NC];
+    for (pr, &i) in pc.iter_mut().zip(&idx) {
+        if let Some(col) = cols.get(i) {
+            for (e, &j) in pr.iter_mut().zip(&idx) {
+                *e = col.get(j).copied().unwrap_or(0.0);
+            }
+        }
+    }
+    let xc: [f64; NC] = core::array::from_fn(|r| {
+        x.get(idx.get(r).copied().unwrap_or(0))
+            .copied()
+            .unwrap_or(0.0)
+    });
+    // U = Φ_n P_c.
+    let mut u = [[0.0; NC]; NA];
+    for (ur, fr) in u.iter_mut().zip(&phi) {
+        for (fk, pk) in fr.iter().zip(&pc) {
+            for (uc, pkc) in ur.iter_mut().zip(pk) {
+                *uc += fk * pkc;
+            }
+        }
+    }
+    let mut finite = 0.0;
+    // P_nn (upper triangle) + Q.
+    let mut nn = [[0.0; NA]; NA];
+    for (a, (nr, ur)) in nn.iter_mut().zip(&u).enumerate() {
+        let i = nav.get(a).copied().unwrap_or(0);
+        for (b, (e, fr)) in nr.iter_mut().zip(&phi).enumerate().skip(a) {
+            let j = nav.get(b).copied().unwrap_or(0);
+            let mut v = ur.iter().zip(fr).fold(0.0, |s, (uk, fk)| s + uk * fk);
+            if i < 3 && j < 3 {
+                v += at(&q.q_phi, i, j);
+            } else if (3..6).contains(&i) && (3..6).contains(&j) {
+                v += at(&q.q_vel, i - 3, j - 3);
+            }
+            if a == b && v < 0.0 {
+                v = 0.0;
+            }
+            finite += v * 0.0;
+            *e = v;
+        }
+    }
+    // P_ns = U_s D.
+    let mut ns = [[0.0; 6]; NA];
+    for (nr, ur) in ns.iter_mut().zip(&u) {
+        for (l, (e, dl)) in nr.iter_mut().zip(tr.d.iter()).enumerate() {
+            let v = ur.get(NA + l).copied().unwrap_or(0.0) * dl;
+            finite += v * 0.0;
+            *e = v;
+        }
+    }
+    // P_ss = D P_ss D + Q (upper triangle).
+    let mut ss = [[0.0; 6]; 6];
+    for (r, sr) in ss.iter_mut().enumerate() {
+        let dr = tr.d.get(r).copied().unwrap_or(0.0);
+        let pr = pc.get(NA + r);
+        for (c, e) in sr.iter_mut().enumerate().skip(r) {
+            let dc = tr.d.get(c).copied().unwrap_or(0.0);
+            let old = pr.and_then(|row| row.get(NA + c)).copied().unwrap_or(0.0);
+            let mut v = old * (dr * dc);
+            if r == c {
+                v += q.q_sensor.get(r).copied().unwrap_or(0.0);
+                if v < 0.0 {
+                    v = 0.0;
+                }
+            }
+            finite += v * 0.0;
+            *e = v;
+        }
+    }
+    // x.
+    let mut xn = [0.0; NA];
+    for (e, fr) in xn.iter_mut().zip(&phi) {
+        *e = fr.iter().zip(&xc).fold(0.0, |s, (fk, xk)| s + fk * xk);
+        finite += *e * 0.0;
+    }
+    let mut xs = [0.0; 6];
+    for (l, (e, dl)) in xs.iter_mut().zip(tr.d.iter()).enumerate() {
+        *e = xc.get(NA + l).copied().unwrap_or(0.0) * dl;
+        finite += *e * 0.0;
+    }
+    if finite != 0.0 {
+        return Err(FilterError::Diverged);
+    }
+    for (a, &i) in nav.iter().enumerate() {
+        for (b, &j) in nav.iter().enumerate().skip(a) {
+            set_sym(
+                p,
+                i,
+                j,
+                nn.get(a).and_then(|r| r.get(b)).copied().unwrap_or(0.0),
+            );
+        }
+        for (l, v) in ns.get(a).into_iter().flatten().enumerate() {
+            set_sym(p, i, DRIFT + l, *v);
+        }
+        if let Some(e) = x.get_mut(i) {
+            *e = xn.get(a).copied().unwrap_or(0.0);
+        }
+    }
+    for (r, sr) in ss.iter().enumerate() {
+        for (c, v) in sr.iter().enumerate().skip(r) {
+            set_sym(p, DRIFT + r, DRIFT + c, *v);
+        }
+        if let Some(e) = x.get_mut(DRIFT + r) {
+            *e = xs.get(r).copied().unwrap_or(0.0);
+        }
+    }
+    Ok(())
 }
 
 /// Zeroes the rows and columns of δv_U and δh (held vertical channel).

@@ -12,12 +12,13 @@
 //! the gate for its dimension ([`super::FilterConfig::chi2_gate`]) the result is
 //! [`Update::Rejected`] and nothing changes. Otherwise `K = PHᵀS⁻¹`, `x ← x + Ky` and
 //! `P ← (I − KH)P(I − KH)ᵀ + KRKᵀ`, evaluated for a selection H as
-//! `X = P − K·P[sel, :]`, `P ← X − X[:, sel]·Kᵀ + K R Kᵀ` (≈ 2 000 multiply-adds for three
-//! dimensions), then symmetrised and clamped as after a propagation.
+//! `X = P − K·P[sel, :]`, `P ← X − X[:, sel]·Kᵀ + K R Kᵀ = X − W Kᵀ` with
+//! `W = X[:, sel] − K R` (the same Joseph form, for any K; ≈ 4M multiply-adds per entry of
+//! the upper triangle, 480 for two dimensions), mirrored and clamped as after a propagation.
 
 use super::error::{FilterError, FilterField};
 use super::eskf::{Eskf, POS, VEL};
-use super::model::{Mat15, Vec15};
+use super::model::Vec15;
 use crate::earth::radii_m;
 use crate::strapdown::update::MAX_ABS_LAT_RAD;
 use crate::Vec3;
@@ -221,12 +222,115 @@ impl Eskf {
         if nis > threshold {
             return Ok(Update::Rejected { nis, threshold });
         }
-        let k: SMatrix<f64, 15, M> = self.p.fixed_columns::<M>(start) * s_inv;
-        let x: Vec15 = self.x + k * y;
-        let x_p: Mat15 = self.p - k * self.p.fixed_rows::<M>(start);
-        let kr = k * SMatrix::<f64, M, M>::from_diagonal(&r);
-        let p: Mat15 = x_p - x_p.fixed_columns::<M>(start) * k.transpose() + kr * k.transpose();
-        self.commit(x, p)?;
+        self.joseph::<M>(start, &s_inv, &y, &r)?;
         Ok(Update::Accepted { nis })
+    }
+
+    /// The Joseph update of [`Self::update_block`] once accepted: `K = P Hᵀ S⁻¹`,
+    /// `x ← x + K y`, and with `X = (I − KH)P = P − K P[sel, :]`,
+    /// `P ← X(I − KH)ᵀ + K R Kᵀ = X − W Kᵀ`, `W = X[:, sel] − K R`, the upper triangle
+    /// evaluated and mirrored (P stays exactly symmetric), negative diagonals clamped to 0;
+    /// nothing is written unless everything new is finite.
+    fn joseph<const M: usize>(
+        &mut self,
+        start: usize,
+        s_inv: &SMatrix<f64, M, M>,
+        y: &SVector<f64, M>,
+        r: &SVector<f64, M>,
+    ) -> Result<(), FilterError> {
+        let cols = &self.p.data.0;
+        // P[sel, :] (= P[:, sel]ᵀ, P symmetric): row m is column start + m.
+        let p_sel: [[f64; 15]; M] =
+            core::array::from_fn(|m| cols.get(start + m).copied().unwrap_or([0.0; 15]));
+        // P[sel, sel].
+        let p_ss: [[f64; M]; M] = core::array::from_fn(|m| {
+            core::array::from_fn(|l| {
+                p_sel
+                    .get(m)
+                    .and_then(|row| row.get(start + l))
+                    .copied()
+                    .unwrap_or(0.0)
+            })
+        });
+        let s_inv: [[f64; M]; M] = core::array::from_fn(|m| {
+            core::array::from_fn(|l| s_inv.get((m, l)).copied().unwrap_or(0.0))
+        });
+        let mut k = [[0.0; M]; 15];
+        let mut w = [[0.0; M]; 15];
+        for (i, (ki, wi)) in k.iter_mut().zip(w.iter_mut()).enumerate() {
+            let p_is: [f64; M] = core::array::from_fn(|m| {
+                p_sel
+                    .get(m)
+                    .and_then(|row| row.get(i))
+                    .copied()
+                    .unwrap_or(0.0)
+            });
+            for (m, kim) in ki.iter_mut().enumerate() {
+                *kim = p_is.iter().zip(&s_inv).fold(0.0, |s, (pl, sl)| {
+                    s + pl * sl.get(m).copied().unwrap_or(0.0)
+                });
+            }
+            for (m, wim) in wi.iter_mut().enumerate() {
+                let x_im = p_is.get(m).copied().unwrap_or(0.0)
+                    - ki.iter().zip(&p_ss).fold(0.0, |s, (kl, pl)| {
+                        s + kl * pl.get(m).copied().unwrap_or(0.0)
+                    });
+                *wim = x_im - ki.get(m).copied().unwrap_or(0.0) * r.get(m).copied().unwrap_or(0.0);
+            }
+        }
+        let mut finite = 0.0;
+        let mut x = [0.0; 15];
+        for ((e, xi), ki) in x.iter_mut().zip(self.x.iter()).zip(&k) {
+            *e = xi
+                + ki.iter()
+                    .zip(y.iter())
+                    .fold(0.0, |s, (kim, ym)| s + kim * ym);
+            finite += *e * 0.0;
+        }
+        // Upper triangle, column by column: new[j][i] = P(i, j) for i ≤ j.
+        let mut new = [[0.0; 15]; 15];
+        for (j, (nj, (pj, kj))) in new.iter_mut().zip(cols.iter().zip(&k)).enumerate() {
+            let c: [f64; M] = core::array::from_fn(|m| {
+                p_sel
+                    .get(m)
+                    .and_then(|row| row.get(j))
+                    .copied()
+                    .unwrap_or(0.0)
+            });
+            for (i, (e, ((pij, ki), wi))) in nj
+                .iter_mut()
+                .zip(pj.iter().zip(&k).zip(&w))
+                .enumerate()
+                .take(j + 1)
+            {
+                let kp = ki.iter().zip(&c).fold(0.0, |s, (a, b)| s + a * b);
+                let wk = wi.iter().zip(kj).fold(0.0, |s, (a, b)| s + a * b);
+                let mut v = pij - kp - wk;
+                if i == j && v < 0.0 {
+                    v = 0.0;
+                }
+                finite += v * 0.0;
+                *e = v;
+            }
+        }
+        if finite != 0.0 {
+            return Err(FilterError::Diverged);
+        }
+        for (j, nj) in new.iter().enumerate() {
+            for (i, v) in nj.iter().enumerate().take(j + 1) {
+                if let Some(e) = self.p.get_mut((i, j)) {
+                    *e = *v;
+                }
+                if let Some(e) = self.p.get_mut((j, i)) {
+                    *e = *v;
+                }
+            }
+        }
+        if self.cfg.vertical_hold {
+            x[VEL + 2] = 0.0;
+            x[POS + 2] = 0.0;
+        }
+        self.x = Vec15::from(x);
+        Ok(())
     }
 }

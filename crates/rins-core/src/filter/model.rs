@@ -249,40 +249,78 @@ pub struct Transition {
     pub d: SVector<f64, 6>,
 }
 
-/// Φ over the step `p` ([`Transition`]).
+/// Φ over the step `p` ([`Transition`]). `(F T)²` skips F's structural zeros (41 of its 81
+/// entries are nonzero, fewer with the held vertical channel).
 pub fn transition(p: &Propagation, cfg: &FilterConfig) -> Transition {
     let t = p.dt_s;
     let f = nav_dynamics(p, cfg.vertical_hold);
-    let ft = f * t;
-    let a = Mat9::identity() + ft + ft * ft * 0.5;
+    // Column-major, as nalgebra stores them: `ft[j][i]` = (F T)(i, j).
+    let ft: [[f64; 9]; 9] = f.data.0.map(|col| col.map(|x| x * t));
+    let mut a = [[0.0; 9]; 9];
+    for (j, (aj, ftj)) in a.iter_mut().zip(&ft).enumerate() {
+        // Column j of (F T)² = Σ_k (F T)[:, k] (F T)(k, j).
+        let mut sq = [0.0; 9];
+        for (ftk, &fkj) in ft.iter().zip(ftj) {
+            if fkj != 0.0 {
+                for (e, x) in sq.iter_mut().zip(ftk) {
+                    *e += x * fkj;
+                }
+            }
+        }
+        for (i, (e, (x, s))) in aj.iter_mut().zip(ftj.iter().zip(&sq)).enumerate() {
+            let id = if i == j { 1.0 } else { 0.0 };
+            *e = (id + x) + s * 0.5;
+        }
+    }
     let (dg, _) = cfg.drift_model.discrete(t);
     let (da, _) = cfg.bias_model.discrete(t);
     let (kg, ka) = (cfg.drift_model.decay_per_s(), cfg.bias_model.decay_per_s());
     // B = T F_ns + T²/2 (F_nn F_ns + F_ns F_ss), with F_ns = [[−C, 0], [0, C], [0, 0]]:
-    // the ε columns are −G_e C, G_e = T(1 − T kg/2)E_φ + T²/2 F_nn[:, 0..3]; likewise ∇.
-    let c = &p.c_sn_mean;
+    // the ε columns are −G_e C, G_e = T(1 − T kg/2)E_φ + T²/2 F_nn[:, 0..3]; likewise ∇
+    // with G_b = T(1 − T ka/2)E_δv + T²/2 F_nn[:, 3..6] (rows δv_U, δh zero when held).
     let half_t2 = 0.5 * t * t;
-    let mut g_e = f.fixed_columns::<3>(0) * half_t2;
-    let mut g_b = f.fixed_columns::<3>(3) * half_t2;
-    {
-        let mut top = g_e.fixed_rows_mut::<3>(0);
-        top += Mat3::identity() * (t * (1.0 - 0.5 * t * kg));
-    }
-    {
-        let mut mid = g_b.fixed_rows_mut::<3>(3);
-        mid += Mat3::identity() * (t * (1.0 - 0.5 * t * ka));
-    }
-    if cfg.vertical_hold {
-        for k in [5, 8] {
-            g_b.row_mut(k).fill(0.0);
+    let (se, sb) = (t * (1.0 - 0.5 * t * kg), t * (1.0 - 0.5 * t * ka));
+    let hold = cfg.vertical_hold;
+    let fc = &f.data.0;
+    let g = |k: usize| -> [f64; 9] {
+        let col = fc.get(k).copied().unwrap_or([0.0; 9]);
+        core::array::from_fn(|i| {
+            let x = col.get(i).copied().unwrap_or(0.0) * half_t2;
+            let x = if i == k {
+                x + if k < 3 { se } else { sb }
+            } else {
+                x
+            };
+            if k >= 3 && hold && (i == 5 || i == 8) {
+                0.0
+            } else {
+                x
+            }
+        })
+    };
+    let (g0, g1, g2, g3, g4, g5) = (g(0), g(1), g(2), g(3), g(4), g(5));
+    let c = &p.c_sn_mean.data.0; // c[j][k] = C(k, j)
+    let mut b = [[0.0; 9]; 6];
+    for (j, cj) in c.iter().enumerate() {
+        let (c0, c1, c2) = (cj[0], cj[1], cj[2]);
+        let e: [f64; 9] = core::array::from_fn(|i| {
+            -((g0.get(i).copied().unwrap_or(0.0) * c0 + g1.get(i).copied().unwrap_or(0.0) * c1)
+                + g2.get(i).copied().unwrap_or(0.0) * c2)
+        });
+        let v: [f64; 9] = core::array::from_fn(|i| {
+            (g3.get(i).copied().unwrap_or(0.0) * c0 + g4.get(i).copied().unwrap_or(0.0) * c1)
+                + g5.get(i).copied().unwrap_or(0.0) * c2
+        });
+        if let Some(col) = b.get_mut(j) {
+            *col = e;
+        }
+        if let Some(col) = b.get_mut(3 + j) {
+            *col = v;
         }
     }
-    let mut b = Mat9x6::zeros();
-    b.fixed_columns_mut::<3>(0).copy_from(&(-(g_e * c)));
-    b.fixed_columns_mut::<3>(3).copy_from(&(g_b * c));
     Transition {
-        a,
-        b,
+        a: Mat9::from_data(nalgebra::ArrayStorage(a)),
+        b: Mat9x6::from_data(nalgebra::ArrayStorage(b)),
         d: SVector::<f64, 6>::new(dg, dg, dg, da, da, da),
     }
 }
@@ -314,9 +352,19 @@ pub struct Noise {
 pub fn noise(p: &Propagation, cfg: &FilterConfig) -> Noise {
     let t = p.dt_s;
     let c = &p.c_sn_mean;
-    let sq = |a: [f64; 3]| Vec3::new(a[0] * a[0], a[1] * a[1], a[2] * a[2]);
-    let q_phi = c * Mat3::from_diagonal(&sq(cfg.arw_rad_per_sqrt_s)) * c.transpose() * t;
-    let mut q_vel = c * Mat3::from_diagonal(&sq(cfg.vrw_m_per_s_per_sqrt_s)) * c.transpose() * t;
+    // C diag(s²) Cᵀ T: upper triangle, mirrored (exactly symmetric).
+    let cc = &c.data.0; // cc[k][i] = C(i, k)
+    let sandwich = |s: [f64; 3]| {
+        let s2 = s.map(|x| x * x);
+        let v = |i: usize, j: usize| {
+            cc.iter().zip(&s2).fold(0.0, |v, (ck, sk)| {
+                v + ck.get(i).copied().unwrap_or(0.0) * sk * ck.get(j).copied().unwrap_or(0.0)
+            }) * t
+        };
+        Mat3::from_fn(|i, j| if i <= j { v(i, j) } else { v(j, i) })
+    };
+    let q_phi = sandwich(cfg.arw_rad_per_sqrt_s);
+    let mut q_vel = sandwich(cfg.vrw_m_per_s_per_sqrt_s);
     if cfg.vertical_hold {
         q_vel.row_mut(2).fill(0.0);
         q_vel.column_mut(2).fill(0.0);
