@@ -39,9 +39,11 @@ RINS_TELEMETRY_OUT="$OUT/telemetry.bin" scripts/qemu-run.sh "$ELF" >"$OUT/defmt.
 cat "$OUT/qemu.log"
 grep -qx 'RINS-CHECK pass' "$OUT/qemu.log"
 
-echo "== QEMU final solution = host run (bit for bit)"
-cargo test --target "$HOST" --test same_numbers -- --nocapture 2>/dev/null | grep '^RINS-FINAL' >"$OUT/host-final.txt"
-grep '^RINS-FINAL' "$OUT/qemu.log" >"$OUT/qemu-final.txt"
+echo "== QEMU end of fine alignment and final solution = host run (bit for bit)"
+cargo test --target "$HOST" --test same_numbers -- --nocapture 2>/dev/null |
+  grep -E '^RINS-(ALIGN|FINAL) ' >"$OUT/host-final.txt"
+grep -E '^RINS-(ALIGN|FINAL) ' "$OUT/qemu.log" >"$OUT/qemu-final.txt"
+[ "$(wc -l <"$OUT/host-final.txt")" -eq 2 ] || { echo "host run: no RINS-ALIGN/RINS-FINAL lines"; exit 1; }
 if ! diff "$OUT/qemu-final.txt" "$OUT/host-final.txt"; then
   echo "QEMU and host final solutions differ"; exit 1
 fi

@@ -28,9 +28,10 @@ declare -A m=(
   [update_n2_instructions]=$(val update_n2 "$bench")
   [feed_sample_instructions]=$(val feed_sample "$bench")
   [controller_tick_instructions]=$(val controller_tick "$bench")
+  [filter_step_instructions]=$(val filter_step "$bench")
 )
 keys=(flash_bytes static_ram_bytes stack_init_bytes stack_tasks_bytes update_n2_instructions
-  feed_sample_instructions controller_tick_instructions)
+  feed_sample_instructions controller_tick_instructions filter_step_instructions)
 
 if [ "$mode" = "--write" ]; then
   {

@@ -24,7 +24,7 @@ mod app {
     use rins_firmware::drivers::motor::{Servo, ServoConfig, StepDir, StepDirConfig};
     use rins_firmware::rins_core::ins::Solution;
     use rins_firmware::rins_core::turntable::{TableController, TableMode};
-    use rins_firmware::rins_telemetry::StatusReport;
+    use rins_firmware::rins_telemetry::{AlignmentReport, StatusReport};
 
     type Drive = StepDir<Pin, Pin, Pin, Tim2Step>;
 
@@ -47,9 +47,10 @@ mod app {
 
     #[init]
     fn init(_cx: init::Context) -> (Shared, Local) {
-        let (Some(b), Some(ins), Some(ctl)) = (
+        // The navigator is told the position (the configuration), never the attitude.
+        let (Some(b), Ok(nav), Some(ctl)) = (
             Board::take(921_600),
-            scenario::ins(),
+            NavLoop::new(scenario::navigator_config()),
             scenario::controller(),
         ) else {
             defmt::panic!("board or configuration refused");
@@ -75,7 +76,7 @@ mod app {
             },
             Local {
                 imu,
-                nav: NavLoop::new(ins, 0.0),
+                nav,
                 drdy: b.drdy,
                 tick,
                 ctl,
@@ -117,7 +118,7 @@ mod app {
             nav.counters().into_report(*h)
         });
         if *sample % scenario::TELEMETRY_EVERY_SAMPLES == 0
-            && telemetry::spawn(*sample, nav.solution(), report).is_err()
+            && telemetry::spawn(*sample, nav.solution(), report, nav.alignment_report()).is_err()
         {
             health.lock(|h| h.telemetry_dropped = h.telemetry_dropped.saturating_add(1));
         }
@@ -144,8 +145,14 @@ mod app {
     }
 
     #[task(priority = 1, local = [uart, seq: u32 = 0])]
-    async fn telemetry(cx: telemetry::Context, sample: u32, sol: Solution, status: StatusReport) {
+    async fn telemetry(
+        cx: telemetry::Context,
+        sample: u32,
+        sol: Solution,
+        status: StatusReport,
+        alignment: AlignmentReport,
+    ) {
         let telemetry::LocalResources { uart, seq, .. } = cx.local;
-        let _ = downlink::send_pair(uart, seq, sample, sol, status);
+        let _ = downlink::send_slot(uart, seq, sample, sol, status, alignment);
     }
 }

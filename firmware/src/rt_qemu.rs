@@ -2,9 +2,9 @@
 //!
 //! | task | bound to | priority | rate | does |
 //! |---|---|---|---|---|
-//! | `imu_ready` | TIMER0 (the simulated data-ready) | 3 | IMU rate (200 Hz) | burst read, encoder read, `Ins::feed`, overrun check |
+//! | `imu_ready` | TIMER0 (the simulated data-ready) | 3 | IMU rate (200 Hz) | burst read, encoder read, `Navigator::feed` (alignment, filter step every 100 samples), overrun check |
 //! | `control` | TIMER1 | 2 | 100 Hz | `TableController::tick` on the servoed drive |
-//! | `telemetry` | software (UART4RX dispatcher) | 1 | 1 Hz | solution and status frames on UART0 |
+//! | `telemetry` | software (UART4RX dispatcher) | 1 | 1 Hz | solution, status and alignment frames on UART0 |
 //! | `finish` | software | 1 | once | self-check, report, semihosting exit |
 //!
 //! An overrun is the next timer event arriving before the task has finished: the timer's
@@ -46,15 +46,18 @@ mod app {
     use super::{print_line, CLOCK};
     use cortex_m_semihosting::{debug, heprintln};
     use rins_firmware::app::{
-        control as table, downlink, nav::NavLoop, report, scenario, selfcheck,
+        control as table, downlink,
+        nav::{NavLoop, SampleOutcome},
+        report, scenario, selfcheck,
     };
     use rins_firmware::board::mps2::{ApbTimer, Peripherals, Uart, SYSCLK_HZ};
     use rins_firmware::drivers::encoder::Encoder;
     use rins_firmware::drivers::imu::Imu;
     use rins_firmware::drivers::motor::{Servo, ServoConfig};
     use rins_firmware::rins_core::ins::Solution;
+    use rins_firmware::rins_core::navigator::NavigatorReport;
     use rins_firmware::rins_core::turntable::{TableController, TableMode};
-    use rins_firmware::rins_telemetry::StatusReport;
+    use rins_firmware::rins_telemetry::{AlignmentReport, StatusReport};
     use rins_firmware::sim::{drive::SimDrive, encoder::SimEncoder, imu::SimImu};
 
     const IMU_PERIOD_TICKS: u32 = SYSCLK_HZ / scenario::IMU_RATE_HZ;
@@ -91,7 +94,11 @@ mod app {
             fail("IMU init");
         }
         let encoder = Encoder::new(SimEncoder::new(truth, &CLOCK), scenario::encoder_config());
-        let (Some(ins), Some(ctl)) = (scenario::ins(), scenario::controller()) else {
+        // The navigator is told the site and the encoder angle, never the attitude.
+        let (Ok(nav), Some(ctl)) = (
+            NavLoop::new(scenario::navigator_config()),
+            scenario::controller(),
+        ) else {
             fail("configuration refused")
         };
         defmt::info!(
@@ -118,7 +125,7 @@ mod app {
             },
             Local {
                 imu,
-                nav: NavLoop::new(ins, 0.0),
+                nav,
                 timer0,
                 timer1,
                 ctl,
@@ -147,7 +154,7 @@ mod app {
     }
 
     #[task(binds = TIMER0, priority = 3,
-           local = [imu, nav, timer0, sample: u32 = 0],
+           local = [imu, nav, timer0, sample: u32 = 0, worst: [u32; 3] = [0; 3]],
            shared = [encoder, health])]
     fn imu_ready(cx: imu_ready::Context) {
         let imu_ready::LocalResources {
@@ -155,6 +162,7 @@ mod app {
             nav,
             timer0,
             sample,
+            worst,
             ..
         } = cx.local;
         let imu_ready::SharedResources {
@@ -165,7 +173,20 @@ mod app {
         timer0.clear_interrupt();
         let k = *sample;
         *sample += 1;
-        nav.on_sample(imu, || encoder.lock(|e| e.read_angle_rad()));
+        let outcome = nav.on_sample(imu, || encoder.lock(|e| e.read_angle_rad()));
+        // The task's time so far (25 MHz ticks since the sample event), by what it ran: a
+        // plain sample, a filter step, a mode change (the coarse solution). Not after an
+        // overrun, whose successor starts late.
+        if !timer0.interrupt_pending() && k != scenario::OVERRUN_AT_SAMPLE + 1 {
+            let kind = match outcome {
+                SampleOutcome::Fed(s) if s.transition => 2,
+                SampleOutcome::Fed(s) if s.filter_stepped => 1,
+                _ => 0,
+            };
+            if let Some(w) = worst.get_mut(kind) {
+                *w = (*w).max(timer0.elapsed_ticks());
+            }
+        }
         if k == scenario::OVERRUN_AT_SAMPLE {
             // Injected overrun: 1.5 periods of work (2 instructions per loop, 1 ns each).
             cortex_m::asm::delay(IMU_PERIOD_TICKS / 2 * 3 * (1_000_000_000 / SYSCLK_HZ) / 2);
@@ -183,8 +204,16 @@ mod app {
             }
             nav.counters().into_report(*h)
         });
+        let alignment = nav.alignment_report();
         let sent = *sample % scenario::TELEMETRY_EVERY_SAMPLES == 0
-            && match telemetry::spawn(*sample, nav.solution(), report) {
+            && match telemetry::spawn(
+                *sample,
+                nav.solution(),
+                report,
+                alignment,
+                nav.fine_end(),
+                *worst,
+            ) {
                 Ok(()) => true,
                 Err(_) => {
                     health.lock(|h| h.telemetry_dropped = h.telemetry_dropped.saturating_add(1));
@@ -193,7 +222,10 @@ mod app {
             };
         // The last telemetry frame hands over to `finish` once it is out; if it was dropped,
         // finish now.
-        if done && !sent && finish::spawn(nav.solution(), report).is_err() {
+        if done
+            && !sent
+            && finish::spawn(nav.solution(), report, alignment, nav.fine_end(), *worst).is_err()
+        {
             fail("finish spawned twice");
         }
     }
@@ -219,18 +251,63 @@ mod app {
     }
 
     #[task(priority = 1, local = [uart, seq: u32 = 0])]
-    async fn telemetry(cx: telemetry::Context, sample: u32, sol: Solution, status: StatusReport) {
+    async fn telemetry(
+        cx: telemetry::Context,
+        sample: u32,
+        sol: Solution,
+        status: StatusReport,
+        alignment: AlignmentReport,
+        fine_end: Option<NavigatorReport>,
+        worst: [u32; 3],
+    ) {
         let telemetry::LocalResources { uart, seq, .. } = cx.local;
-        if !downlink::send_pair(uart, seq, sample, sol, status) {
+        if !downlink::send_slot(uart, seq, sample, sol, status, alignment) {
             defmt::error!("telemetry frame too long");
         }
-        if sample == scenario::TOTAL_SAMPLES && finish::spawn(sol, status).is_err() {
+        if sample == scenario::TOTAL_SAMPLES
+            && finish::spawn(sol, status, alignment, fine_end, worst).is_err()
+        {
             fail("finish spawned twice");
         }
     }
 
     #[task(priority = 1)]
-    async fn finish(_cx: finish::Context, sol: Solution, status: StatusReport) {
+    async fn finish(
+        _cx: finish::Context,
+        sol: Solution,
+        status: StatusReport,
+        alignment: AlignmentReport,
+        fine_end: Option<NavigatorReport>,
+        worst: [u32; 3],
+    ) {
+        let align = fine_end.as_ref().map(selfcheck::align_errors);
+        if let Some(r) = &fine_end {
+            print_line::<512>(|l| report::write_align(l, r));
+        }
+        if let Some(a) = &align {
+            print_line::<256>(|l| report::write_align_errors(l, a));
+        }
+        let c = alignment.counters;
+        heprintln!(
+            "RINS-NAVIGATOR mode={:?} zero_velocity_accepted={} zero_velocity_rejected={} \
+             filter_steps={} coarse_refused={} navigator_refused={}",
+            alignment.mode,
+            c.zero_velocity_accepted,
+            c.zero_velocity_rejected,
+            c.filter_steps,
+            c.coarse_refused,
+            c.navigator_refused
+        );
+        // 25 MHz ticks; under -icount shift=0 one instruction is 1 ns, so 40 per tick.
+        let [plain, filter, transition] =
+            worst.map(|t| t.saturating_mul(1_000_000_000 / SYSCLK_HZ));
+        heprintln!(
+            "RINS-LOAD imu_task_max_instructions plain={} filter_step={} transition={} period={}",
+            plain,
+            filter,
+            transition,
+            IMU_PERIOD_TICKS.saturating_mul(1_000_000_000 / SYSCLK_HZ)
+        );
         let errors = selfcheck::nav_errors(&sol);
         print_line::<512>(|l| report::write_final(l, &sol));
         print_line::<256>(|l| report::write_errors(l, &errors));
@@ -254,7 +331,8 @@ mod app {
             "RINS-STACK tasks_high_water_bytes={}",
             rins_firmware::board::stack_high_water_bytes()
         );
-        let verdict = selfcheck::check(&sol, &errors, &status);
+        let verdict = selfcheck::check_alignment(&alignment, align.as_ref())
+            .and_then(|()| selfcheck::check(&sol, &errors, &status));
         match verdict {
             Ok(()) => {
                 heprintln!("RINS-CHECK pass");

@@ -1,14 +1,15 @@
 //! Decodes the telemetry the QEMU run wrote to its UART (`RINS_TELEMETRY_CAPTURE=FILE`, set by
 //! check.sh) and checks it against the host run: every frame intact and on time, the
-//! injected overrun reported, and the last solution equal bit for bit to the host's.
+//! injected overrun reported, every solution and alignment report equal bit for bit to the
+//! host's, and the navigator's modes in order (coarse, fine from 120 s, navigate from 420 s).
 //!
 //! The capture exists only after the QEMU run, so the test is `#[ignore]`d: a plain
 //! `cargo test --tests` (check.sh's host-test step, before QEMU has run) lists it as ignored,
 //! never as passed. check.sh runs it after QEMU with `--ignored` and the variable set; run
 //! that way, a missing variable or an unreadable capture fails the test.
 
-use rins_firmware::app::{replay, scenario};
-use rins_firmware::rins_telemetry::{FrameSplitter, Message};
+use rins_firmware::app::{downlink::FRAMES_PER_SLOT, replay, scenario};
+use rins_firmware::rins_telemetry::{AlignMode, FrameSplitter, Message};
 
 #[test]
 #[ignore = "needs the QEMU capture: RINS_TELEMETRY_CAPTURE=FILE cargo test ... -- --ignored (check.sh)"]
@@ -35,36 +36,55 @@ fn qemu_telemetry_decodes_and_matches_the_host_run() {
         .collect();
     let every = scenario::TELEMETRY_EVERY_SAMPLES;
     let n = (scenario::TOTAL_SAMPLES / every) as usize;
+    let per = FRAMES_PER_SLOT as usize;
     assert_eq!(
         frames.len(),
-        2 * n,
-        "one solution and one status frame per second"
+        per * n,
+        "one solution, one status and one alignment frame per second"
     );
     let mut host = Vec::new();
-    replay::run(|k, sol| {
+    replay::run(|k, nav| {
         if (k + 1) % every == 0 {
-            host.push(*sol);
+            host.push((nav.solution(), nav.alignment_report()));
         }
     })
     .unwrap();
     let mut overrun_seen_at = None;
-    for (i, pair) in frames.chunks(2).enumerate() {
+    let mut modes: Vec<(u32, AlignMode)> = Vec::new();
+    for (i, slot) in frames.chunks(per).enumerate() {
         let due = (i as u32 + 1) * every;
-        for (j, f) in pair.iter().enumerate() {
-            assert_eq!(f.seq, (2 * i + j) as u32, "no frame lost");
+        for (j, f) in slot.iter().enumerate() {
+            assert_eq!(f.seq, (per * i + j) as u32, "no frame lost");
             assert_eq!(f.sample, due, "frame {} on time", f.seq);
         }
-        match (&pair[0].msg, &pair[1].msg) {
-            (Message::Solution(s), Message::Status(st)) => {
-                assert_eq!(*s, host[i], "solution at sample {due} equals the host's");
+        match (&slot[0].msg, &slot[1].msg, &slot[2].msg) {
+            (Message::Solution(s), Message::Status(st), Message::Alignment(a)) => {
+                assert_eq!(*s, host[i].0, "solution at sample {due} equals the host's");
+                assert_eq!(*a, host[i].1, "alignment at sample {due} equals the host's");
+                if modes.last().map(|m| m.1) != Some(a.mode) {
+                    modes.push((due, a.mode));
+                }
                 if st.imu_overruns > 0 && overrun_seen_at.is_none() {
                     overrun_seen_at = Some(due);
                 }
                 assert!(st.telemetry_dropped == 0 && st.control_overruns == 0);
             }
-            other => panic!("frame pair {i}: {other:?}"),
+            other => panic!("frame slot {i}: {other:?}"),
         }
     }
+    // The transitions fall on telemetry samples (120 s and 420 s are whole seconds), so the
+    // frame at each one already reports the new mode.
+    let rate = scenario::IMU_RATE_HZ;
+    let coarse_end = (scenario::COARSE_S as u32) * rate;
+    let fine_end = ((scenario::COARSE_S + scenario::FINE_S) as u32) * rate;
+    assert_eq!(
+        modes,
+        vec![
+            (every, AlignMode::CoarseAlign),
+            (coarse_end, AlignMode::FineAlign),
+            (fine_end, AlignMode::Navigate)
+        ]
+    );
     // The overrun is in the first status frame after it, and that frame is on time.
     let first = overrun_seen_at.expect("the injected overrun is reported");
     assert!(first > scenario::OVERRUN_AT_SAMPLE && first - scenario::OVERRUN_AT_SAMPLE <= every);

@@ -6,3 +6,4 @@ pub mod imu;
 pub mod mutate;
 pub mod scenario;
 pub mod telemetry;
+pub mod uplink;

@@ -280,10 +280,11 @@ fn main() -> ExitCode {
                 return ExitCode::FAILURE;
             }
             println!(
-                "{input}: {} frames ({} solutions, {} status), {} refused, {} lost; max dpos {:.3} m -> {}",
+                "{input}: {} frames ({} solutions, {} status, {} alignment), {} refused, {} lost; max dpos {:.3} m -> {}",
                 sum.frames,
                 sum.solutions,
                 sum.status_frames,
+                sum.alignment_frames,
                 sum.bad_frames.iter().map(|(_, n)| n).sum::<u64>(),
                 sum.lost_frames,
                 sum.max_abs.dpos_m,

@@ -1,6 +1,8 @@
 //! Frame ⇄ bytes: postcard, CRC-32, COBS, delimiter.
 
 use crc::{Crc, CRC_32_ISO_HDLC};
+use serde::de::DeserializeOwned;
+use serde::Serialize;
 
 use crate::cobs::{self, CobsError};
 use crate::frame::{Frame, MAX_PAYLOAD_LEN, MAX_WIRE_LEN};
@@ -50,15 +52,25 @@ pub enum WriteError<E> {
 
 /// Encodes `frame` into `out`, delimiter included; returns the bytes to send.
 pub fn encode<'a>(frame: &Frame, out: &'a mut [u8; MAX_WIRE_LEN]) -> Result<&'a [u8], EncodeError> {
+    encode_any(frame, out, MAX_PAYLOAD_LEN)
+}
+
+/// The framing of any message (telemetry or uplink): postcard into at most `max_payload`
+/// bytes, CRC-32, COBS into `out`, delimiter.
+pub(crate) fn encode_any<'a, T: Serialize>(
+    msg: &T,
+    out: &'a mut [u8],
+    max_payload: usize,
+) -> Result<&'a [u8], EncodeError> {
     let mut raw = [0u8; MAX_PAYLOAD_LEN + CRC_LEN];
-    let (payload, crc_room) = raw.split_at_mut(MAX_PAYLOAD_LEN);
-    let n = postcard::to_slice(frame, payload)
+    let (payload, _) = raw.split_at_mut(max_payload.min(MAX_PAYLOAD_LEN));
+    let n = postcard::to_slice(msg, payload)
         .map_err(|_| EncodeError::PayloadTooLong)?
         .len();
-    let crc = CRC32.checksum(payload.get(..n).ok_or(EncodeError::PayloadTooLong)?);
-    crc_room.copy_from_slice(&crc.to_le_bytes());
-    // Payload and CRC contiguous: move the CRC down behind the payload.
-    raw.copy_within(MAX_PAYLOAD_LEN.., n);
+    let crc = CRC32.checksum(raw.get(..n).ok_or(EncodeError::PayloadTooLong)?);
+    raw.get_mut(n..n + CRC_LEN)
+        .ok_or(EncodeError::PayloadTooLong)?
+        .copy_from_slice(&crc.to_le_bytes());
     let body = raw.get(..n + CRC_LEN).ok_or(EncodeError::PayloadTooLong)?;
     let len = cobs::encode(body, out).ok_or(EncodeError::PayloadTooLong)?;
     *out.get_mut(len).ok_or(EncodeError::PayloadTooLong)? = 0;
@@ -78,12 +90,24 @@ pub fn write_frame<W: embedded_io::Write>(
 
 /// Decodes one frame from its COBS body; a trailing 0x00 delimiter is accepted.
 pub fn decode(wire: &[u8]) -> Result<Frame, DecodeError> {
+    decode_any(wire, MAX_PAYLOAD_LEN)
+}
+
+/// The inverse of [`encode_any`]: a body decoding to more than `max_payload` bytes and a
+/// CRC is [`DecodeError::TooLong`].
+pub(crate) fn decode_any<T: DeserializeOwned>(
+    wire: &[u8],
+    max_payload: usize,
+) -> Result<T, DecodeError> {
     let body = match wire.split_last() {
         Some((0, rest)) => rest,
         _ => wire,
     };
     let mut raw = [0u8; MAX_PAYLOAD_LEN + CRC_LEN];
-    let n = cobs::decode(body, &mut raw).map_err(|e| match e {
+    let room = raw
+        .get_mut(..max_payload.min(MAX_PAYLOAD_LEN) + CRC_LEN)
+        .ok_or(DecodeError::TooLong)?;
+    let n = cobs::decode(body, room).map_err(|e| match e {
         CobsError::Malformed => DecodeError::Cobs,
         CobsError::Overflow => DecodeError::TooLong,
     })?;
@@ -100,7 +124,7 @@ pub fn decode(wire: &[u8]) -> Result<Frame, DecodeError> {
         return Err(DecodeError::Crc { received, computed });
     }
     let (frame, rest) =
-        postcard::take_from_bytes::<Frame>(payload).map_err(|_| DecodeError::Payload)?;
+        postcard::take_from_bytes::<T>(payload).map_err(|_| DecodeError::Payload)?;
     if !rest.is_empty() {
         return Err(DecodeError::TrailingBytes);
     }

@@ -1,6 +1,8 @@
 //! What the firmware sends: the frame and its messages.
 
+use rins_core::attitude::Euler;
 use rins_core::ins::Solution;
+use rins_core::navigator::{Mode, NavigatorReport};
 use rins_core::turntable::TableMode;
 use serde::{Deserialize, Serialize};
 
@@ -30,6 +32,103 @@ pub enum Message {
     Solution(Solution),
     /// The real-time loop's health.
     Status(StatusReport),
+    /// The navigator's mode, alignment quality (σ's from the filter's P) and sensor
+    /// estimates.
+    Alignment(AlignmentReport),
+}
+
+/// The navigator's mode on the wire (rins-core's [`Mode`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum AlignMode {
+    /// Coarse alignment (no filter yet).
+    CoarseAlign,
+    /// Fine alignment: the filter with the base's measurements.
+    FineAlign,
+    /// Free navigation.
+    Navigate,
+}
+
+impl From<Mode> for AlignMode {
+    fn from(m: Mode) -> Self {
+        match m {
+            Mode::CoarseAlign => Self::CoarseAlign,
+            Mode::FineAlign => Self::FineAlign,
+            Mode::Navigate => Self::Navigate,
+        }
+    }
+}
+
+/// The navigator's measurement counters (rins-core's `Counters`) and the refusals the
+/// firmware counted.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct AlignmentCounters {
+    /// Zero-velocity updates applied.
+    pub zero_velocity_accepted: u32,
+    /// Zero-velocity updates refused by the χ² gate.
+    pub zero_velocity_rejected: u32,
+    /// Position updates applied.
+    pub position_accepted: u32,
+    /// Position updates refused by the χ² gate.
+    pub position_rejected: u32,
+    /// Filter propagation steps.
+    pub filter_steps: u32,
+    /// Coarse solutions refused.
+    pub coarse_refused: u32,
+    /// Navigator steps the firmware saw refused (coarse or filter).
+    pub navigator_refused: u32,
+}
+
+/// A snapshot of the navigator (rins-core's [`NavigatorReport`]), every f64 as computed.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AlignmentReport {
+    /// Mode.
+    pub mode: AlignMode,
+    /// Navigator time (s since power-on).
+    pub time_s: f64,
+    /// Body attitude (meaningless during coarse alignment).
+    pub attitude_b: Euler,
+    /// σ of the level misalignments φ_E, φ_N (rad); `None` before the filter runs.
+    pub sigma_level_rad: Option<[f64; 2]>,
+    /// σ of the heading misalignment φ_U (rad).
+    pub sigma_heading_rad: Option<f64>,
+    /// Gyro drift estimate ε̂ in s (rad/s), as applied.
+    pub drift_s_rad_per_s: [f64; 3],
+    /// Accelerometer bias estimate ∇̂ in s (m/s²), as applied.
+    pub bias_s_m_per_s2: [f64; 3],
+    /// σ of the remaining drift per axis of s (rad/s).
+    pub sigma_drift_s_rad_per_s: Option<[f64; 3]>,
+    /// σ of the remaining bias per axis of s (m/s²).
+    pub sigma_bias_s_m_per_s2: Option<[f64; 3]>,
+    /// Counters.
+    pub counters: AlignmentCounters,
+}
+
+impl AlignmentReport {
+    /// The report of `r`, with the firmware's count of refused navigator steps.
+    pub fn from_navigator(r: &NavigatorReport, navigator_refused: u32) -> Self {
+        let c = r.counters;
+        Self {
+            mode: r.mode.into(),
+            time_s: r.time_s,
+            attitude_b: r.attitude_b,
+            sigma_level_rad: r.sigma_level_rad,
+            sigma_heading_rad: r.sigma_heading_rad,
+            drift_s_rad_per_s: r.drift_s_rad_per_s,
+            bias_s_m_per_s2: r.bias_s_m_per_s2,
+            sigma_drift_s_rad_per_s: r.sigma_drift_s_rad_per_s,
+            sigma_bias_s_m_per_s2: r.sigma_bias_s_m_per_s2,
+            counters: AlignmentCounters {
+                zero_velocity_accepted: c.zero_velocity_accepted,
+                zero_velocity_rejected: c.zero_velocity_rejected,
+                position_accepted: c.position_accepted,
+                position_rejected: c.position_rejected,
+                filter_steps: c.filter_steps,
+                coarse_refused: c.coarse_refused,
+                navigator_refused,
+            },
+        }
+    }
 }
 
 /// Health of the real-time loop since start: every counter saturates, never wraps.

@@ -8,7 +8,11 @@
 //!
 //! - [`Frame`] carries a frame counter and a [`Message`]: a navigation [`Solution`]
 //!   (rins-core's own type, so the host decodes exactly what the target computed) or a
-//!   [`StatusReport`] of the real-time loop (overruns, driver errors, table mode).
+//!   [`StatusReport`] of the real-time loop (overruns, driver errors, table mode), or an
+//!   [`AlignmentReport`] of the navigator (mode, σ's from the filter, drift and bias
+//!   estimates, measurement counters).
+//! - The receive side ([`uplink`]) uses the same framing for [`UplinkFrame`]s: the boot
+//!   position ([`Uplink::SetPosition`]) and position fixes ([`Uplink::PositionFix`]).
 //! - COBS removes every zero byte from the body, so `0x00` delimits frames and a receiver
 //!   that joins mid-stream resynchronises at the next zero.
 //! - The CRC is over the postcard bytes; a flipped bit gives [`DecodeError::Crc`], not a
@@ -36,7 +40,15 @@ pub mod cobs;
 mod codec;
 mod frame;
 mod splitter;
+pub mod uplink;
 
 pub use codec::{decode, encode, write_frame, DecodeError, EncodeError, WriteError};
-pub use frame::{Frame, Message, StatusReport, MAX_PAYLOAD_LEN, MAX_WIRE_LEN};
+pub use frame::{
+    AlignMode, AlignmentCounters, AlignmentReport, Frame, Message, StatusReport, MAX_PAYLOAD_LEN,
+    MAX_WIRE_LEN,
+};
 pub use splitter::FrameSplitter;
+pub use uplink::{
+    decode_uplink, encode_uplink, Uplink, UplinkError, UplinkFrame, UplinkSplitter,
+    MAX_UPLINK_PAYLOAD_LEN, MAX_UPLINK_WIRE_LEN,
+};

@@ -115,3 +115,39 @@ fn a_stream_resynchronises_after_garbage() {
     let good: Vec<Frame> = out[1..].iter().map(|r| r.unwrap()).collect();
     assert_eq!(good, frames);
 }
+
+#[test]
+fn the_longest_alignment_frame_round_trips_and_fits() {
+    use rins_telemetry::{AlignMode, MAX_PAYLOAD_LEN};
+    for mode in [
+        AlignMode::CoarseAlign,
+        AlignMode::FineAlign,
+        AlignMode::Navigate,
+    ] {
+        let f = Frame {
+            seq: u32::MAX,
+            sample: u32::MAX,
+            msg: Message::Alignment(common::alignment(mode)),
+        };
+        let mut payload = [0u8; MAX_PAYLOAD_LEN];
+        let n = postcard::to_slice(&f, &mut payload).unwrap().len();
+        assert!(n <= MAX_PAYLOAD_LEN, "{n}");
+        let mut buf = [0u8; MAX_WIRE_LEN];
+        let wire = encode(&f, &mut buf).unwrap().to_vec();
+        assert_eq!(decode(&wire).unwrap(), f);
+    }
+    // Before the filter runs the σ's are absent, and that round-trips too.
+    let mut a = common::alignment(AlignMode::CoarseAlign);
+    a.sigma_level_rad = None;
+    a.sigma_heading_rad = None;
+    a.sigma_drift_s_rad_per_s = None;
+    a.sigma_bias_s_m_per_s2 = None;
+    let f = Frame {
+        seq: 0,
+        sample: 200,
+        msg: Message::Alignment(a),
+    };
+    let mut buf = [0u8; MAX_WIRE_LEN];
+    let wire = encode(&f, &mut buf).unwrap().to_vec();
+    assert_eq!(decode(&wire).unwrap(), f);
+}

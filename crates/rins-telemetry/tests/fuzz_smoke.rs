@@ -11,9 +11,9 @@ mod mutate;
 mod telemetry;
 
 use rins_core::turntable::{TableFault, TableMode};
-use rins_telemetry::{Frame, Message, StatusReport, MAX_PAYLOAD_LEN};
+use rins_telemetry::{AlignMode, Frame, Message, StatusReport, MAX_PAYLOAD_LEN};
 
-/// Frames covering both messages, short and long varints, and the None/Some options.
+/// Frames covering the three messages, short and long varints, and the None/Some options.
 fn frames() -> Vec<Frame> {
     let solution = common::solution();
     let mut out = Vec::new();
@@ -41,6 +41,16 @@ fn frames() -> Vec<Frame> {
                 table_faults: i as u32,
                 ..StatusReport::default()
             }),
+        });
+        let mode = [
+            AlignMode::CoarseAlign,
+            AlignMode::FineAlign,
+            AlignMode::Navigate,
+        ][i % 3];
+        out.push(Frame {
+            seq,
+            sample: seq ^ 0x5555,
+            msg: Message::Alignment(common::alignment(mode)),
         });
     }
     out

@@ -3,6 +3,8 @@
 //! It calls exactly what the IMU task calls, in the same order, on the same simulated parts.
 
 use rins_core::ins::Solution;
+use rins_core::navigator::NavigatorReport;
+use rins_telemetry::AlignmentReport;
 
 use super::nav::{NavCounters, NavLoop};
 use super::scenario;
@@ -12,9 +14,22 @@ use crate::sim::encoder::SimEncoder;
 use crate::sim::imu::SimImu;
 use crate::sim::SimClock;
 
+/// What the host run ends with.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Replay {
+    /// The final solution.
+    pub solution: Solution,
+    /// The navigation path's counters.
+    pub counters: NavCounters,
+    /// The navigator's report at the end (what the last alignment frame carries).
+    pub alignment: AlignmentReport,
+    /// The navigator's snapshot at the end of fine alignment.
+    pub fine_end: Option<NavigatorReport>,
+}
+
 /// Runs every sample of the scenario; `None` if a configuration is refused (it is not).
-/// `on_sample(k, solution)` is called after sample k with the solution at that point.
-pub fn run(mut on_sample: impl FnMut(u32, &Solution)) -> Option<(Solution, NavCounters)> {
+/// `on_sample(k, nav)` is called after sample k with the navigation path at that point.
+pub fn run(mut on_sample: impl FnMut(u32, &NavLoop)) -> Option<Replay> {
     let clock = SimClock::new();
     let truth = scenario::truth();
     let mut imu = Imu::new(
@@ -23,10 +38,15 @@ pub fn run(mut on_sample: impl FnMut(u32, &Solution)) -> Option<(Solution, NavCo
     );
     imu.init(scenario::imu_config()).ok()?;
     let mut encoder = Encoder::new(SimEncoder::new(truth, &clock), scenario::encoder_config());
-    let mut nav = NavLoop::new(scenario::ins()?, 0.0);
+    let mut nav = NavLoop::new(scenario::navigator_config()).ok()?;
     for k in 0..scenario::TOTAL_SAMPLES {
         nav.on_sample(&mut imu, || encoder.read_angle_rad());
-        on_sample(k, &nav.solution());
+        on_sample(k, &nav);
     }
-    Some((nav.solution(), nav.counters()))
+    Some(Replay {
+        solution: nav.solution(),
+        counters: nav.counters(),
+        alignment: nav.alignment_report(),
+        fine_end: nav.fine_end(),
+    })
 }

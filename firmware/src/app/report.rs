@@ -4,7 +4,9 @@
 use core::fmt::{self, Write};
 use rins_core::ins::Solution;
 
-use super::selfcheck::NavErrors;
+use rins_core::navigator::NavigatorReport;
+
+use super::selfcheck::{AlignErrors, NavErrors};
 
 /// Prefix of the final-solution line.
 pub const FINAL_PREFIX: &str = "RINS-FINAL";
@@ -33,6 +35,44 @@ pub fn write_final(w: &mut impl Write, sol: &Solution) -> fmt::Result {
         write!(w, " {name}={:016x}", v.to_bits())?;
     }
     Ok(())
+}
+
+/// Prefix of the end-of-fine-alignment line.
+pub const ALIGN_PREFIX: &str = "RINS-ALIGN";
+
+/// Writes the navigator's snapshot at the end of fine alignment, every f64 as its bits:
+/// `RINS-ALIGN time_s=… yaw=… pitch=… roll=… sigma_heading=… drift_x=… … bias_z=…`.
+pub fn write_align(w: &mut impl Write, r: &NavigatorReport) -> fmt::Result {
+    write!(w, "{ALIGN_PREFIX}")?;
+    let [dx, dy, dz] = r.drift_s_rad_per_s;
+    let [bx, by, bz] = r.bias_s_m_per_s2;
+    let fields = [
+        ("time_s", r.time_s),
+        ("yaw", r.attitude_b.yaw_rad),
+        ("pitch", r.attitude_b.pitch_rad),
+        ("roll", r.attitude_b.roll_rad),
+        ("sigma_heading", r.sigma_heading_rad.unwrap_or(f64::NAN)),
+        ("drift_x", dx),
+        ("drift_y", dy),
+        ("drift_z", dz),
+        ("bias_x", bx),
+        ("bias_y", by),
+        ("bias_z", bz),
+    ];
+    for (name, v) in fields {
+        write!(w, " {name}={:016x}", v.to_bits())?;
+    }
+    Ok(())
+}
+
+/// Writes the alignment errors: `RINS-ALIGN-ERRORS heading_arcsec=… pitch_arcsec=… …`.
+pub fn write_align_errors(w: &mut impl Write, a: &AlignErrors) -> fmt::Result {
+    write!(
+        w,
+        "RINS-ALIGN-ERRORS t_s={} heading_arcsec={:e} pitch_arcsec={:e} roll_arcsec={:e} \
+         sigma_heading_arcsec={:e}",
+        a.time_s, a.heading_arcsec, a.pitch_arcsec, a.roll_arcsec, a.sigma_heading_arcsec
+    )
 }
 
 /// Writes the errors: `RINS-ERRORS position_m=… velocity_m_per_s=… attitude_arcsec=…`.

@@ -1,9 +1,17 @@
 //! The QEMU scenario: 10 minutes at rest at the paper's site, the IMU turning at 5 °/s about
 //! the tilted axis U = (−1, 0, 1)/√2, with a few faults injected to show the loop carries on.
+//!
+//! The navigation is **not** told the attitude: the navigator starts from a yaw guess of
+//! 0 (the body is at yaw 37°), aligns coarsely for [`COARSE_S`] (static double vector, each
+//! sample turned into b by the encoder), then finely for [`FINE_S`] (the 15-state filter with
+//! zero-velocity updates at 2 Hz), then navigates freely for the rest of the run.
 
 use core::f64::consts::FRAC_1_SQRT_2;
 use rins_core::attitude::Euler;
+use rins_core::filter::FilterConfig;
 use rins_core::ins::{InitialState, Ins, InsConfig};
+use rins_core::navigator::{Base, NavigatorConfig};
+use rins_core::strapdown::Vertical;
 use rins_core::turntable::{ControllerConfig, Schedule, TableController};
 
 use crate::drivers::encoder::EncoderConfig;
@@ -59,12 +67,25 @@ const fn parse_rate(s: Option<&str>) -> u32 {
 /// Table axis U in b.
 pub const TABLE_AXIS_B: [f64; 3] = [-FRAC_1_SQRT_2, 0.0, FRAC_1_SQRT_2];
 
-/// Body attitude: pitch 1°, roll −2°, yaw 30°.
+/// True body yaw (deg): the navigator is not told it.
+pub const TRUE_YAW_DEG: f64 = 37.0;
+/// The navigator's yaw guess before the coarse solution (deg).
+pub const YAW_GUESS_DEG: f64 = 0.0;
+/// Coarse alignment span (s).
+pub const COARSE_S: f64 = 120.0;
+/// Fine alignment span (s); free navigation follows until [`DURATION_S`].
+pub const FINE_S: f64 = 300.0;
+/// Filter step (s): 2 Hz, 100 samples at 200 Hz.
+pub const FILTER_PERIOD_S: f64 = 0.5;
+/// σ of the zero-velocity measurement (m/s).
+pub const ZERO_VELOCITY_SIGMA_M_PER_S: f64 = 1e-3;
+
+/// True body attitude (the simulated plant's): pitch 1°, roll −2°, yaw 37°.
 pub fn attitude_b() -> Euler {
     Euler {
         pitch_rad: 1f64.to_radians(),
         roll_rad: (-2f64).to_radians(),
-        yaw_rad: 30f64.to_radians(),
+        yaw_rad: TRUE_YAW_DEG.to_radians(),
     }
 }
 
@@ -97,9 +118,39 @@ pub fn initial_state() -> InitialState {
     }
 }
 
-/// The navigation loop, or `None` if the core refuses the configuration (it does not).
+/// A loop started from the true state (the bench's; the application aligns with
+/// [`navigator`]), or `None` if the core refuses the configuration (it does not).
 pub fn ins() -> Option<Ins> {
     Ins::new(ins_config(), initial_state()).ok()
+}
+
+/// The navigator's configuration: the known position (the site), the encoder angle at
+/// power-on, a static base, and an attitude guess that is only the yaw [`YAW_GUESS_DEG`],
+/// level: nothing of the true attitude. The filter's priors are the core's defaults (level
+/// 1 mrad, heading 1°, drift 0.005 °/h, bias 50 µg, ARW 0.002 °/√h, VRW 20 µg/√Hz): the plant's
+/// sensors are perfect, so these only set how much the filter would trust a correction.
+pub fn navigator_config() -> NavigatorConfig {
+    let (lat, lon, h) = SITE_DEG_DEG_M;
+    let ins = ins_config();
+    let mut cfg = NavigatorConfig::at(lat.to_radians(), lon.to_radians(), h);
+    cfg.ins = ins;
+    cfg.attitude_guess = Euler {
+        yaw_rad: YAW_GUESS_DEG.to_radians(),
+        ..Euler::default()
+    };
+    cfg.table_angle_rad = 0.0;
+    cfg.base = Base::Static {
+        zero_velocity_sigma_m_per_s: ZERO_VELOCITY_SIGMA_M_PER_S,
+    };
+    cfg.coarse_s = COARSE_S;
+    cfg.fine_s = FINE_S;
+    cfg.heading_sigma_done_rad = None;
+    cfg.filter_period_s = FILTER_PERIOD_S;
+    cfg.filter = FilterConfig {
+        vertical_hold: matches!(ins.vertical, Vertical::Hold),
+        ..FilterConfig::default()
+    };
+    cfg
 }
 
 /// The truth.

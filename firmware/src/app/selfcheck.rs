@@ -1,20 +1,80 @@
 //! The self-check at the end of the QEMU run: navigation errors against the truth, and the
 //! real-time counters against what the scenario injected.
 
-use rins_core::attitude::{dcm_from_euler, quat_from_dcm, rotvec_from_quat};
+use rins_core::attitude::{dcm_from_euler, quat_from_dcm, rotvec_from_quat, Euler};
 use rins_core::earth::radii_m;
 use rins_core::ins::Solution;
+use rins_core::navigator::NavigatorReport;
 use rins_core::turntable::TableMode;
-use rins_telemetry::StatusReport;
+use rins_telemetry::{AlignMode, AlignmentReport, StatusReport};
 
 use super::scenario;
 
-/// Bounds (perfect sensors, 10 minutes; the IMU and encoder LSBs are the only errors).
+// The bounds. The plant's sensors are perfect: the only errors are the IMU's LSBs (Δθ 2⁻³³ rad,
+// Δv 2⁻²⁷ m/s, each with its remainder carried, so the sum over any span is off by at most one
+// LSB) and the encoder's (2π/2²⁴, ≈ 0.08″, not accumulated). Over the 120 s coarse span one Δθ
+// LSB is 1e-12 rad/s of mean Earth rate against its horizontal part Ω·cos L = 5.6e-5 rad/s: a
+// heading error of 2e-8 rad (0.004″); one Δv LSB is 6e-11 m/s² against g: 6e-12 rad of level.
+// The filter sees zero-velocity innovations at the level of the loop's own round-off, so it
+// keeps that solution (its priors' bias and drift would permit the classical limits, 10″ of
+// level and 1.3′ of heading, but nothing in the data pulls it there).
+
+/// Bound on the heading error at the end of fine alignment (arcsec). Measured 0.020″ (pitch
+/// −0.019″, roll 0.0003″): above the 0.004″ of the IMU LSBs, the rest being the encoder's
+/// 0.08″ quantum in turning each sample into b and the loop's round-off. 1″ is 50× that,
+/// and 5000× below the 1.3′ a 50 µg / 0.005 °/h sensor would allow.
+pub const MAX_ALIGN_HEADING_ERROR_ARCSEC: f64 = 1.0;
+/// Bound on the level (pitch, roll) errors at the end of fine alignment (arcsec).
+pub const MAX_ALIGN_LEVEL_ERROR_ARCSEC: f64 = 1.0;
+/// Bound on the final horizontal position error (m): 180 s of free navigation after the
+/// alignment; a 1″ tilt would give g·φ·t²/2 = 0.8 m, so a bound of 1 m still fails a coarse
+/// solution that is off by more than about 1″ of level.
 pub const MAX_POSITION_ERROR_M: f64 = 1.0;
-/// Bound on the velocity error (m/s).
+/// Bound on the velocity error (m/s): g·φ·t at 1″ over 180 s is 8.5e-3 m/s; 1e-3 m/s.
 pub const MAX_VELOCITY_ERROR_M_PER_S: f64 = 1e-3;
-/// Bound on the body attitude error (arcsec).
+/// Bound on the final body attitude error (arcsec): the alignment bounds plus what 180 s of
+/// navigation on perfect sensors adds (nothing above round-off).
 pub const MAX_ATTITUDE_ERROR_ARCSEC: f64 = 5.0;
+
+const ARCSEC_PER_RAD: f64 = 180.0 / core::f64::consts::PI * 3600.0;
+
+/// Alignment errors at the end of fine alignment, computed − true.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AlignErrors {
+    /// Navigator time at the transition to Navigate (s).
+    pub time_s: f64,
+    /// Heading (yaw) error, wrapped to ±180° (arcsec).
+    pub heading_arcsec: f64,
+    /// Pitch error (arcsec).
+    pub pitch_arcsec: f64,
+    /// Roll error (arcsec).
+    pub roll_arcsec: f64,
+    /// The filter's σ of the heading then (arcsec; 0 if it had none).
+    pub sigma_heading_arcsec: f64,
+}
+
+fn wrap_pi(x: f64) -> f64 {
+    let two_pi = 2.0 * core::f64::consts::PI;
+    let y = x - two_pi * libm::round(x / two_pi);
+    if y <= -core::f64::consts::PI {
+        y + two_pi
+    } else {
+        y
+    }
+}
+
+/// Errors of the body attitude in `report` against the scenario's truth.
+pub fn align_errors(report: &NavigatorReport) -> AlignErrors {
+    let t: Euler = scenario::attitude_b();
+    let a = &report.attitude_b;
+    AlignErrors {
+        time_s: report.time_s,
+        heading_arcsec: wrap_pi(a.yaw_rad - t.yaw_rad) * ARCSEC_PER_RAD,
+        pitch_arcsec: (a.pitch_rad - t.pitch_rad) * ARCSEC_PER_RAD,
+        roll_arcsec: (a.roll_rad - t.roll_rad) * ARCSEC_PER_RAD,
+        sigma_heading_arcsec: report.sigma_heading_rad.unwrap_or(0.0) * ARCSEC_PER_RAD,
+    }
+}
 
 /// Final errors, computed − true.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -41,7 +101,7 @@ pub fn nav_errors(sol: &Solution) -> NavErrors {
     NavErrors {
         position_m: libm::sqrt(dn * dn + de * de),
         velocity_m_per_s: libm::sqrt(ve * ve + vn * vn + vu * vu),
-        attitude_arcsec: rotvec_from_quat(&q_err).norm() * (180.0 / core::f64::consts::PI * 3600.0),
+        attitude_arcsec: rotvec_from_quat(&q_err).norm() * ARCSEC_PER_RAD,
     }
 }
 
@@ -50,6 +110,9 @@ pub fn nav_errors(sol: &Solution) -> NavErrors {
 pub enum CheckFailure {
     /// Not every sample was processed.
     Samples,
+    /// The alignment did not end, a navigator step was refused, or the heading or level at
+    /// the end of fine alignment is beyond its bound.
+    Alignment,
     /// Position, velocity or attitude beyond its bound.
     Navigation,
     /// The injected IMU faults were not each counted once.
@@ -60,6 +123,39 @@ pub enum CheckFailure {
     Telemetry,
     /// The table controller left its schedule.
     Table,
+}
+
+/// Checks the alignment from the navigator's report at the end of the run (`end`) and the
+/// errors at the end of fine alignment: it ended on time (in Navigate at the end), no coarse
+/// solution or navigator step was refused, every zero-velocity update was taken, and the
+/// attitude at the end of fine alignment is within its bounds.
+pub fn check_alignment(
+    end: &AlignmentReport,
+    fine_end: Option<&AlignErrors>,
+) -> Result<(), CheckFailure> {
+    let Some(a) = fine_end else {
+        return Err(CheckFailure::Alignment);
+    };
+    let expected_end_s = scenario::COARSE_S + scenario::FINE_S;
+    // One zero-velocity update per filter step of fine alignment, none refused by the χ²
+    // gate (perfect sensors: the innovations are round-off).
+    let zv_steps = libm::round(scenario::FINE_S / scenario::FILTER_PERIOD_S) as u32;
+    let c = &end.counters;
+    // False for NaN: a non-finite error fails.
+    let within = |x: f64, bound: f64| libm::fabs(x) < bound;
+    if end.mode != AlignMode::Navigate
+        || c.navigator_refused != 0
+        || c.coarse_refused != 0
+        || c.zero_velocity_accepted != zv_steps
+        || c.zero_velocity_rejected != 0
+        || libm::fabs(a.time_s - expected_end_s) > 1e-6
+        || !within(a.heading_arcsec, MAX_ALIGN_HEADING_ERROR_ARCSEC)
+        || !within(a.pitch_arcsec, MAX_ALIGN_LEVEL_ERROR_ARCSEC)
+        || !within(a.roll_arcsec, MAX_ALIGN_LEVEL_ERROR_ARCSEC)
+    {
+        return Err(CheckFailure::Alignment);
+    }
+    Ok(())
 }
 
 /// Checks the run; the first failed condition, if any.

@@ -14,6 +14,7 @@ fn main() {}
 mod bench {
     use core::hint::black_box;
     use cortex_m_rt::entry;
+    use rins_core::filter::{Correction, Eskf, FilterConfig, FilterError, Propagation, Update};
     use rins_core::motor::{MotorDriver, MotorStatus, TableCommand};
     use rins_core::sensors::{ImuSample, ImuSensor};
     use rins_core::strapdown::{Mechanisation, Subsamples};
@@ -107,6 +108,44 @@ mod bench {
         defmt::info!("{=str} = {=u32}", name, value);
     }
 
+    /// One filter step of the fine alignment (the navigator's, at its 0.5 s period):
+    /// propagate, a zero-velocity update (vertical hold: E/N), the feedback. Not inlined, so
+    /// the bench times exactly this.
+    #[inline(never)]
+    fn filter_step(
+        f: &mut Eskf,
+        step: &Propagation,
+        v_n: &Vec3,
+    ) -> Result<(Update, Correction), FilterError> {
+        f.propagate(step)?;
+        let u = f.zero_velocity(v_n, 1e-3)?;
+        Ok((u, f.take_correction()))
+    }
+
+    /// Propagation alone, as [`filter_step`].
+    #[inline(never)]
+    fn filter_propagate(f: &mut Eskf, step: &Propagation) -> Result<(), FilterError> {
+        f.propagate(step)
+    }
+
+    /// `FILTER_INPUTS` filter-step inputs 0.5 s apart at 39.95° N: the table turning at
+    /// 5 °/s about the scenario's tilted axis (so `C_s^n` turns), the body at rest
+    /// (f^n ≈ [0, 0, 9.8]).
+    fn filter_inputs() -> [Propagation; FILTER_INPUTS] {
+        let axis = Vec3::new(-1.0, 0.0, 1.0) / core::f64::consts::SQRT_2;
+        let c_bn = rins_core::attitude::rodrigues(&Vec3::z(), 0.52);
+        core::array::from_fn(|k| Propagation {
+            dt_s: 0.5,
+            c_sn_mean: c_bn * rins_core::attitude::rodrigues(&axis, 0.3 + 0.0436 * k as f64),
+            f_n_mean_m_per_s2: Vec3::new(1e-4, -2e-4, 9.8),
+            v_n_m_per_s: Vec3::zeros(),
+            lat_rad: 0.697_28,
+            height_m: 10.0,
+        })
+    }
+
+    const FILTER_INPUTS: usize = 16;
+
     fn halt() -> ! {
         loop {
             cortex_m::asm::wfi();
@@ -193,7 +232,46 @@ mod bench {
         }
         report("controller_tick", mean(sw.elapsed(t0), per_unit_x1000));
 
-        // 4. One IMU burst read and decode (CRC included; the simulated part's own work —
+        // 4. One filter step (propagate + zero-velocity update + take_correction), the
+        //    default configuration (vertical hold), inputs cycling through a turning table;
+        //    P evolves from the prior. Every update must be accepted, or the figure is not
+        //    the step's: the bench fails.
+        let inputs = filter_inputs();
+        let Ok(mut filter) = Eskf::new(&FilterConfig::default(), 0.697_28, 10.0) else {
+            halt()
+        };
+        let v_meas = [Vec3::new(1e-4, -2e-4, 0.0), Vec3::new(-1e-4, 1e-4, 0.0)];
+        let mut accepted = 0u32;
+        let t0 = sw.now();
+        for i in 0..REPS {
+            let k = i as usize;
+            let step = &inputs[k % FILTER_INPUTS];
+            if let Ok((u, c)) = filter_step(&mut filter, black_box(step), &v_meas[k % 2]) {
+                accepted += u32::from(u.is_accepted());
+                black_box(c);
+            }
+        }
+        report("filter_step", mean(sw.elapsed(t0), per_unit_x1000));
+        if accepted != REPS {
+            fail("filter_step_accepted", accepted);
+        }
+
+        // 5. Propagation alone (a fresh filter, the same inputs).
+        let Ok(mut filter) = Eskf::new(&FilterConfig::default(), 0.697_28, 10.0) else {
+            halt()
+        };
+        let mut ok = 0u32;
+        let t0 = sw.now();
+        for i in 0..REPS {
+            let step = &inputs[i as usize % FILTER_INPUTS];
+            ok += u32::from(filter_propagate(&mut filter, black_box(step)).is_ok());
+        }
+        report("filter_propagate", mean(sw.elapsed(t0), per_unit_x1000));
+        if ok != REPS {
+            fail("filter_propagate_ok", ok);
+        }
+
+        // 6. One IMU burst read and decode (CRC included; the simulated part's own work —
         //    the exact increments — is timed with it, so this is an upper bound).
         let t0 = sw.now();
         for _ in 0..REPS {
@@ -206,6 +284,16 @@ mod bench {
         loop {
             cortex_m::asm::wfi();
         }
+    }
+
+    /// Reports a bench that did not time what it claims, and stops (QEMU: exit code 1).
+    fn fail(name: &str, value: u32) -> ! {
+        #[cfg(feature = "qemu")]
+        cortex_m_semihosting::heprintln!("RINS-BENCH-FAIL {}={}", name, value);
+        defmt::error!("{=str} = {=u32}", name, value);
+        #[cfg(feature = "qemu")]
+        cortex_m_semihosting::debug::exit(cortex_m_semihosting::debug::EXIT_FAILURE);
+        halt()
     }
 
     #[cfg(feature = "qemu")]
