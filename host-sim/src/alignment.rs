@@ -9,7 +9,7 @@
 use std::path::Path;
 
 use nalgebra::Vector3;
-use rins_core::attitude::{dcm_from_euler, Euler};
+use rins_core::attitude::{dcm_from_euler, quat_from_dcm, rotvec_from_quat, Euler};
 use rins_core::earth::radii_m;
 use rins_core::filter::{BiasModel, FilterConfig};
 use rins_core::navigator::{Base, Mode, Navigator, NavigatorConfig};
@@ -126,15 +126,12 @@ pub struct AlignRow {
     pub sigma_heading_arcmin: f64,
 }
 
-/// The true misalignment φ of the computed `c_bn` against the truth (rad, n frame).
+/// The true misalignment φ of the computed `c_bn` against the truth (rad, n frame):
+/// `C̃Cᵀ = exp(−[φ×])` (to first order `I − [φ×]`), so φ is minus the rotation vector of C̃Cᵀ;
+/// exact for any size, so the coarse phase's large errors are traced right too.
 pub fn misalignment_n_rad(c_bn: &Mat3, truth: &Euler) -> Vector3<f64> {
-    // C̃Cᵀ = I − [φ×]: φ from the antisymmetric part of I − C̃Cᵀ.
-    let m = Mat3::identity() - c_bn * dcm_from_euler(truth).transpose();
-    Vector3::new(
-        0.5 * (m[(2, 1)] - m[(1, 2)]),
-        0.5 * (m[(0, 2)] - m[(2, 0)]),
-        0.5 * (m[(1, 0)] - m[(0, 1)]),
-    )
+    let m = c_bn * dcm_from_euler(truth).transpose();
+    -rotvec_from_quat(&quat_from_dcm(&m))
 }
 
 fn mode_code(m: Mode) -> u8 {

@@ -565,3 +565,40 @@ fn navigate_mode_takes_gated_position_fixes() {
     let c = nav.counters();
     assert_eq!((c.position_accepted, c.position_rejected), (1, 1));
 }
+
+#[test]
+fn samples_lost_during_coarse_alignment_do_not_bias_it() {
+    // A turning table (tilted axis, 5 °/s) and dropped samples in the coarse span: one
+    // (bridged), two (bridged) and five (lost, the counter rejoined). The sample after each
+    // gap spans more than one period of encoder turn and is left out of the static means;
+    // the coarse solution must stay exact (perfect data) and must not be refused.
+    let t = Truth {
+        axis_b: Vec3::new(-0.857, 0.0, 0.514).normalize(),
+        table_rate_rad_per_s: 5.0 * DEG,
+        table0_rad: 0.3,
+        ..Truth::static_at(LAT, [1.0, -2.0, 37.0])
+    };
+    let mut nav = Navigator::new(config(&t, 60.0, 30.0)).unwrap();
+    let dropped = |k: u64| matches!(k, 1000 | 2000 | 2001 | 3000..=3004);
+    let mut k = 0u64;
+    while nav.mode() == Mode::CoarseAlign {
+        let (s, angle) = t.sample(k);
+        if !dropped(k) {
+            // The sample after the 5-sample gap is refused once (candidate), as documented.
+            match nav.feed(&s, angle) {
+                Ok(_) | Err(NavigatorError::Ins(_)) => {}
+                Err(e) => panic!("sample {k}: {e:?}"),
+            }
+        }
+        k += 1;
+        assert!(k < 100_000);
+    }
+    assert_eq!(nav.counters().coarse_refused, 0);
+    let c = nav.coarse_attitude_b().unwrap();
+    let phi = misalignment(&c, &t.c_bn(0.0));
+    // Perfect data: 1e-9 rad as without the gaps (the dropped samples only shorten the
+    // averages; before the fix the mis-spanned samples gave a 0.087 rad/s "rate" each).
+    assert!(phi.norm() < 1e-9, "{phi:?}");
+    let st = nav.ins().status();
+    assert_eq!((st.filled_samples, st.lost_samples), (3, 6), "{st:?}");
+}

@@ -176,3 +176,49 @@ fn a_refused_update_leaves_the_whole_loop_as_it_was() {
     was.reset_counters();
     assert_eq!(same, was);
 }
+
+#[test]
+fn a_reset_whose_first_samples_are_refused_for_their_data_keeps_the_clock() {
+    // The restarted counter's sample 1 fails its CRC: 0 and 2 are refused candidates of one
+    // chain, and the rejoin at 3 accounts for every period since 0 (bridged up to
+    // max_gap_fill = 2, the rest on the clock).
+    let (clean, _) = run(N, Some);
+    let mut ins = ins();
+    for k in 0..N {
+        let mut s = good(if k >= AT { k - AT } else { k });
+        if k == AT + 1 {
+            s.status = ImuStatus(ImuStatus::CRC_ERROR);
+        }
+        let _ = ins.feed_sample(&s, 0.0);
+    }
+    let st = ins.solution().status;
+    assert_eq!(st.filled_samples + st.lost_samples, 3, "{st:?}");
+    assert!(
+        (ins.time_s() - clean.time_s()).abs() < 1e-9,
+        "{} vs {}",
+        ins.time_s(),
+        clean.time_s()
+    );
+}
+
+#[test]
+fn stale_frames_re_read_are_refused_not_taken_for_a_reset() {
+    // …, 9, 10, then frames 5 and 6 read again, then 11, 12: the stale pair is refused (it is
+    // only 5 behind, far less than a reset), nothing is integrated twice and the clock holds.
+    let stream: Vec<u32> = (0..11).chain([5, 6]).chain(11..100).collect();
+    let mut ins = ins();
+    let mut refused = Vec::new();
+    for s in &stream {
+        if let Err(e) = ins.feed_sample(&good(*s), 0.0) {
+            refused.push(e);
+        }
+    }
+    assert_eq!(refused.len(), 2, "{refused:?}");
+    assert!(refused
+        .iter()
+        .all(|e| matches!(e, InsError::OutOfOrder { .. })));
+    let (clean, _) = run(100, Some);
+    assert_eq!(ins.time_s(), clean.time_s());
+    assert_eq!(ins.nav(), clean.nav());
+    assert!(!ins.solution().status.is_degraded() || ins.solution().status.filled_samples == 0);
+}

@@ -156,18 +156,24 @@ impl Eskf {
     /// The caller applies them: `Ins::apply_correction(&phi_n, &dv_n, &dpos)`, and
     /// `Ins::set_sensor_compensation(ε̂ + δε, ∇̂ + δ∇)`.
     pub fn take_correction(&mut self) -> Correction {
+        let c = self.correction();
+        self.drift_total_s_rad_per_s += c.d_drift_s_rad_per_s;
+        self.bias_total_s_m_per_s2 += c.d_bias_s_m_per_s2;
+        self.x = Vec15::zeros();
+        c
+    }
+
+    /// The correction [`Self::take_correction`] would return, without zeroing anything: a
+    /// caller that may fail to apply it reads it first and takes it once applied.
+    pub fn correction(&self) -> Correction {
         let v3 = |i: usize| Vec3::from(self.x.fixed_rows::<3>(i).into_owned());
-        let c = Correction {
+        Correction {
             phi_n_rad: v3(PHI),
             dv_n_m_per_s: v3(VEL),
             dpos_rad_rad_m: v3(POS),
             d_drift_s_rad_per_s: v3(DRIFT),
             d_bias_s_m_per_s2: v3(BIAS),
-        };
-        self.drift_total_s_rad_per_s += c.d_drift_s_rad_per_s;
-        self.bias_total_s_m_per_s2 += c.d_bias_s_m_per_s2;
-        self.x = Vec15::zeros();
-        c
+        }
     }
 
     /// The error state x (computed − true; zero right after [`Self::take_correction`]).

@@ -118,13 +118,21 @@ pub enum SeqVerdict {
 /// and never moves the counter or the clock; a counter reset or a long gap is rejoined at
 /// the second sample of the new count. Forward of the last accepted number by d < 2³¹ the
 /// rejoin is a gap of d periods (put on the clock); behind it, a reset: the counter restarted
-/// with no time lost, and only the candidate's period is missing (bridged when
-/// `max_gap_fill` ≥ 1).
+/// with no time lost. A number less than [`STALE_WINDOW`] behind is a stale re-read or a late
+/// delivery, never a reset: refused, not a candidate. Candidates that follow each other within
+/// the bridging window (the restarted counter's first samples, some refused for their data)
+/// form one chain, and the reset's rejoin counts every period since the chain's first number:
+/// up to `max_gap_fill` of them bridged, the rest put on the clock.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct SequenceTracker {
     last: Option<u32>,
-    candidate: Option<u32>,
+    /// The refused candidate and the first number of its chain.
+    candidate: Option<(u32, u32)>,
 }
+
+/// Numbers this close behind the last accepted one are stale (a re-read frame, a late
+/// delivery), not a counter reset: 256 samples, 1.3 s at 200 Hz.
+pub const STALE_WINDOW: u32 = 256;
 
 impl SequenceTracker {
     /// Judges `seq` without recording it: the verdict and the tracker to keep if the sample
@@ -150,7 +158,7 @@ impl SequenceTracker {
             };
             return (verdict, Self::at(seq));
         }
-        if let Some(c) = self.candidate {
+        if let Some((c, first)) = self.candidate {
             if seq == c.wrapping_add(1) {
                 let d = c.wrapping_sub(last);
                 let verdict = if d <= u32::MAX / 2 {
@@ -158,15 +166,13 @@ impl SequenceTracker {
                         lost: d,
                         missing: 0,
                     }
-                } else if max_gap_fill >= 1 {
-                    SeqVerdict::Rejoin {
-                        lost: 0,
-                        missing: 1,
-                    }
                 } else {
+                    // A reset: the periods of the chain (first … c) are missing.
+                    let periods = c.wrapping_sub(first).saturating_add(1);
+                    let bridged = periods.min(u32::from(max_gap_fill));
                     SeqVerdict::Rejoin {
-                        lost: 1,
-                        missing: 0,
+                        lost: periods - bridged,
+                        missing: bridged,
                     }
                 };
                 return (verdict, Self::at(seq));
@@ -178,6 +184,7 @@ impl SequenceTracker {
                 );
             }
         }
+        let behind = last.wrapping_sub(seq);
         let error = if ahead > u32::MAX / 2 {
             InsError::OutOfOrder { expected, got: seq }
         } else {
@@ -187,9 +194,18 @@ impl SequenceTracker {
                 lost: ahead,
             }
         };
+        if ahead > u32::MAX / 2 && behind <= STALE_WINDOW {
+            // Stale: refused, and the candidate (if any) kept.
+            return (SeqVerdict::Refuse(error), *self);
+        }
+        // A new candidate continues the chain when it follows the last one closely.
+        let first = match self.candidate {
+            Some((c, f)) if seq.wrapping_sub(c) <= 1 + u32::from(max_gap_fill) => f,
+            _ => seq,
+        };
         let keep = Self {
             last: self.last,
-            candidate: Some(seq),
+            candidate: Some((seq, first)),
         };
         (SeqVerdict::Refuse(error), keep)
     }

@@ -139,7 +139,8 @@ impl Ins {
     #[inline(always)]
     fn take_sample(&mut self, sample: &ImuSample, table_angle_rad: f64) -> Result<bool, InsError> {
         guard::check_sample(sample, table_angle_rad, &self.cfg, self.nominal_dt_s)?;
-        // The sequence first: a repeated or stray number is that, whatever its data.
+        // The sequence before the frozen-data check: a repeated or stray number is that,
+        // whatever its data.
         let (verdict, seq_next) = self.seq.judge(sample.seq, self.cfg.max_gap_fill);
         let (lost, missing) = match verdict {
             SeqVerdict::Next => (0, 0),
@@ -159,17 +160,25 @@ impl Ins {
         if self.cfg.detect_frozen {
             self.check_frozen(&dtheta, sample, table_angle_rad)?;
         }
-        let copies = missing.saturating_add(1);
+        // The encoder's turn since the last integrated sample spans every period since it,
+        // the lost ones included.
+        let periods = missing.saturating_add(lost).saturating_add(1);
         let mut rate = self.table_rate_rad_per_s;
         let r_s = Vec3::from(self.cfg.lever_arm_s_m);
         if r_s != Vec3::zeros() {
+            if lost > 0 {
+                // No rate change is read across time that was not integrated: the tangential
+                // term over a lost span would be a guess.
+                rate = crate::turntable::angle::wrap_pi(table_angle_rad - self.table_angle_rad)
+                    / (sample.dt_s * f64::from(periods));
+            }
             dvel -= lever_arm::size_effect_dv(
                 &Vec3::from(self.cfg.table_axis_b),
                 &r_s,
                 self.table_angle_rad,
                 table_angle_rad,
                 sample.dt_s,
-                copies,
+                periods,
                 &mut rate,
             );
         }
@@ -357,6 +366,11 @@ impl Ins {
             height_m: s.height_m - dpos_rad_rad_m.z,
         };
         self.reset_nav(state)
+    }
+
+    /// The recovery counters ([`SolutionStatus`]) without building a [`Solution`].
+    pub fn status(&self) -> SolutionStatus {
+        self.status
     }
 
     /// Clears the recovery counters ([`SolutionStatus`]), e.g. once an operator has seen them.

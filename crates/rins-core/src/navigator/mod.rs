@@ -114,10 +114,16 @@ impl Navigator {
     ) -> Result<NavigatorStep, NavigatorError> {
         let angle_start = self.ins.table_angle_rad();
         let (_, bias_comp) = self.ins.sensor_compensation();
+        let before = self.ins.status();
         let updated = self
             .ins
             .feed_sample(sample, table_angle_rad)
             .map_err(NavigatorError::Ins)?;
+        // Did the loop bridge or lose periods before this sample? Then the encoder's turn
+        // since `angle_start` spans more than this one sample.
+        let after = self.ins.status();
+        let gap = after.filled_samples != before.filled_samples
+            || after.lost_samples != before.lost_samples;
         let mut step = NavigatorStep {
             mode: self.mode,
             nav_updated: updated,
@@ -126,9 +132,20 @@ impl Navigator {
         };
         match self.mode {
             Mode::CoarseAlign => {
-                let added = match &mut self.coarse {
-                    Coarse::Static(a) => a.add(sample, angle_start, table_angle_rad),
-                    Coarse::Inertial(a) => a.add(sample, angle_start, table_angle_rad),
+                let added = match (&mut self.coarse, gap) {
+                    (Coarse::Static(a), false) => a.add(sample, angle_start, table_angle_rad),
+                    // The static means need no continuity: the sample after a gap is left
+                    // out (its start angle is not known).
+                    (Coarse::Static(_), true) => Ok(()),
+                    (Coarse::Inertial(a), false) => a.add(sample, angle_start, table_angle_rad),
+                    // The inertial frame integrates the attitude: a gap breaks it, and the
+                    // span restarts from here.
+                    (Coarse::Inertial(_), true) => {
+                        self.coarse =
+                            new_coarse(&self.cfg, &self.ins).map_err(NavigatorError::Align)?;
+                        self.coarse_start_s = self.ins.time_s();
+                        Ok(())
+                    }
                 };
                 added.map_err(NavigatorError::Align)?;
                 if updated {
@@ -298,16 +315,23 @@ impl Navigator {
         let Some(filter) = self.filter.as_mut() else {
             return Err(NavigatorError::FilterNotRunning);
         };
-        let c = filter.take_correction();
-        self.ins
-            .apply_correction(&c.phi_n_rad, &c.dv_n_m_per_s, &c.dpos_rad_rad_m)
-            .map_err(NavigatorError::Ins)?;
+        // All or nothing: read the correction, check the new compensation, apply the state
+        // correction (itself refused whole, e.g. past ±89.9°), and only then take it from
+        // the filter; on a refusal the filter keeps its estimate and the loop is unchanged.
+        let c = filter.correction();
         let (d, b) = self.ins.sensor_compensation();
         let d = Vec3::from(d) + c.d_drift_s_rad_per_s;
         let b = Vec3::from(b) + c.d_bias_s_m_per_s2;
+        if !(d.iter().chain(b.iter()).all(|x| x.is_finite())) {
+            return Err(NavigatorError::Filter(crate::filter::FilterError::Diverged));
+        }
+        self.ins
+            .apply_correction(&c.phi_n_rad, &c.dv_n_m_per_s, &c.dpos_rad_rad_m)
+            .map_err(NavigatorError::Ins)?;
         self.ins
             .set_sensor_compensation(d.into(), b.into())
             .map_err(NavigatorError::Ins)?;
+        filter.take_correction();
         self.c_sn_prev = dcm_from_quat(&self.ins.nav().quat());
         Ok(())
     }
