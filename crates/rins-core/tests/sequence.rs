@@ -222,3 +222,15 @@ fn stale_frames_re_read_are_refused_not_taken_for_a_reset() {
     assert_eq!(ins.nav(), clean.nav());
     assert!(!ins.solution().status.is_degraded() || ins.solution().status.filled_samples == 0);
 }
+
+#[test]
+fn a_high_bit_stuck_from_now_on_is_a_reset_not_a_46_hour_gap() {
+    // Bit 30 sticks at sample AT: every number from then on is 2³⁰ ahead. It is rejoined at
+    // the second sample as a counter that jumped (no time on the clock), not as 10 737 418 s
+    // of silence.
+    let (clean, _) = run(N, Some);
+    let (ins, refused) = run(N, |k| Some(if k >= AT { k | (1 << 30) } else { k }));
+    assert_eq!(refused.len(), 1, "{refused:?}");
+    assert_eq!(ins.time_s(), clean.time_s());
+    assert_eq!(ins.nav(), clean.nav());
+}

@@ -116,9 +116,9 @@ pub enum SeqVerdict {
 /// *candidate*; it is adopted only when the next sample follows it (candidate + 1). So a
 /// single corrupt number (a flipped bit) costs one sample, bridged by the next genuine one,
 /// and never moves the counter or the clock; a counter reset or a long gap is rejoined at
-/// the second sample of the new count. Forward of the last accepted number by d < 2³¹ the
-/// rejoin is a gap of d periods (put on the clock); behind it, a reset: the counter restarted
-/// with no time lost. A number less than [`STALE_WINDOW`] behind is a stale re-read or a late
+/// the second sample of the new count. Forward of the last accepted number by
+/// d ≤ [`MAX_GAP_SAMPLES`] the rejoin is a gap of d periods (put on the clock); further, or
+/// behind it, a reset: the counter jumped or restarted with no time lost. A number less than [`STALE_WINDOW`] behind is a stale re-read or a late
 /// delivery, never a reset: refused, not a candidate. Candidates that follow each other within
 /// the bridging window (the restarted counter's first samples, some refused for their data)
 /// form one chain, and the reset's rejoin counts every period since the chain's first number:
@@ -129,6 +129,11 @@ pub struct SequenceTracker {
     /// The refused candidate and the first number of its chain.
     candidate: Option<(u32, u32)>,
 }
+
+/// The longest forward jump rejoined as a real gap (2²⁴ samples: 46 h at 100 Hz). Further
+/// ahead is not a plausible silence but a high counter bit gone wrong for good (stuck, or
+/// flipped in two samples running): rejoined as a reset, with no time put on the clock.
+pub const MAX_GAP_SAMPLES: u32 = 1 << 24;
 
 /// Numbers this close behind the last accepted one are stale (a re-read frame, a late
 /// delivery), not a counter reset: 256 samples, 1.3 s at 200 Hz.
@@ -161,7 +166,7 @@ impl SequenceTracker {
         if let Some((c, first)) = self.candidate {
             if seq == c.wrapping_add(1) {
                 let d = c.wrapping_sub(last);
-                let verdict = if d <= u32::MAX / 2 {
+                let verdict = if d <= MAX_GAP_SAMPLES {
                     SeqVerdict::Rejoin {
                         lost: d,
                         missing: 0,
