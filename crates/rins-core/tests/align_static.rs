@@ -378,3 +378,45 @@ fn an_encoder_that_wraps_at_two_pi_is_read_the_short_way_round() {
     assert!((a - b).abs().max() < 1e-12, "{}", (a - b).abs().max());
     assert!(wrapped.rate_rms_rad_per_s() < 1e-9);
 }
+
+#[test]
+fn zero_limits_are_refused_and_a_nearly_unit_axis_is_normalised() {
+    let t = truth();
+    for limits in [
+        AlignLimits {
+            max_rate_rms_rad_per_s: 0.0,
+            ..AlignLimits::default()
+        },
+        AlignLimits {
+            max_gravity_misfit: 0.0,
+            ..AlignLimits::default()
+        },
+        AlignLimits {
+            min_time_s: 0.0,
+            ..AlignLimits::default()
+        },
+    ] {
+        assert_eq!(
+            StaticAlign::with_limits(t.lat_rad, t.height_m, &t.axis_b, limits).err(),
+            Some(AlignError::OutOfRange {
+                field: AlignField::Limits
+            })
+        );
+    }
+    // An axis 9e-7 off unit length is accepted and normalised: the table's turn removed along
+    // it must be along the unit axis, or 5 °/s leaves 1.6e-7 rad/s of false rate (a 10′
+    // heading error); with perfect data the solution stays exact.
+    let turning = Truth {
+        table_rate_rad_per_s: 5.0 * DEG,
+        ..truth()
+    };
+    let mut a = StaticAlign::new(t.lat_rad, t.height_m, &(Vec3::z() * (1.0 + 9e-7))).unwrap();
+    let mut angle = turning.table_angle(0.0);
+    for k in 0..12_000 {
+        let (s, end) = turning.sample(k);
+        a.add(&s, angle, end).unwrap();
+        angle = end;
+    }
+    let phi = misalignment(&a.solve().unwrap(), &turning.c_bn(0.0));
+    assert!(phi.norm() < 1e-9, "{phi:?}");
+}
