@@ -3,29 +3,30 @@
 use crate::codec::{decode, DecodeError};
 use crate::frame::{Frame, MAX_WIRE_LEN};
 
-/// Collects bytes until a delimiter and decodes them. A body longer than a frame is
-/// dropped and reported as [`DecodeError::TooLong`] at its delimiter; empty bodies (two
-/// delimiters in a row, or a receiver starting on one) are skipped.
+/// Collects the bytes between 0x00 delimiters in a buffer of `N` (the framing of both
+/// directions). A body longer than `N` is dropped and reported as [`DecodeError::TooLong`] at
+/// its delimiter; empty bodies (two delimiters in a row, or a receiver starting on one) are
+/// skipped.
 #[derive(Clone, Debug)]
-pub struct FrameSplitter {
-    buf: [u8; MAX_WIRE_LEN],
+pub(crate) struct Delimited<const N: usize> {
+    buf: [u8; N],
     len: usize,
     overflowed: bool,
 }
 
-impl Default for FrameSplitter {
+impl<const N: usize> Default for Delimited<N> {
     fn default() -> Self {
         Self {
-            buf: [0; MAX_WIRE_LEN],
+            buf: [0; N],
             len: 0,
             overflowed: false,
         }
     }
 }
 
-impl FrameSplitter {
-    /// Takes one byte; at a delimiter, returns the frame (or why it is not one).
-    pub fn push(&mut self, byte: u8) -> Option<Result<Frame, DecodeError>> {
+impl<const N: usize> Delimited<N> {
+    /// Takes one byte; at a delimiter, returns the body collected (or why it is not one).
+    pub(crate) fn push(&mut self, byte: u8) -> Option<Result<&[u8], DecodeError>> {
         if byte != 0 {
             match self.buf.get_mut(self.len) {
                 Some(slot) => {
@@ -45,6 +46,20 @@ impl FrameSplitter {
         if len == 0 {
             return None;
         }
-        Some(decode(self.buf.get(..len).unwrap_or(&[])))
+        Some(Ok(self.buf.get(..len).unwrap_or(&[])))
+    }
+}
+
+/// Collects bytes until a delimiter and decodes them (see [`Delimited`] for over-long and
+/// empty bodies).
+#[derive(Clone, Debug, Default)]
+pub struct FrameSplitter {
+    body: Delimited<MAX_WIRE_LEN>,
+}
+
+impl FrameSplitter {
+    /// Takes one byte; at a delimiter, returns the frame (or why it is not one).
+    pub fn push(&mut self, byte: u8) -> Option<Result<Frame, DecodeError>> {
+        self.body.push(byte).map(|body| body.and_then(decode))
     }
 }

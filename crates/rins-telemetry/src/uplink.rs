@@ -128,45 +128,16 @@ pub fn decode_uplink(wire: &[u8]) -> Result<UplinkFrame, DecodeError> {
 
 /// Collects received bytes until a delimiter and decodes them (as [`crate::FrameSplitter`]:
 /// an over-long body is [`DecodeError::TooLong`] at its delimiter, empty bodies are skipped).
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub struct UplinkSplitter {
-    buf: [u8; MAX_UPLINK_WIRE_LEN],
-    len: usize,
-    overflowed: bool,
-}
-
-impl Default for UplinkSplitter {
-    fn default() -> Self {
-        Self {
-            buf: [0; MAX_UPLINK_WIRE_LEN],
-            len: 0,
-            overflowed: false,
-        }
-    }
+    body: crate::splitter::Delimited<MAX_UPLINK_WIRE_LEN>,
 }
 
 impl UplinkSplitter {
     /// Takes one received byte; at a delimiter, returns the frame (or why it is not one).
     pub fn push(&mut self, byte: u8) -> Option<Result<UplinkFrame, DecodeError>> {
-        if byte != 0 {
-            match self.buf.get_mut(self.len) {
-                Some(slot) => {
-                    *slot = byte;
-                    self.len += 1;
-                }
-                None => self.overflowed = true,
-            }
-            return None;
-        }
-        let (len, overflowed) = (self.len, self.overflowed);
-        self.len = 0;
-        self.overflowed = false;
-        if overflowed {
-            return Some(Err(DecodeError::TooLong));
-        }
-        if len == 0 {
-            return None;
-        }
-        Some(decode_uplink(self.buf.get(..len).unwrap_or(&[])))
+        self.body
+            .push(byte)
+            .map(|body| body.and_then(decode_uplink))
     }
 }

@@ -126,15 +126,22 @@ pub struct ConfigError {
     pub problem: ConfigProblem,
 }
 
+impl ConfigProblem {
+    /// What is wrong with `value` whose range check gave `in_range`: non-finite first, then
+    /// out of range; `None` when it is fine.
+    pub fn of(value: f64, in_range: bool) -> Option<Self> {
+        if !value.is_finite() {
+            Some(Self::NonFinite)
+        } else if !in_range {
+            Some(Self::OutOfRange)
+        } else {
+            None
+        }
+    }
+}
+
 fn require(field: ConfigField, value: f64, ok: bool) -> Result<(), ConfigError> {
-    let problem = if !value.is_finite() {
-        ConfigProblem::NonFinite
-    } else if !ok {
-        ConfigProblem::OutOfRange
-    } else {
-        return Ok(());
-    };
-    Err(ConfigError { field, problem })
+    ConfigProblem::of(value, ok).map_or(Ok(()), |problem| Err(ConfigError { field, problem }))
 }
 
 /// A unit vector from `v`, or why not: within 1e-6 of unit length it is normalised.

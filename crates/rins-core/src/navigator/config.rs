@@ -123,14 +123,9 @@ pub enum NavigatorConfigError {
 }
 
 fn require(field: NavigatorField, value: f64, ok: bool) -> Result<(), NavigatorConfigError> {
-    let problem = if !value.is_finite() {
-        ConfigProblem::NonFinite
-    } else if !ok {
-        ConfigProblem::OutOfRange
-    } else {
-        return Ok(());
-    };
-    Err(NavigatorConfigError::Field { field, problem })
+    ConfigProblem::of(value, ok).map_or(Ok(()), |problem| {
+        Err(NavigatorConfigError::Field { field, problem })
+    })
 }
 
 impl NavigatorConfig {
