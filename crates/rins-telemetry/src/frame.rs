@@ -77,6 +77,8 @@ pub struct AlignmentCounters {
     pub coarse_refused: u32,
     /// Navigator steps the firmware saw refused (coarse or filter).
     pub navigator_refused: u32,
+    /// Filter epochs that found the filter task still busy with the previous job.
+    pub filter_lagged: u32,
 }
 
 /// A snapshot of the navigator (rins-core's [`NavigatorReport`]), every f64 as computed.
@@ -125,6 +127,7 @@ impl AlignmentReport {
                 position_rejected: c.position_rejected,
                 filter_steps: c.filter_steps,
                 coarse_refused: c.coarse_refused,
+                filter_lagged: c.filter_lagged,
                 navigator_refused,
             },
         }

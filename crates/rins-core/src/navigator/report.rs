@@ -19,7 +19,8 @@ pub enum Mode {
     Navigate,
 }
 
-/// The outcome of one [`super::Navigator::feed`].
+/// The outcome of one [`super::Navigator::feed`] (or of a [`super::Front::feed`] and
+/// [`super::Front::apply`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NavigatorStep {
     /// The mode after this sample.
@@ -48,6 +49,9 @@ pub struct Counters {
     pub filter_steps: u32,
     /// Coarse solutions refused (the span restarts).
     pub coarse_refused: u32,
+    /// Filter epochs that found the previous job still outstanding (the step was
+    /// lengthened until the filter was free).
+    pub filter_lagged: u32,
 }
 
 /// A snapshot of the navigator.
@@ -86,4 +90,9 @@ pub enum NavigatorError {
     Filter(FilterError),
     /// A position fix before the filter runs (coarse alignment).
     FilterNotRunning,
+    /// A position fix while the filter is busy with a job: offer it again after the
+    /// outcome is applied.
+    FilterBusy,
+    /// A filter outcome that answers no outstanding job (e.g. applied twice).
+    UnexpectedOutcome,
 }

@@ -43,6 +43,7 @@ pub fn alignment(mode: rins_telemetry::AlignMode) -> rins_telemetry::AlignmentRe
             position_rejected: u32::MAX,
             filter_steps: u32::MAX,
             coarse_refused: u32::MAX,
+            filter_lagged: u32::MAX,
             navigator_refused: u32::MAX,
         },
     }
