@@ -3,6 +3,7 @@
 //! move data between these and the hardware, so a host run of this module reproduces the
 //! target's numbers bit for bit.
 
+pub mod checkpoint;
 pub mod control;
 pub mod downlink;
 pub mod nav;

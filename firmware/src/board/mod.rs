@@ -4,6 +4,7 @@
 
 #[cfg(feature = "qemu")]
 pub mod mps2;
+pub mod noinit;
 #[cfg(feature = "board-h743")]
 pub mod stm32h743;
 
