@@ -2,7 +2,7 @@
 # Everything CI needs for the firmware, in order:
 #   fmt, clippy -D warnings (target, both boards; host lib and tests), host tests (drivers with
 #   embedded-hal-mock, telemetry crate, host reference run), release builds of both boards,
-#   the QEMU self-check (exit 0), bit-identical final solution QEMU vs host, the telemetry
+#   the QEMU self-check (exit 0; an uplink stream on UART0 RX), bit-identical final solution QEMU vs host, the telemetry
 #   capture decoded and checked, the bench (instructions per update and tick), the footprint
 #   against footprint.toml (+10 % fails). Optionally (RINS_CHECK_RATES="400 1000") the QEMU
 #   self-check at other IMU rates.
@@ -33,11 +33,17 @@ echo "== release builds"
 cargo build --release
 cargo build --release --no-default-features --features board-h743 --target-dir target/h743
 
-echo "== QEMU self-check (mps2-an500, 10 min of simulated time)"
-RINS_TELEMETRY_OUT="$OUT/telemetry.bin" scripts/qemu-run.sh "$ELF" >"$OUT/defmt.bin" 2>"$OUT/qemu.log" || {
+echo "== QEMU self-check (mps2-an500, 10 min of simulated time, an uplink stream on UART0 RX)"
+# The boot window gets the configured site as SetPosition (applied), a corrupt frame (dropped)
+# and a fix during coarse alignment (refused: no filter yet); see tests/uplink.rs.
+RINS_UPLINK_OUT="$OUT/uplink.bin" cargo test --target "$HOST" --test uplink -- --ignored >/dev/null 2>&1
+RINS_UPLINK_IN="$OUT/uplink.bin" RINS_TELEMETRY_OUT="$OUT/telemetry.bin" \
+  scripts/qemu-run.sh "$ELF" >"$OUT/defmt.bin" 2>"$OUT/qemu.log" || {
   rc=$?; cat "$OUT/qemu.log"; echo "QEMU self-check failed (exit $rc)"; exit 1; }
 cat "$OUT/qemu.log"
 grep -qx 'RINS-CHECK pass' "$OUT/qemu.log"
+grep -qx 'RINS-UPLINK applied=1 refused=1 frames=2 decode_errors=1 overruns=0' "$OUT/qemu.log" || {
+  echo "the uplink stream was not received as sent"; exit 1; }
 
 echo "== QEMU end of fine alignment and final solution = host run (bit for bit)"
 cargo test --target "$HOST" --test same_numbers -- --nocapture 2>/dev/null |

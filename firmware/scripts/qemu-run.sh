@@ -3,16 +3,34 @@
 #   -icount shift=0,sleep=off  one instruction per virtual ns; idle time is skipped, so the
 #                              10-minute scenario runs in seconds and every run is identical
 #   semihosting                exit code, and the plain-text report on stderr
-#   UART0 (-serial)            telemetry, to $RINS_TELEMETRY_OUT (default target/telemetry.bin)
+#   UART0 (-serial)            telemetry, to $RINS_TELEMETRY_OUT (default target/telemetry.bin);
+#                              with $RINS_UPLINK_IN set, UART0 also receives that file's bytes
+#                              (uplink frames: SetPosition, PositionFix) from boot on
 #   stdout                     defmt frames (decode: defmt-print -e ELF)
 # The run is killed after $RINS_QEMU_TIMEOUT seconds (default 300), exit code 124.
 set -euo pipefail
 elf=${1:?usage: qemu-run.sh ELF}
 out=${RINS_TELEMETRY_OUT:-target/telemetry.bin}
 mkdir -p "$(dirname "$out")"
-exec timeout "${RINS_QEMU_TIMEOUT:-300}" qemu-system-arm \
-  -machine mps2-an500 -cpu cortex-m7 \
-  -nographic -monitor none -serial "file:$out" \
-  -semihosting-config enable=on,target=native \
-  -icount shift=0,sleep=off \
-  -kernel "$elf"
+serial=(-serial "file:$out")
+if [ -n "${RINS_UPLINK_IN:-}" ]; then
+  # QEMU 7.2's `file` chardev has no input; its `pipe` one reads PATH.in and writes PATH.out,
+  # regular files included (opened, not created: both made here, the output emptied).
+  pipe=$(mktemp -d)
+  trap 'rm -rf "$pipe"' EXIT
+  : >"$out"
+  ln -s "$(realpath "$RINS_UPLINK_IN")" "$pipe/uart.in"
+  ln -s "$(realpath "$out")" "$pipe/uart.out"
+  serial=(-chardev "pipe,id=uart0,path=$pipe/uart" -serial chardev:uart0)
+fi
+run=(timeout "${RINS_QEMU_TIMEOUT:-300}" qemu-system-arm
+  -machine mps2-an500 -cpu cortex-m7
+  -nographic -monitor none "${serial[@]}"
+  -semihosting-config enable=on,target=native
+  -icount shift=0,sleep=off
+  -kernel "$elf")
+if [ -n "${RINS_UPLINK_IN:-}" ]; then
+  "${run[@]}"
+else
+  exec "${run[@]}"
+fi

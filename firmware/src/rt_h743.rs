@@ -6,6 +6,7 @@
 //! |---|---|---|---|
 //! | `imu_ready` | EXTI0 (IMU data-ready) | 3 | IMU rate |
 //! | `control_tick` | TIM6 | 2 | 100 Hz |
+//! | `filter` | software (UART5 dispatcher) | 2 | 2 Hz |
 //! | `telemetry` | software (UART4 dispatcher) | 1 | 1 Hz |
 
 // RTIC's generated `spawn` hands the task's arguments back in `Err` (a copy of the frame).
@@ -23,6 +24,7 @@ mod app {
     use rins_firmware::drivers::imu::Imu;
     use rins_firmware::drivers::motor::{Servo, ServoConfig, StepDir, StepDirConfig};
     use rins_firmware::rins_core::ins::Solution;
+    use rins_firmware::rins_core::navigator::{FilterJob, FilterOutcome, FilterStage};
     use rins_firmware::rins_core::turntable::{TableController, TableMode};
     use rins_firmware::rins_telemetry::{AlignmentReport, StatusReport};
 
@@ -32,12 +34,14 @@ mod app {
     struct Shared {
         encoder: Encoder<SpiDev>,
         health: StatusReport,
+        outcome: Option<FilterOutcome>,
     }
 
     #[local]
     struct Local {
         imu: Imu<SpiDev>,
         nav: NavLoop,
+        stage: FilterStage,
         drdy: DataReady,
         tick: Tim6,
         ctl: TableController,
@@ -48,7 +52,7 @@ mod app {
     #[init]
     fn init(_cx: init::Context) -> (Shared, Local) {
         // The navigator is told the position (the configuration), never the attitude.
-        let (Some(b), Ok(nav), Some(ctl)) = (
+        let (Some(b), Ok((nav, stage)), Some(ctl)) = (
             Board::take(921_600),
             NavLoop::new(scenario::navigator_config()),
             scenario::controller(),
@@ -73,10 +77,12 @@ mod app {
                     table_mode: Some(TableMode::Running),
                     ..StatusReport::default()
                 },
+                outcome: None,
             },
             Local {
                 imu,
                 nav,
+                stage,
                 drdy: b.drdy,
                 tick,
                 ctl,
@@ -94,7 +100,7 @@ mod app {
     }
 
     #[task(binds = EXTI0, priority = 3, local = [imu, nav, drdy, sample: u32 = 0],
-           shared = [encoder, health])]
+           shared = [encoder, health, outcome])]
     fn imu_ready(cx: imu_ready::Context) {
         let imu_ready::LocalResources {
             imu,
@@ -106,11 +112,23 @@ mod app {
         let imu_ready::SharedResources {
             mut encoder,
             mut health,
+            mut outcome,
             ..
         } = cx.shared;
         drdy.clear_interrupt();
         *sample = sample.wrapping_add(1);
-        nav.on_sample(imu, || encoder.lock(|e| e.read_angle_rad()));
+        if let Some(o) = outcome.lock(Option::take) {
+            let _ = nav.on_outcome(&o);
+        }
+        if let Some(job) = nav.next_fix_job() {
+            send_job(job);
+        }
+        if let Some(job) = nav
+            .on_sample(imu, || encoder.lock(|e| e.read_angle_rad()))
+            .job()
+        {
+            send_job(job);
+        }
         let report = health.lock(|h| {
             if drdy.interrupt_pending() {
                 h.imu_overruns = h.imu_overruns.saturating_add(1);
@@ -122,6 +140,19 @@ mod app {
         {
             health.lock(|h| h.telemetry_dropped = h.telemetry_dropped.saturating_add(1));
         }
+    }
+
+    /// Hands a job to the filter task (one outstanding, a queue of one: never refused).
+    fn send_job(job: FilterJob) {
+        if filter::spawn(job).is_err() {
+            defmt::panic!("filter job spawned while one is queued");
+        }
+    }
+
+    #[task(priority = 2, local = [stage], shared = [outcome])]
+    async fn filter(mut cx: filter::Context, job: FilterJob) {
+        let done = cx.local.stage.run(&job);
+        cx.shared.outcome.lock(|o| *o = Some(done));
     }
 
     #[task(binds = TIM6_DAC, priority = 2, local = [tick, ctl, servo], shared = [encoder, health])]

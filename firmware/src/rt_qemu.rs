@@ -2,10 +2,16 @@
 //!
 //! | task | bound to | priority | rate | does |
 //! |---|---|---|---|---|
-//! | `imu_ready` | TIMER0 (the simulated data-ready) | 3 | IMU rate (200 Hz) | burst read, encoder read, `Navigator::feed` (alignment, filter step every 100 samples), overrun check |
+//! | `imu_ready` | TIMER0 (the simulated data-ready) | 3 | IMU rate (200 Hz) | the filter's last outcome applied, burst read, encoder read, the navigation side (`Front::feed`: loop, alignment, mode machine), a filter job every 100 samples, overrun check |
 //! | `control` | TIMER1 | 2 | 100 Hz | `TableController::tick` on the servoed drive |
+//! | `uplink_rx` | UART0RX | 2 | per byte | the uplink (COBS + postcard: `SetPosition`, `PositionFix`) to the navigation side; a fix's filter job |
+//! | `filter` | software (UART4TX dispatcher) | 2 | 2 Hz | `FilterStage::run`: propagation, measurement, the correction (docs/physics.md §10.6) |
 //! | `telemetry` | software (UART4RX dispatcher) | 1 | 1 Hz | solution, status and alignment frames on UART0 |
 //! | `finish` | software | 1 | once | self-check, report, semihosting exit |
+//!
+//! Before the timers start, `init` listens to the uplink for up to 5 s (the boot window, closed
+//! by the first `SetPosition`, which replaces the configured position before the coarse
+//! alignment starts). Later commands arrive through `uplink_rx`.
 //!
 //! An overrun is the next timer event arriving before the task has finished: the timer's
 //! interrupt flag is set again at the task's end. It is counted (and reported in the status
@@ -49,30 +55,43 @@ mod app {
         control as table, downlink,
         nav::{NavLoop, SampleOutcome},
         report, scenario, selfcheck,
+        uplink::{self, UplinkRx},
     };
-    use rins_firmware::board::mps2::{ApbTimer, Peripherals, Uart, SYSCLK_HZ};
+    use rins_firmware::board::mps2::{ApbTimer, Peripherals, Uart, UartRx, SYSCLK_HZ};
     use rins_firmware::drivers::encoder::Encoder;
     use rins_firmware::drivers::imu::Imu;
     use rins_firmware::drivers::motor::{Servo, ServoConfig};
     use rins_firmware::rins_core::ins::Solution;
-    use rins_firmware::rins_core::navigator::NavigatorReport;
+    use rins_firmware::rins_core::navigator::{
+        FilterJob, FilterOutcome, FilterStage, NavigatorReport,
+    };
     use rins_firmware::rins_core::turntable::{TableController, TableMode};
-    use rins_firmware::rins_telemetry::{AlignmentReport, StatusReport};
+    use rins_firmware::rins_telemetry::{AlignmentReport, StatusReport, Uplink};
     use rins_firmware::sim::{drive::SimDrive, encoder::SimEncoder, imu::SimImu};
 
     const IMU_PERIOD_TICKS: u32 = SYSCLK_HZ / scenario::IMU_RATE_HZ;
     const CONTROL_PERIOD_TICKS: u32 = SYSCLK_HZ / scenario::CONTROL_RATE_HZ;
+    /// The boot window: at most this many TIMER1 periods of 100 µs (5 s) listening to the
+    /// uplink; it closes at once when a `SetPosition` arrives.
+    const BOOT_UPLINK_WAKES: u32 = 50_000;
 
     #[shared]
     struct Shared {
         encoder: Encoder<SimEncoder<'static>>,
         health: StatusReport,
+        /// The filter's answer, waiting for the next IMU sample.
+        outcome: Option<FilterOutcome>,
+        /// The navigation side (the IMU task's; the uplink task hands it commands).
+        nav: NavLoop,
+        /// The uplink receiver (its counters are reported at the end).
+        uplink: UplinkRx,
     }
 
     #[local]
     struct Local {
         imu: Imu<SimImu<'static>>,
-        nav: NavLoop,
+        stage: FilterStage,
+        rx: UartRx,
         timer0: ApbTimer,
         timer1: ApbTimer,
         ctl: TableController,
@@ -95,7 +114,7 @@ mod app {
         }
         let encoder = Encoder::new(SimEncoder::new(truth, &CLOCK), scenario::encoder_config());
         // The navigator is told the site and the encoder angle, never the attitude.
-        let (Ok(nav), Some(ctl)) = (
+        let (Ok((mut nav, stage)), Some(ctl)) = (
             NavLoop::new(scenario::navigator_config()),
             scenario::controller(),
         ) else {
@@ -107,9 +126,36 @@ mod app {
             scenario::CONTROL_RATE_HZ,
             scenario::DURATION_S
         );
+        // The boot window: a position from the uplink before the alignment starts. The core
+        // sleeps between polls (WFI wakes on TIMER1, whose NVIC line RTIC has enabled; with
+        // interrupts still masked nothing runs), which is also when QEMU delivers input.
+        let (mut timer0, mut timer1, mut guard) = (p.timer0, p.timer1, p.warp_guard);
+        let mut rx = p.uart0_rx;
+        let mut up = UplinkRx::default();
+        timer1.start_periodic(SYSCLK_HZ / 10_000);
+        let mut positioned = false;
+        for _ in 0..BOOT_UPLINK_WAKES {
+            while let Some(b) = rx.read_byte() {
+                if let Some(msg) = up.push(b) {
+                    // During coarse alignment a fix has no filter to go to: refused, counted.
+                    let _ = uplink::apply(&mut nav, &msg);
+                    positioned |= matches!(msg, Uplink::SetPosition { .. });
+                }
+            }
+            if positioned {
+                break;
+            }
+            cortex_m::asm::wfi();
+            timer1.clear_interrupt();
+        }
+        timer1.stop();
+        cortex_m::peripheral::NVIC::unpend(rins_firmware::pac::Interrupt::TIMER1);
+        rx.enable_interrupt();
+        // A byte that arrived before the RX interrupt was enabled raised none, and holds the
+        // one-byte buffer (so the UART takes no more): let `uplink_rx` drain it at once.
+        rtic::pend(rins_firmware::pac::Interrupt::UART0RX);
         let init_stack = rins_firmware::board::stack_high_water_bytes();
         heprintln!("RINS-STACK init_high_water_bytes={}", init_stack);
-        let (mut timer0, mut timer1, mut guard) = (p.timer0, p.timer1, p.warp_guard);
         timer1.start_periodic(CONTROL_PERIOD_TICKS);
         // Due a few ns before every TIMER0 event, so QEMU 7.2 never warps the virtual clock
         // past one (see `WarpGuard`). Started first; same period.
@@ -122,10 +168,14 @@ mod app {
                     table_mode: Some(TableMode::Running),
                     ..StatusReport::default()
                 },
+                outcome: None,
+                nav,
+                uplink: up,
             },
             Local {
                 imu,
-                nav,
+                stage,
+                rx,
                 timer0,
                 timer1,
                 ctl,
@@ -154,33 +204,65 @@ mod app {
     }
 
     #[task(binds = TIMER0, priority = 3,
-           local = [imu, nav, timer0, sample: u32 = 0, worst: [u32; 3] = [0; 3]],
-           shared = [encoder, health])]
+           local = [imu, timer0, sample: u32 = 0, worst: [u32; 3] = [0; 3]],
+           shared = [encoder, health, outcome, nav])]
     fn imu_ready(cx: imu_ready::Context) {
         let imu_ready::LocalResources {
             imu,
-            nav,
             timer0,
             sample,
             worst,
             ..
         } = cx.local;
         let imu_ready::SharedResources {
-            mut encoder,
-            mut health,
+            encoder,
+            health,
+            outcome,
+            mut nav,
             ..
         } = cx.shared;
+        // The highest priority that uses `nav`: this lock costs nothing.
+        nav.lock(|nav| on_imu_sample(imu, timer0, sample, worst, nav, encoder, health, outcome));
+    }
+
+    /// The IMU task's body, with the navigation side locked.
+    #[allow(clippy::too_many_arguments)]
+    fn on_imu_sample(
+        imu: &mut Imu<SimImu<'static>>,
+        timer0: &mut ApbTimer,
+        sample: &mut u32,
+        worst: &mut [u32; 3],
+        nav: &mut NavLoop,
+        mut encoder: impl rtic::Mutex<T = Encoder<SimEncoder<'static>>>,
+        mut health: impl rtic::Mutex<T = StatusReport>,
+        mut outcome: impl rtic::Mutex<T = Option<FilterOutcome>>,
+    ) {
         timer0.clear_interrupt();
         let k = *sample;
         *sample += 1;
-        let outcome = nav.on_sample(imu, || encoder.lock(|e| e.read_angle_rad()));
+        // The filter's answer to the last job first (it ran in the 5 ms since), so the loop
+        // is where the inline navigator would have it; then a fix that waited for it.
+        let answered = match outcome.lock(Option::take) {
+            Some(o) => {
+                let _ = nav.on_outcome(&o);
+                true
+            }
+            None => false,
+        };
+        if let Some(job) = nav.next_fix_job() {
+            send_job(job);
+        }
+        let fed = nav.on_sample(imu, || encoder.lock(|e| e.read_angle_rad()));
+        if let Some(job) = fed.job() {
+            send_job(job);
+        }
         // The task's time so far (25 MHz ticks since the sample event), by what it ran: a
-        // plain sample, a filter step, a mode change (the coarse solution). Not after an
-        // overrun, whose successor starts late.
+        // plain sample, a filter outcome applied, a mode change (the coarse solution). Not
+        // after an overrun, whose successor starts late.
         if !timer0.interrupt_pending() && k != scenario::OVERRUN_AT_SAMPLE + 1 {
-            let kind = match outcome {
-                SampleOutcome::Fed(s) if s.transition => 2,
-                SampleOutcome::Fed(s) if s.filter_stepped => 1,
+            let kind = match fed {
+                SampleOutcome::Fed { step, .. } if step.transition => 2,
+                _ if answered => 1,
                 _ => 0,
             };
             if let Some(w) = worst.get_mut(kind) {
@@ -230,6 +312,44 @@ mod app {
         }
     }
 
+    /// Hands a job to the filter task. The navigation side keeps one job outstanding and
+    /// the task's queue holds one: a refusal would be a broken invariant.
+    fn send_job(job: FilterJob) {
+        if filter::spawn(job).is_err() {
+            fail("filter job spawned while one is queued");
+        }
+    }
+
+    #[task(priority = 2, local = [stage], shared = [outcome])]
+    async fn filter(mut cx: filter::Context, job: FilterJob) {
+        let done = cx.local.stage.run(&job);
+        cx.shared.outcome.lock(|o| *o = Some(done));
+    }
+
+    /// Every uplink byte; a complete command goes to the navigation side.
+    #[task(binds = UART0RX, priority = 2, local = [rx], shared = [nav, uplink])]
+    fn uplink_rx(cx: uplink_rx::Context) {
+        let uplink_rx::SharedResources {
+            mut nav,
+            mut uplink,
+            ..
+        } = cx.shared;
+        let rx = cx.local.rx;
+        rx.clear_interrupt();
+        uplink.lock(|up| {
+            if rx.take_overrun() {
+                up.overrun();
+            }
+            while let Some(b) = rx.read_byte() {
+                if let Some(msg) = up.push(b) {
+                    if let Some(job) = nav.lock(|nav| uplink::apply(nav, &msg)) {
+                        send_job(job);
+                    }
+                }
+            }
+        });
+    }
+
     #[task(binds = TIMER1, priority = 2, local = [timer1, ctl, servo], shared = [encoder, health])]
     fn control_tick(cx: control_tick::Context) {
         let control_tick::LocalResources {
@@ -271,9 +391,9 @@ mod app {
         }
     }
 
-    #[task(priority = 1)]
+    #[task(priority = 1, shared = [uplink, nav])]
     async fn finish(
-        _cx: finish::Context,
+        mut cx: finish::Context,
         sol: Solution,
         status: StatusReport,
         alignment: AlignmentReport,
@@ -290,23 +410,34 @@ mod app {
         let c = alignment.counters;
         heprintln!(
             "RINS-NAVIGATOR mode={:?} zero_velocity_accepted={} zero_velocity_rejected={} \
-             filter_steps={} coarse_refused={} navigator_refused={}",
+             filter_steps={} coarse_refused={} navigator_refused={} filter_lagged={}",
             alignment.mode,
             c.zero_velocity_accepted,
             c.zero_velocity_rejected,
             c.filter_steps,
             c.coarse_refused,
-            c.navigator_refused
+            c.navigator_refused,
+            c.filter_lagged
         );
         // 25 MHz ticks; under -icount shift=0 one instruction is 1 ns, so 40 per tick.
-        let [plain, filter, transition] =
+        let [plain, answered, transition] =
             worst.map(|t| t.saturating_mul(1_000_000_000 / SYSCLK_HZ));
         heprintln!(
-            "RINS-LOAD imu_task_max_instructions plain={} filter_step={} transition={} period={}",
+            "RINS-LOAD imu_task_max_instructions plain={} filter_outcome={} transition={} period={}",
             plain,
-            filter,
+            answered,
             transition,
             IMU_PERIOD_TICKS.saturating_mul(1_000_000_000 / SYSCLK_HZ)
+        );
+        let rx = cx.shared.uplink.lock(|u| u.counters());
+        let nc = cx.shared.nav.lock(|n| n.counters());
+        heprintln!(
+            "RINS-UPLINK applied={} refused={} frames={} decode_errors={} overruns={}",
+            nc.uplink_applied,
+            nc.uplink_refused,
+            rx.frames,
+            rx.decode_errors,
+            rx.overruns
         );
         let errors = selfcheck::nav_errors(&sol);
         print_line::<512>(|l| report::write_final(l, &sol));

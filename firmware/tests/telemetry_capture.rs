@@ -72,8 +72,10 @@ fn qemu_telemetry_decodes_and_matches_the_host_run() {
             other => panic!("frame slot {i}: {other:?}"),
         }
     }
-    // The transitions fall on telemetry samples (120 s and 420 s are whole seconds), so the
-    // frame at each one already reports the new mode.
+    // The transitions fall on telemetry samples (120 s and 420 s are whole seconds). The
+    // coarse solution is the IMU task's own, so the frame at 120 s reports FineAlign; the
+    // end of fine alignment is decided by the filter task's outcome, applied at the next
+    // sample (after that second's frame went out), so Navigate shows one frame later.
     let rate = scenario::IMU_RATE_HZ;
     let coarse_end = (scenario::COARSE_S as u32) * rate;
     let fine_end = ((scenario::COARSE_S + scenario::FINE_S) as u32) * rate;
@@ -82,7 +84,7 @@ fn qemu_telemetry_decodes_and_matches_the_host_run() {
         vec![
             (every, AlignMode::CoarseAlign),
             (coarse_end, AlignMode::FineAlign),
-            (fine_end, AlignMode::Navigate)
+            (fine_end + every, AlignMode::Navigate)
         ]
     );
     // The overrun is in the first status frame after it, and that frame is on time.

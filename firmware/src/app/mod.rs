@@ -11,3 +11,4 @@ pub mod replay;
 pub mod report;
 pub mod scenario;
 pub mod selfcheck;
+pub mod uplink;

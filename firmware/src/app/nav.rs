@@ -1,15 +1,19 @@
-//! One IMU sample through the drivers and the navigator: what the IMU task runs.
+//! One IMU sample through the drivers and the navigation side, and the filter's answers:
+//! what the IMU task runs.
 //!
-//! The [`Navigator`] (CoarseAlign → FineAlign → Navigate) takes every sample; its filter step
-//! (propagation, zero-velocity update, feedback; every 100 samples at 200 Hz) runs inside
-//! the same call, so in the IMU task (module `rt_qemu`).
+//! The navigator is split in two (docs/physics.md §10.6): [`NavLoop`] holds its
+//! [`Front`] (the loop, the coarse aligner, the mode machine; every sample, in the IMU
+//! task) and hands each filter epoch's [`FilterJob`] out; the [`FilterStage`] runs it in
+//! the filter task, at a lower priority; the [`FilterOutcome`] comes back through
+//! [`NavLoop::on_outcome`] before the next sample. [`settle`] does the same inline (host
+//! runs, a single-task build).
 
 use embedded_hal::spi::SpiDevice;
 use rins_core::filter::Update;
 use rins_core::ins::Solution;
 use rins_core::navigator::{
-    Mode, Navigator, NavigatorConfig, NavigatorConfigError, NavigatorError, NavigatorReport,
-    NavigatorStep,
+    FilterJob, FilterOutcome, FilterStage, Front, Mode, NavigatorConfig, NavigatorConfigError,
+    NavigatorError, NavigatorReport, NavigatorStep,
 };
 use rins_telemetry::{Uplink, UplinkError};
 
@@ -56,24 +60,45 @@ impl NavCounters {
 }
 
 /// What one sample did.
+// Returned by value once per sample, never stored in bulk: boxing the job would need an
+// allocator for nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum SampleOutcome {
-    /// The navigator took the sample (whether an update, a filter step or a mode change
-    /// ran is in the step).
-    Fed(NavigatorStep),
+    /// The navigation side took the sample (whether an update or a mode change ran is in
+    /// the step); at a filter epoch, `job` is the filter's work, to hand to the stage.
+    Fed {
+        /// What the sample did.
+        step: NavigatorStep,
+        /// The filter's work for this epoch.
+        job: Option<FilterJob>,
+    },
     /// The IMU read failed (counted); the loop bridges the gap at the next sample.
     ImuFailed,
     /// The navigator refused the sample or its step (counted).
     Rejected(NavigatorError),
 }
 
+impl SampleOutcome {
+    /// The filter job this sample issued.
+    pub fn job(&self) -> Option<FilterJob> {
+        match self {
+            Self::Fed { job, .. } => *job,
+            _ => None,
+        }
+    }
+}
+
 /// What an uplink command did.
+#[allow(clippy::large_enum_variant)] // as `SampleOutcome`
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum UplinkOutcome {
-    /// The boot position was replaced (the navigator rebuilt at it).
+    /// The boot position was replaced (the navigation side rebuilt at it).
     BootPosition,
-    /// The fix went to the filter: accepted or refused by its χ² gate (counted there).
-    Fix(Update),
+    /// The fix is on its way to the filter: `Some(job)` to hand to the stage now, `None`
+    /// when the filter is busy ([`NavLoop::next_fix_job`] issues it once the outcome is
+    /// in). Its gate's verdict comes back with the outcome (counted then).
+    Fix(Option<FilterJob>),
 }
 
 /// Why an uplink command was refused (nothing changed).
@@ -88,16 +113,33 @@ pub enum UplinkRefused {
     Config(NavigatorConfigError),
     /// The navigator refused the fix (e.g. before the filter runs, during coarse alignment).
     Fix(NavigatorError),
+    /// A fix is already waiting for the filter.
+    FixPending,
 }
 
-/// The navigator with its input bookkeeping.
+/// A position fix waiting for the filter (lat, lon rad; h m; σ m).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Fix {
+    lat_rad: f64,
+    lon_rad: f64,
+    height_m: f64,
+    sigma_m: f64,
+}
+
+/// The navigation side with its input bookkeeping.
 #[derive(Clone, Debug)]
 pub struct NavLoop {
     cfg: NavigatorConfig,
-    nav: Navigator,
+    front: Front,
     counters: NavCounters,
     last_angle_rad: f64,
     fine_end: Option<NavigatorReport>,
+    /// A fix waiting for the filter to be free.
+    waiting_fix: Option<Fix>,
+    /// The id of the fix job whose outcome is still to come.
+    fix_in_flight: Option<u32>,
+    /// The last fix's verdict from the filter's gate.
+    last_fix: Option<Update>,
 }
 
 fn bump(n: &mut u32) {
@@ -105,33 +147,36 @@ fn bump(n: &mut u32) {
 }
 
 impl NavLoop {
-    /// The navigator of `cfg` (the boot position is the configuration's until an uplink
-    /// [`Uplink::SetPosition`] replaces it); its `table_angle_rad` is used until the encoder
-    /// gives a reading.
-    pub fn new(cfg: NavigatorConfig) -> Result<Self, NavigatorConfigError> {
-        Ok(Self {
-            nav: Navigator::new(cfg)?,
-            cfg,
-            counters: NavCounters::default(),
-            last_angle_rad: cfg.table_angle_rad,
-            fine_end: None,
-        })
+    /// The navigation side of `cfg` and the filter stage it talks to (the boot position is
+    /// the configuration's until an uplink [`Uplink::SetPosition`] replaces it); its
+    /// `table_angle_rad` is used until the encoder gives a reading.
+    pub fn new(cfg: NavigatorConfig) -> Result<(Self, FilterStage), NavigatorConfigError> {
+        let stage = FilterStage::new(&cfg)?;
+        Ok((
+            Self {
+                front: Front::new(cfg)?,
+                cfg,
+                counters: NavCounters::default(),
+                last_angle_rad: cfg.table_angle_rad,
+                fine_end: None,
+                waiting_fix: None,
+                fix_in_flight: None,
+                last_fix: None,
+            },
+            stage,
+        ))
     }
 
-    /// Applies one uplink command (counted): a boot position before the first sample, or a
-    /// position fix once the filter runs.
+    /// Applies one uplink command (a refusal is counted now; a fix's verdict when its
+    /// outcome is in): a boot position before the first sample, or a position fix once the
+    /// filter runs.
     pub fn on_uplink(&mut self, msg: &Uplink) -> Result<UplinkOutcome, UplinkRefused> {
         let r = self.uplink(msg);
-        let applied = match &r {
-            Ok(UplinkOutcome::Fix(u)) => u.is_accepted(),
-            Ok(UplinkOutcome::BootPosition) => true,
-            Err(_) => false,
-        };
-        bump(if applied {
-            &mut self.counters.uplink_applied
-        } else {
-            &mut self.counters.uplink_refused
-        });
+        match &r {
+            Ok(UplinkOutcome::BootPosition) => bump(&mut self.counters.uplink_applied),
+            Ok(UplinkOutcome::Fix(_)) => {}
+            Err(_) => bump(&mut self.counters.uplink_refused),
+        }
         r
     }
 
@@ -143,7 +188,7 @@ impl NavLoop {
                 lon_rad,
                 height_m,
             } => {
-                if self.counters.imu_samples != 0 || self.nav.ins().time_s() != 0.0 {
+                if self.counters.imu_samples != 0 || self.front.ins().time_s() != 0.0 {
                     return Err(UplinkRefused::AlignmentStarted);
                 }
                 let cfg = NavigatorConfig {
@@ -152,7 +197,7 @@ impl NavLoop {
                     height_m,
                     ..self.cfg
                 };
-                self.nav = Navigator::new(cfg).map_err(UplinkRefused::Config)?;
+                self.front = Front::new(cfg).map_err(UplinkRefused::Config)?;
                 self.cfg = cfg;
                 Ok(UplinkOutcome::BootPosition)
             }
@@ -161,16 +206,56 @@ impl NavLoop {
                 lon_rad,
                 height_m,
                 sigma_m,
-            } => self
-                .nav
-                .position_fix(lat_rad, lon_rad, height_m, sigma_m)
-                .map(UplinkOutcome::Fix)
-                .map_err(UplinkRefused::Fix),
+            } => {
+                if self.waiting_fix.is_some() || self.fix_in_flight.is_some() {
+                    return Err(UplinkRefused::FixPending);
+                }
+                let fix = Fix {
+                    lat_rad,
+                    lon_rad,
+                    height_m,
+                    sigma_m,
+                };
+                match self.fix_job(fix) {
+                    Ok(job) => Ok(UplinkOutcome::Fix(Some(job))),
+                    Err(NavigatorError::FilterBusy) => {
+                        self.waiting_fix = Some(fix);
+                        Ok(UplinkOutcome::Fix(None))
+                    }
+                    Err(e) => Err(UplinkRefused::Fix(e)),
+                }
+            }
+        }
+    }
+
+    fn fix_job(&mut self, f: Fix) -> Result<FilterJob, NavigatorError> {
+        let job = self
+            .front
+            .fix_job(f.lat_rad, f.lon_rad, f.height_m, f.sigma_m)?;
+        self.fix_in_flight = Some(job.id);
+        Ok(job)
+    }
+
+    /// The fix that waited for the filter, as a job, once the filter is free (call after
+    /// [`NavLoop::on_outcome`]). A fix the navigator now refuses is counted and dropped.
+    pub fn next_fix_job(&mut self) -> Option<FilterJob> {
+        let f = self.waiting_fix?;
+        match self.fix_job(f) {
+            Ok(job) => {
+                self.waiting_fix = None;
+                Some(job)
+            }
+            Err(NavigatorError::FilterBusy) => None,
+            Err(_) => {
+                self.waiting_fix = None;
+                bump(&mut self.counters.uplink_refused);
+                None
+            }
         }
     }
 
     /// Reads one sample, then the encoder (through `read_angle`, which the caller may run
-    /// under a lock), and feeds the loop.
+    /// under a lock), and feeds the navigation side.
     pub fn on_sample<S, E>(
         &mut self,
         imu: &mut Imu<S>,
@@ -196,21 +281,55 @@ impl NavLoop {
             Ok(a) => self.last_angle_rad = a,
             Err(_) => bump(&mut self.counters.encoder_errors),
         }
-        match self.nav.feed(&sample, self.last_angle_rad) {
-            Ok(step) => {
-                if step.transition && step.mode == Mode::Navigate && self.fine_end.is_none() {
-                    self.fine_end = Some(self.nav.report());
-                }
-                SampleOutcome::Fed(step)
-            }
+        match self.front.feed(&sample, self.last_angle_rad) {
+            Ok(s) => SampleOutcome::Fed {
+                step: s.step,
+                job: s.job,
+            },
             Err(e) => {
-                bump(match e {
-                    NavigatorError::Ins(_) => &mut self.counters.ins_rejected,
-                    _ => &mut self.counters.navigator_refused,
-                });
+                self.refused(&e);
                 SampleOutcome::Rejected(e)
             }
         }
+    }
+
+    fn refused(&mut self, e: &NavigatorError) {
+        bump(match e {
+            NavigatorError::Ins(_) => &mut self.counters.ins_rejected,
+            _ => &mut self.counters.navigator_refused,
+        });
+    }
+
+    /// Takes the filter's answer (module doc): feeds the correction back, counts a fix's
+    /// verdict, and keeps the report at the end of fine alignment. A refusal is counted.
+    pub fn on_outcome(&mut self, outcome: &FilterOutcome) -> Result<NavigatorStep, NavigatorError> {
+        if self.fix_in_flight == Some(outcome.id) {
+            self.fix_in_flight = None;
+            let verdict = outcome.result.ok().and_then(|r| r.update);
+            self.last_fix = verdict;
+            bump(if verdict.is_some_and(|u| u.is_accepted()) {
+                &mut self.counters.uplink_applied
+            } else {
+                &mut self.counters.uplink_refused
+            });
+        }
+        match self.front.apply(outcome) {
+            Ok(step) => {
+                if step.transition && step.mode == Mode::Navigate && self.fine_end.is_none() {
+                    self.fine_end = Some(self.front.report());
+                }
+                Ok(step)
+            }
+            Err(e) => {
+                self.refused(&e);
+                Err(e)
+            }
+        }
+    }
+
+    /// The gate's verdict on the last fix whose outcome is in.
+    pub fn last_fix(&self) -> Option<Update> {
+        self.last_fix
     }
 
     /// The counters.
@@ -220,12 +339,12 @@ impl NavLoop {
 
     /// The solution at the last update (meaningless before the coarse solution).
     pub fn solution(&self) -> Solution {
-        self.nav.ins().solution()
+        self.front.ins().solution()
     }
 
     /// The navigator's snapshot now: mode, attitude, σ's, estimates, counters.
     pub fn report(&self) -> NavigatorReport {
-        self.nav.report()
+        self.front.report()
     }
 
     /// The snapshot at the end of fine alignment, once it has ended.
@@ -236,13 +355,24 @@ impl NavLoop {
     /// The alignment telemetry now.
     pub fn alignment_report(&self) -> rins_telemetry::AlignmentReport {
         rins_telemetry::AlignmentReport::from_navigator(
-            &self.nav.report(),
+            &self.front.report(),
             self.counters.navigator_refused,
         )
     }
 
-    /// The navigator.
-    pub fn navigator(&self) -> &Navigator {
-        &self.nav
+    /// The navigation side.
+    pub fn front(&self) -> &Front {
+        &self.front
+    }
+}
+
+/// Runs a job on the stage and applies its outcome at once: what the filter task and the
+/// next IMU sample do, inline. Then issues a fix that waited, and settles it too.
+pub fn settle(nav: &mut NavLoop, stage: &mut FilterStage, job: Option<FilterJob>) {
+    let mut job = job;
+    while let Some(j) = job {
+        let outcome = stage.run(&j);
+        let _ = nav.on_outcome(&outcome);
+        job = nav.next_fix_job();
     }
 }

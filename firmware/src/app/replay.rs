@@ -1,6 +1,7 @@
 //! The scenario's navigation path run start to end without the real-time shell: the host's
 //! reference for the target's numbers (`tests/same_numbers.rs`, `tests/telemetry_capture.rs`).
-//! It calls exactly what the IMU task calls, in the same order, on the same simulated parts.
+//! It calls exactly what the IMU and filter tasks call, in the same order, on the same
+//! simulated parts: a filter job's outcome is applied at the start of the next sample.
 
 use rins_core::ins::Solution;
 use rins_core::navigator::NavigatorReport;
@@ -38,9 +39,18 @@ pub fn run(mut on_sample: impl FnMut(u32, &NavLoop)) -> Option<Replay> {
     );
     imu.init(scenario::imu_config()).ok()?;
     let mut encoder = Encoder::new(SimEncoder::new(truth, &clock), scenario::encoder_config());
-    let mut nav = NavLoop::new(scenario::navigator_config()).ok()?;
+    let (mut nav, mut stage) = NavLoop::new(scenario::navigator_config()).ok()?;
+    let mut answer = None;
     for k in 0..scenario::TOTAL_SAMPLES {
-        nav.on_sample(&mut imu, || encoder.read_angle_rad());
+        if let Some(o) = answer.take() {
+            let _ = nav.on_outcome(&o);
+        }
+        if let Some(job) = nav.next_fix_job() {
+            answer = Some(stage.run(&job));
+        }
+        if let Some(job) = nav.on_sample(&mut imu, || encoder.read_angle_rad()).job() {
+            answer = Some(stage.run(&job));
+        }
         on_sample(k, &nav);
     }
     Some(Replay {

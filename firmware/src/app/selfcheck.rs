@@ -146,6 +146,9 @@ pub fn check_alignment(
     if end.mode != AlignMode::Navigate
         || c.navigator_refused != 0
         || c.coarse_refused != 0
+        // The filter task answers within the 5 ms to the next sample (its step is ~20,000
+        // instructions): a lag would also break the bit-for-bit match with the host.
+        || c.filter_lagged != 0
         || c.zero_velocity_accepted != zv_steps
         || c.zero_velocity_rejected != 0
         || libm::fabs(a.time_s - expected_end_s) > 1e-6

@@ -25,7 +25,6 @@ impl Reg {
         unsafe { core::ptr::write_volatile(self.0 as *mut u32, v) }
     }
 
-    #[allow(dead_code)] // used by the STM32H743 board only
     pub(crate) fn modify(self, f: impl FnOnce(u32) -> u32) {
         self.write(f(self.read()));
     }

@@ -105,7 +105,7 @@ impl WarpGuard {
     }
 }
 
-/// CMSDK APB UART0, transmit only, polled.
+/// CMSDK APB UART0, transmit side (telemetry), polled.
 #[derive(Debug)]
 pub struct Uart {
     base: usize,
@@ -114,7 +114,43 @@ pub struct Uart {
 impl Uart {
     fn init(&mut self) {
         Reg(self.base + 0x10).write(16); // BAUDDIV: the smallest the model accepts
-        Reg(self.base + 0x08).write(1); // CTRL: TX enable
+        Reg(self.base + 0x08).write(0b11); // CTRL: TX and RX enable, no interrupts yet
+    }
+}
+
+/// CMSDK APB UART0, receive side (the uplink): a one-byte buffer, polled at boot, then
+/// drained by the RX interrupt.
+#[derive(Debug)]
+pub struct UartRx {
+    base: usize,
+}
+
+impl UartRx {
+    /// The received byte, if the buffer holds one (STATE bit 1).
+    pub fn read_byte(&mut self) -> Option<u8> {
+        if Reg(self.base + 0x04).read() & 0b10 == 0 {
+            return None;
+        }
+        Some((Reg(self.base).read() & 0xFF) as u8)
+    }
+
+    /// A byte was lost since the last call (RX overrun, STATE bit 3; cleared here).
+    pub fn take_overrun(&mut self) -> bool {
+        let lost = Reg(self.base + 0x04).read() & 0b1000 != 0;
+        if lost {
+            Reg(self.base + 0x04).write(0b1000);
+        }
+        lost
+    }
+
+    /// Raises UART0RX for every byte received (CTRL bit 3, keeping TX and RX enabled).
+    pub fn enable_interrupt(&mut self) {
+        Reg(self.base + 0x08).modify(|c| c | 0b1000);
+    }
+
+    /// Acknowledges the RX interrupt (INTCLEAR bit 1).
+    pub fn clear_interrupt(&mut self) {
+        Reg(self.base + 0x0C).write(0b10);
     }
 }
 
@@ -148,6 +184,8 @@ pub struct Peripherals {
     pub warp_guard: WarpGuard,
     /// Telemetry.
     pub uart0: Uart,
+    /// The uplink (UART0's receive side).
+    pub uart0_rx: UartRx,
 }
 
 static TAKEN: AtomicBool = AtomicBool::new(false);
@@ -165,6 +203,7 @@ impl Peripherals {
             timer1: ApbTimer { base: TIMER1 },
             warp_guard: WarpGuard { base: DUALTIMER },
             uart0,
+            uart0_rx: UartRx { base: UART0 },
         })
     }
 }
