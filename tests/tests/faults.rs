@@ -88,19 +88,26 @@ fn imu_faults_are_refused_or_bridged_and_navigation_continues() {
 }
 
 #[test]
-fn a_gap_longer_than_the_bridge_is_refused_and_reported() {
-    // 150 samples lost with max_gap_fill = 100: refused as a sequence gap, the clock moves on,
-    // and the rotation during the gap (7.5°) is lost, which is what the loop reports. The
-    // degraded mode is honest, not good: the error grows to kilometres (see README's fault
-    // table); here we assert the report and that the loop runs on.
-    let o = go(&tilted(
-        "\n[[imu.faults]]\nkind = \"drop\"\nat_s = 3600.0\nsamples = 150\n",
-    ));
-    let c = &o.summary.counters;
-    assert_eq!(refused(&o, "SequenceGap"), 1, "{c:?}");
-    assert_eq!(c.lost_samples, 151, "{c:?}");
-    assert!(o.summary.steps > 359_900, "{c:?}");
-    assert!(after_fault_m(&o) > 100.0, "the lost rotation must show");
+fn a_gap_longer_than_the_bridge_is_refused_reported_and_keeps_the_table() {
+    // 150 and 6 000 samples (1.5 s, 60 s) lost with max_gap_fill = 100: refused as a sequence
+    // gap, the periods go on the clock unintegrated, and the table's rotation over them
+    // (7.5°, 300°) is taken from the encoder (docs/physics.md §4.9). The body is static and
+    // the table turns at a constant rate, so holding C_b^n and turning C_s^n by the encoder
+    // is exact: the run stays at the zero-error floor. Bound 1 cm over the next hour; before
+    // the table was kept, the 150-sample gap cost kilometres (the lost 7.5° tilted the
+    // solution).
+    for n in [150u32, 6_000] {
+        let o = go(&tilted(&format!(
+            "\n[[imu.faults]]\nkind = \"drop\"\nat_s = 3600.0\nsamples = {n}\n"
+        )));
+        let c = &o.summary.counters;
+        assert_eq!(refused(&o, "SequenceGap"), 1, "{c:?}");
+        assert_eq!(c.lost_samples, n + 1, "{c:?}");
+        assert!(o.summary.steps > 359_900 - u64::from(n) / 2, "{c:?}");
+        let m = after_fault_m(&o);
+        println!("gap of {n}: max δp in the next hour {m:.3e} m");
+        assert!(m < 0.01, "gap of {n}: {m} m");
+    }
 }
 
 /// The paper's sensor errors on the tilted axis, two hours, with `fault` at one hour.

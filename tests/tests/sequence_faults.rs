@@ -110,8 +110,8 @@ fn single_bit_flips_resets_and_wraps_cost_nothing() {
 fn a_real_gap_is_put_on_the_clock() {
     // 150 samples never arrive (beyond the default max_gap_fill = 2). The first sample after
     // the gap is refused until the second confirms the new count; the 151 periods go on the
-    // clock unintegrated. The rotation during the gap is lost, so the error grows (the
-    // README's fault table): assert the report, the clock and the loop's rate.
+    // clock unintegrated, with the table's rotation over them from the encoder (the
+    // body's motion held: exact here). Assert the report, the clock and the loop's rate.
     let o = go(&tilted(
         "\n[[imu.faults]]\nkind = \"drop\"\nat_s = 3600.0\nsamples = 150\n",
         "",

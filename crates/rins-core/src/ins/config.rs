@@ -22,7 +22,8 @@ pub struct InsConfig {
     pub accel_range_m_per_s2: f64,
     /// Longest sequence gap bridged, 0 … 100 samples (the bridge turns the last sample by the
     /// encoder's rotation: exact for a static body at constant table rate); longer gaps are
-    /// refused and the rotation during them is lost.
+    /// refused: their periods go on the clock with the body's motion held and the table's
+    /// rotation taken from the encoder (docs/physics.md (4.18a)).
     pub max_gap_fill: u8,
     /// Refuse a sample identical bit for bit to the last accepted one while the encoder shows
     /// the table turned by more than 1e-7 rad ([`super::InsError::FrozenData`]).

@@ -13,7 +13,8 @@
 //! a candidate: a single corrupt number costs that one sample, bridged by the next genuine
 //! one, and moves neither the counter nor the clock. When the next sample follows the
 //! candidate, the counter really moved: a gap ahead puts its periods on the clock
-//! ([`SolutionStatus::lost_samples`]); a jump behind is a counter reset, with no time lost
+//! ([`SolutionStatus::lost_samples`]), the body's motion held and the table's rotation over
+//! them taken from the encoder (docs/physics.md (4.18a)); a jump behind is a counter reset, with no time lost
 //! and the candidate's period bridged. A sample refused for any other reason is simply not
 //! integrated, so the one after it arrives one step ahead and is bridged the same way.
 //!
@@ -256,8 +257,11 @@ impl Ins {
         angle_next_rad: f64,
         dt_s: f64,
     ) -> Result<bool, InsError> {
-        self.time_s += f64::from(lost) * self.nominal_dt_s;
         let axis = Vec3::from(self.cfg.table_axis_b);
+        if lost > 0 {
+            self.hold_through_lost(lost, missing, &axis, angle_next_rad, dt_s)?;
+        }
+        self.time_s += f64::from(lost) * self.nominal_dt_s;
         let mut updated = false;
         for j in 1..=missing {
             let (th, dv) = match &self.prev_sample {
@@ -275,6 +279,47 @@ impl Ins {
         }
         updated |= self.integrate(next.0, next.1, dt_s)?;
         Ok(updated)
+    }
+
+    /// Periods put on the clock unintegrated (docs/physics.md §4.9): the body's motion over
+    /// them is unknown and held (`C_b^n` and v^n constant, the position dead-reckoned with
+    /// v^n), but the table's is known from the encoder, so the sensor attitude is turned by
+    /// it, `C_s^n ← C_s^n·R(U, α)`. α is the lost periods' share of the encoder's turn since
+    /// the last integrated sample (the bridged and the next samples carry theirs), its 2π
+    /// ambiguity resolved by the table rate of that sample (its Δθ along U). Exact for a
+    /// static body on a table at constant rate, however long the gap.
+    fn hold_through_lost(
+        &mut self,
+        lost: u32,
+        missing: u32,
+        axis: &Vec3,
+        angle_next_rad: f64,
+        dt_s: f64,
+    ) -> Result<(), InsError> {
+        let periods = f64::from(lost) + f64::from(missing) + 1.0;
+        let span_s = periods * dt_s;
+        let rate = self
+            .prev_sample
+            .map_or(0.0, |(th, _)| th.dot(axis) / self.nominal_dt_s);
+        let predicted = rate * span_s;
+        let turn = predicted
+            + crate::turntable::angle::wrap_pi(angle_next_rad - self.table_angle_rad - predicted);
+        let alpha = turn * f64::from(lost) / periods;
+        let s = self.mech.state;
+        let c_sn = crate::attitude::dcm_from_quat(&s.quat()) * rodrigues(axis, alpha);
+        let q = quat_from_dcm(&c_sn);
+        let lost_s = f64::from(lost) * self.nominal_dt_s;
+        let r = crate::earth::radii_m(libm::sin(s.lat_rad));
+        let v = s.v_n();
+        let state = NavState {
+            q_sn: [q.w, q.i, q.j, q.k],
+            lat_rad: s.lat_rad + v.y * lost_s / (r.meridian_m + s.height_m),
+            lon_rad: s.lon_rad
+                + v.x * lost_s / ((r.prime_vertical_m + s.height_m) * libm::cos(s.lat_rad)),
+            height_m: s.height_m + v.z * lost_s,
+            ..s
+        };
+        self.reset_nav(state)
     }
 
     /// Buffers one sample and runs the update when N are in; true when it ran. On a refused
