@@ -29,7 +29,7 @@ use crate::sensors::ImuSample;
 use crate::{Mat3, Quat, Vec3};
 
 /// Accumulates samples on a swaying base and solves `C_b^n` at the last sample.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct InertialAlign {
     axis_b: Vec3,
     limits: AlignLimits,

@@ -18,7 +18,7 @@ use crate::sensors::ImuSample;
 use crate::{Mat3, Vec3};
 
 /// Accumulates samples on a static base and solves `C_b^n`.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StaticAlign {
     axis_b: Vec3,
     limits: AlignLimits,

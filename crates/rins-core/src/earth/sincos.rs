@@ -7,7 +7,7 @@
 //! series' 1e-3 rad limit), and the update takes no libm trigonometry.
 
 /// sin and cos of one angle.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SinCos {
     /// sin.
     pub sin: f64,

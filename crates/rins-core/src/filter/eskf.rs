@@ -47,7 +47,7 @@ pub struct Correction {
 
 /// The filter: configuration, error state x, covariance P and the sums of the sensor
 /// corrections fed back so far.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Eskf {
     pub(super) cfg: FilterConfig,
     pub(super) x: Vec15,

@@ -25,7 +25,7 @@ use crate::Vec3;
 use nalgebra::{SMatrix, SVector};
 
 /// The outcome of a measurement that was well formed.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum Update {
     /// Applied.
@@ -50,7 +50,7 @@ impl Update {
 }
 
 /// A geodetic position: latitude, longitude (rad), height (m).
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct GeoPosition {
     /// Latitude (rad).
     pub lat_rad: f64,

@@ -99,7 +99,7 @@ impl Propagation {
 }
 
 /// Accumulates `∫C_s^n dt` and `∫f^n dt` over one filter step from the navigation updates.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StepMeans {
     sum_c_sn_s: Mat3,
     sum_dv_n_m_per_s: Vec3,

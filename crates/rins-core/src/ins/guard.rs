@@ -123,7 +123,7 @@ pub enum SeqVerdict {
 /// the bridging window (the restarted counter's first samples, some refused for their data)
 /// form one chain, and the reset's rejoin counts every period since the chain's first number:
 /// up to `max_gap_fill` of them bridged, the rest put on the clock.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct SequenceTracker {
     last: Option<u32>,
     /// The refused candidate and the first number of its chain.

@@ -51,7 +51,7 @@ pub enum Step {
 
 /// The navigation loop object: configuration, mechanisation, sub-sample buffer and
 /// input bookkeeping. No heap; `size_of::<Ins>()` is reported in the README.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Ins {
     cfg: InsConfig,
     nominal_dt_s: f64,
@@ -61,6 +61,10 @@ pub struct Ins {
     time_s: f64,
     updates: u64,
     table_angle_rad: f64,
+    /// Clock and table angle at the last update: the instant the state is of (a sample may
+    /// be pending after it).
+    update_time_s: f64,
+    update_table_angle_rad: f64,
     /// Mean table rate over the last sample (rad/s), for the lever-arm compensation.
     table_rate_rad_per_s: f64,
     /// The last integrated sample (Δθ, Δv after compensation), for bridging gaps.
@@ -100,6 +104,8 @@ impl Ins {
             time_s: 0.0,
             updates: 0,
             table_angle_rad: init.table_angle_rad,
+            update_time_s: 0.0,
+            update_table_angle_rad: init.table_angle_rad,
             table_rate_rad_per_s: init.table_rate_rad_per_s,
             prev_sample: None,
             prev_raw_dvel: [0.0; 3],
@@ -185,7 +191,11 @@ impl Ins {
         }
         let updated = if missing == 0 && lost == 0 {
             // The rule: one sample, one push; on a refused update nothing was committed.
-            self.integrate(dtheta, dvel, sample.dt_s)?
+            let updated = self.integrate(dtheta, dvel, sample.dt_s)?;
+            if updated {
+                self.update_table_angle_rad = table_angle_rad;
+            }
+            updated
         } else {
             self.recover(lost, missing, (dtheta, dvel), table_angle_rad, sample.dt_s)?
         };
@@ -263,6 +273,8 @@ impl Ins {
         }
         self.time_s += f64::from(lost) * self.nominal_dt_s;
         let mut updated = false;
+        let periods = f64::from(lost) + f64::from(missing) + 1.0;
+        let turn = crate::turntable::angle::wrap_pi(angle_next_rad - self.table_angle_rad);
         for j in 1..=missing {
             let (th, dv) = match &self.prev_sample {
                 Some(prev) => bridge::bridged(
@@ -275,9 +287,17 @@ impl Ins {
                 ),
                 None => next,
             };
-            updated |= self.integrate(th, dv, dt_s)?;
+            if self.integrate(th, dv, dt_s)? {
+                updated = true;
+                // Constant table rate over the gap, as the bridge assumes.
+                self.update_table_angle_rad =
+                    self.table_angle_rad + turn * (f64::from(lost) + f64::from(j)) / periods;
+            }
         }
-        updated |= self.integrate(next.0, next.1, dt_s)?;
+        if self.integrate(next.0, next.1, dt_s)? {
+            updated = true;
+            self.update_table_angle_rad = angle_next_rad;
+        }
         Ok(updated)
     }
 
@@ -337,6 +357,7 @@ impl Ins {
             self.subs.clear();
             self.updates += 1;
             self.time_s += dt_s;
+            self.update_time_s = self.time_s;
             return Ok(true);
         }
         self.time_s += dt_s;
@@ -457,10 +478,10 @@ impl Ins {
     /// The solution at the last update (or the initial state).
     pub fn solution(&self) -> Solution {
         Solution {
-            time_s: self.time_s,
+            time_s: self.update_time_s,
             updates: self.updates,
             nav: self.mech.state,
-            table_angle_rad: self.table_angle_rad,
+            table_angle_rad: self.update_table_angle_rad,
             table_axis_b: self.cfg.table_axis_b,
             status: self.status,
         }

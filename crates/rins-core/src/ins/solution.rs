@@ -31,7 +31,7 @@ impl SolutionStatus {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Solution {
-    /// Time since start (s).
+    /// Time since start at the last update (s): the instant `nav` is of.
     pub time_s: f64,
     /// Updates run.
     pub updates: u64,

@@ -8,7 +8,7 @@ use crate::strapdown::update::MAX_ABS_LAT_RAD;
 use crate::strapdown::Vertical;
 
 /// The base during alignment: decides the coarse method and the fine-alignment measurement.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Base {
     /// Static: static double-vector coarse alignment, zero-velocity updates.
     Static {
@@ -25,7 +25,7 @@ pub enum Base {
 
 /// Everything the navigator needs at power-on. The attitude is **not** known:
 /// `attitude_guess` (identity is fine) only seeds the `Ins` until the coarse solution.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct NavigatorConfig {
     /// The navigation loop (IMU rate, N, table axis, vertical channel …).
     pub ins: InsConfig,

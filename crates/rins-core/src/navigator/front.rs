@@ -26,14 +26,14 @@ use super::{Base, Counters, Mode, NavigatorConfig, NavigatorConfigError, Navigat
 use super::{NavigatorReport, NavigatorStep};
 
 /// The coarse aligner in use.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 enum Coarse {
     Static(StaticAlign),
     Inertial(InertialAlign),
 }
 
 /// What the outstanding job was for.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 struct Outstanding {
     id: u32,
     /// Which counters its measurement goes to.
@@ -46,7 +46,7 @@ struct Outstanding {
     start: bool,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 enum MeasurementKind {
     None,
     Velocity,
@@ -63,7 +63,7 @@ pub struct FrontStep {
 }
 
 /// The navigation side (module doc).
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Front {
     cfg: NavigatorConfig,
     ins: Ins,
@@ -84,6 +84,7 @@ pub struct Front {
     fine_start_s: f64,
     counters: Counters,
     next_job_id: u32,
+    last_issued: Option<u32>,
     outstanding: Option<Outstanding>,
     /// The last outcome's correction is in the loop: the next job tells the filter.
     applied_last: bool,
@@ -127,6 +128,7 @@ impl Front {
             fine_start_s: 0.0,
             counters: Counters::default(),
             next_job_id: 0,
+            last_issued: None,
             outstanding: None,
             applied_last: false,
             lag_counted: false,
@@ -262,6 +264,7 @@ impl Front {
     ) -> FilterJob {
         let id = self.next_job_id;
         self.next_job_id = id.wrapping_add(1);
+        self.last_issued = Some(id);
         self.lag_counted = false;
         self.outstanding = Some(Outstanding {
             id,
@@ -484,6 +487,11 @@ impl Front {
         self.ins
             .set_height_reference(height_m)
             .map_err(NavigatorError::Ins)
+    }
+
+    /// The id of the last job issued.
+    pub fn last_issued(&self) -> Option<u32> {
+        self.last_issued
     }
 
     /// A job is outstanding (issued, its outcome not applied yet).

@@ -81,7 +81,7 @@ pub enum Feedback {
 }
 
 /// The filter's σ's from P after a job (for the report and the convergence test).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FilterSummary {
     /// σ of φ_E, φ_N, φ_U (rad).
     pub sigma_attitude_rad: [f64; 3],

@@ -7,7 +7,7 @@ use crate::filter::FilterError;
 use crate::ins::InsError;
 
 /// The navigator's mode (CoarseAlign → FineAlign → Navigate).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum Mode {
     /// Collecting data for the coarse solution (docs/physics.md §9); the `Ins` state is
@@ -34,7 +34,7 @@ pub struct NavigatorStep {
 }
 
 /// Measurement counters.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Counters {
     /// Zero-velocity updates applied.
@@ -55,7 +55,7 @@ pub struct Counters {
 }
 
 /// A snapshot of the navigator.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct NavigatorReport {
     /// Mode.
     pub mode: Mode,

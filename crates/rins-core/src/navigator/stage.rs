@@ -11,12 +11,14 @@ use super::{NavigatorConfig, NavigatorConfigError, NavigatorError};
 use crate::filter::FilterConfig;
 
 /// The filter behind the jobs.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FilterStage {
     cfg: FilterConfig,
     filter: Option<Eskf>,
     /// The last outcome handed back a correction that the loop has not confirmed yet.
     pending_take: bool,
+    /// The id of the last job run.
+    last_job: Option<u32>,
 }
 
 impl FilterStage {
@@ -27,6 +29,7 @@ impl FilterStage {
             cfg: cfg.filter,
             filter: None,
             pending_take: false,
+            last_job: None,
         })
     }
 
@@ -37,6 +40,7 @@ impl FilterStage {
         }
         // An unconfirmed correction stays in x (the loop refused it), as inline.
         self.pending_take = false;
+        self.last_job = Some(job.id);
         FilterOutcome {
             id: job.id,
             result: self.work(&job.kind),
@@ -109,6 +113,12 @@ impl FilterStage {
                 })
             }
         }
+    }
+
+    /// The id of the last job run ([`super::Front::last_issued`] equals it when the two
+    /// halves are consistent, e.g. for a checkpoint of both).
+    pub fn last_job(&self) -> Option<u32> {
+        self.last_job
     }
 
     /// The filter, once started.

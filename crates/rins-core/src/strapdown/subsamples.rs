@@ -5,7 +5,7 @@ use crate::Vec3;
 
 /// Fixed-capacity buffer of the gyro and accelerometer increments of one update. Two
 /// buffers are equal when they hold the same samples (slots past `len` do not count).
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Subsamples {
     dtheta_rad: [Vec3; MAX_SUBSAMPLES],
     dvel_m_per_s: [Vec3; MAX_SUBSAMPLES],

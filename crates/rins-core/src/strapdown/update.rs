@@ -75,7 +75,7 @@ pub enum Diverged {
 }
 
 /// The mechanisation: state plus the memory the next update needs.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Mechanisation {
     /// The navigation state at the last update.
     pub state: NavState,
