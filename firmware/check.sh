@@ -2,7 +2,9 @@
 # Everything CI needs for the firmware, in order:
 #   fmt, clippy -D warnings (target, both boards; host lib and tests), host tests (drivers with
 #   embedded-hal-mock, telemetry crate, host reference run), release builds of both boards,
-#   the QEMU self-check (exit 0; an uplink stream on UART0 RX), bit-identical final solution QEMU vs host, the telemetry
+#   the QEMU self-check (exit 0; an uplink stream on UART0 RX; a system reset at 500.5 s
+#   resumed from the warm-restart checkpoint), the fallback run (both checkpoint copies
+#   damaged: refused, aligning again), bit-identical final solution QEMU vs host, the telemetry
 #   capture decoded and checked, the bench (instructions per update and tick), the footprint
 #   against footprint.toml (+10 % fails). Optionally (RINS_CHECK_RATES="400 1000") the QEMU
 #   self-check at other IMU rates.
@@ -44,6 +46,21 @@ cat "$OUT/qemu.log"
 grep -qx 'RINS-CHECK pass' "$OUT/qemu.log"
 grep -qx 'RINS-UPLINK applied=1 refused=1 frames=2 decode_errors=1 overruns=0' "$OUT/qemu.log" || {
   echo "the uplink stream was not received as sent"; exit 1; }
+# The warm restart: a cold boot, the reset at 500.5 s, the resume from the checkpoint at
+# 500.25 s (sequence 501: one a second since 0.25 s).
+grep -qx 'RINS-BOOT cold refused=Store(Empty)' "$OUT/qemu.log"
+grep -qx 'RINS-BOOT warm resumed_seq=501 checkpoint_sample=100050 plant_sample=100110' "$OUT/qemu.log" || {
+  echo "the reset did not resume from the checkpoint"; exit 1; }
+
+echo "== QEMU warm-restart fallback (RINS_RESET_TEST=corrupt: both checkpoint copies damaged)"
+RINS_RESET_TEST=corrupt cargo build --release --bin rins-firmware --target-dir target/reset-corrupt
+RINS_TELEMETRY_OUT="$OUT/telemetry-corrupt.bin" \
+  scripts/qemu-run.sh target/reset-corrupt/thumbv7em-none-eabihf/release/rins-firmware \
+  >/dev/null 2>"$OUT/qemu-corrupt.log" || {
+  rc=$?; cat "$OUT/qemu-corrupt.log"; echo "the fallback run failed (exit $rc)"; exit 1; }
+grep -E '^RINS-(BOOT|WARM|CHECK)' "$OUT/qemu-corrupt.log"
+grep -qx 'RINS-BOOT warm refused=Store(Corrupt)' "$OUT/qemu-corrupt.log"
+grep -qx 'RINS-CHECK pass' "$OUT/qemu-corrupt.log"
 
 echo "== QEMU end of fine alignment and final solution = host run (bit for bit)"
 cargo test --target "$HOST" --test same_numbers -- --nocapture 2>/dev/null |

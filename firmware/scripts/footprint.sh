@@ -19,7 +19,8 @@ sec() { awk -v s="$1" '$1 == s { print $2 }' <<<"$sections" | head -1; }
 n() { local v; v=$(sec "$1"); echo "${v:-0}"; }
 flash=$(( $(n .vector_table) + $(n .text) + $(n .rodata) + $(n .data) ))
 ram=$(( $(n .data) + $(n .bss) + $(n .uninit) ))
-val() { sed -n "s/.*$1=\([0-9]*\).*/\1/p" "$2" | head -1; }
+# The largest of the figure's lines (the QEMU run boots twice: cold, then warm after the reset).
+val() { sed -n "s/.*$1=\([0-9]*\).*/\1/p" "$2" | sort -n | tail -1; }
 declare -A m=(
   [flash_bytes]=$flash
   [static_ram_bytes]=$ram

@@ -51,13 +51,17 @@ fn print_line<const N: usize>(f: impl FnOnce(&mut report::Line<N>) -> core::fmt:
 mod app {
     use super::{print_line, CLOCK};
     use cortex_m_semihosting::{debug, heprintln};
+    use rins_firmware::app::checkpoint::Refusal;
+    use rins_firmware::app::checkpoint::{PlantState, CHECKPOINT_PAYLOAD_BYTES};
     use rins_firmware::app::{
         control as table, downlink,
         nav::{NavLoop, SampleOutcome},
         report, scenario, selfcheck,
         uplink::{self, UplinkRx},
+        warm::{self, BootReport, Health, SaveCounters},
     };
     use rins_firmware::board::mps2::{ApbTimer, Peripherals, Uart, UartRx, SYSCLK_HZ};
+    use rins_firmware::board::noinit::{self, CheckpointSlots};
     use rins_firmware::drivers::encoder::Encoder;
     use rins_firmware::drivers::imu::Imu;
     use rins_firmware::drivers::motor::{Servo, ServoConfig};
@@ -65,6 +69,7 @@ mod app {
     use rins_firmware::rins_core::navigator::{
         FilterJob, FilterOutcome, FilterStage, NavigatorReport,
     };
+    use rins_firmware::rins_core::navigator::{Mode, NavigatorConfig};
     use rins_firmware::rins_core::turntable::{TableController, TableMode};
     use rins_firmware::rins_telemetry::{AlignmentReport, StatusReport, Uplink};
     use rins_firmware::sim::{drive::SimDrive, encoder::SimEncoder, imu::SimImu};
@@ -73,7 +78,7 @@ mod app {
     const CONTROL_PERIOD_TICKS: u32 = SYSCLK_HZ / scenario::CONTROL_RATE_HZ;
     /// The boot window: at most this many TIMER1 periods of 100 µs (5 s) listening to the
     /// uplink; it closes at once when a `SetPosition` arrives.
-    const BOOT_UPLINK_WAKES: u32 = 50_000;
+    const BOOT_UPLINK_WAKES: u32 = 25_000;
 
     #[shared]
     struct Shared {
@@ -85,13 +90,21 @@ mod app {
         nav: NavLoop,
         /// The uplink receiver (its counters are reported at the end).
         uplink: UplinkRx,
+        /// The filter (its task's; the checkpoint task encodes it).
+        stage: FilterStage,
+        /// What the checkpoint task did.
+        saves: SaveCounters,
     }
 
     #[local]
     struct Local {
         imu: Imu<SimImu<'static>>,
-        stage: FilterStage,
         rx: UartRx,
+        slots: &'static mut CheckpointSlots,
+        fp: u32,
+        boot: BootReport,
+        warm_boot: bool,
+        worst: [u32; 3],
         timer0: ApbTimer,
         timer1: ApbTimer,
         ctl: TableController,
@@ -104,20 +117,27 @@ mod app {
         let Some(p) = Peripherals::take() else {
             fail("peripherals taken twice")
         };
+        // Times init (25 MHz ticks): the warm restart's resume latency, startup code aside.
+        let mut init_clock = p.timer0;
+        init_clock.start_periodic(u32::MAX);
         let truth = scenario::truth();
-        let mut imu = Imu::new(
-            SimImu::new(truth.clone(), &CLOCK, &scenario::IMU_FAULTS),
-            scenario::imu_config(),
-        );
+        // The simulated plant goes on through a controller reset: its record survives in
+        // `.uninit` (saved just before the self-check's reset), and it produced
+        // REBOOT_SAMPLES samples meanwhile that nobody read.
+        let mut sim = SimImu::new(truth.clone(), &CLOCK, &scenario::IMU_FAULTS);
+        let plant = noinit::plant_restore();
+        let warm_boot = plant.is_ok();
+        if let Ok(pl) = plant {
+            CLOCK.set(pl.sample_clock.wrapping_add(scenario::REBOOT_SAMPLES));
+            sim.restore_remainders(pl.remainders);
+            let _ = noinit::with_plant(|r| r.invalidate());
+        }
+        let mut imu = Imu::new(sim, scenario::imu_config());
         if imu.init(scenario::imu_config()).is_err() {
             fail("IMU init");
         }
-        let encoder = Encoder::new(SimEncoder::new(truth, &CLOCK), scenario::encoder_config());
-        // The navigator is told the site and the encoder angle, never the attitude.
-        let (Ok((mut nav, stage)), Some(ctl)) = (
-            NavLoop::new(scenario::navigator_config()),
-            scenario::controller(),
-        ) else {
+        let mut encoder = Encoder::new(SimEncoder::new(truth, &CLOCK), scenario::encoder_config());
+        let Some(ctl) = scenario::controller() else {
             fail("configuration refused")
         };
         defmt::info!(
@@ -126,34 +146,80 @@ mod app {
             scenario::CONTROL_RATE_HZ,
             scenario::DURATION_S
         );
-        // The boot window: a position from the uplink before the alignment starts. The core
-        // sleeps between polls (WFI wakes on TIMER1, whose NVIC line RTIC has enabled; with
-        // interrupts still masked nothing runs), which is also when QEMU delivers input.
-        let (mut timer0, mut timer1, mut guard) = (p.timer0, p.timer1, p.warp_guard);
+        let (mut timer1, mut guard) = (p.timer1, p.warp_guard);
         let mut rx = p.uart0_rx;
         let mut up = UplinkRx::default();
-        timer1.start_periodic(SYSCLK_HZ / 10_000);
-        let mut positioned = false;
-        for _ in 0..BOOT_UPLINK_WAKES {
-            while let Some(b) = rx.read_byte() {
-                if let Some(msg) = up.push(b) {
-                    // During coarse alignment a fix has no filter to go to: refused, counted.
-                    let _ = uplink::apply(&mut nav, &msg);
-                    positioned |= matches!(msg, Uplink::SetPosition { .. });
+        // The warm restart: the newest valid checkpoint, or alignment from the start.
+        let cfg = scenario::navigator_config();
+        let fp = warm::fingerprint(&cfg);
+        let Some(slots) = noinit::take_checkpoint() else {
+            fail("checkpoint store taken twice")
+        };
+        if warm_boot && scenario::RESET_CORRUPTS_CHECKPOINT {
+            // The test of the fallback: one bit of each copy flipped by the "reset".
+            for s in slots.slots.iter_mut() {
+                if let Some(b) = s.payload.get_mut(7) {
+                    *b ^= 0x10;
                 }
             }
-            if positioned {
-                break;
-            }
-            cortex_m::asm::wfi();
-            timer1.clear_interrupt();
         }
-        timer1.stop();
-        cortex_m::peripheral::NVIC::unpend(rins_firmware::pac::Interrupt::TIMER1);
+        let mut boot = BootReport {
+            warm: warm_boot,
+            ..BootReport::default()
+        };
+        let mut health = Health {
+            status: StatusReport {
+                table_mode: Some(TableMode::Running),
+                ..StatusReport::default()
+            },
+            ..Health::default()
+        };
+        let (nav, stage) = match warm::resume(slots, fp) {
+            Ok((snap, seq)) => {
+                health = snap.health;
+                up = UplinkRx::resumed(health.uplink);
+                if let Some(s) = snap.nav.last_imu_seq() {
+                    imu.resume_sequence(s);
+                }
+                heprintln!(
+                    "RINS-BOOT warm resumed_seq={} checkpoint_sample={} plant_sample={}",
+                    seq,
+                    snap.nav.last_imu_seq().map_or(0, |s| s.wrapping_add(1)),
+                    CLOCK.samples()
+                );
+                boot.resumed_seq = Some(seq);
+                (snap.nav, snap.stage)
+            }
+            Err(why) => {
+                heprintln!(
+                    "RINS-BOOT {} refused={:?}",
+                    if warm_boot { "warm" } else { "cold" },
+                    why
+                );
+                boot.refused = Some(why);
+                // Told the site and the encoder angle now, never the attitude.
+                let angle = encoder.read_angle_rad().unwrap_or(cfg.table_angle_rad);
+                let cfg = NavigatorConfig {
+                    table_angle_rad: angle,
+                    ..cfg
+                };
+                let Ok((mut nav, stage)) = NavLoop::new(cfg) else {
+                    fail("configuration refused")
+                };
+                boot_window(&mut nav, &mut rx, &mut up, &mut timer1);
+                (nav, stage)
+            }
+        };
         rx.enable_interrupt();
         // A byte that arrived before the RX interrupt was enabled raised none, and holds the
         // one-byte buffer (so the UART takes no more): let `uplink_rx` drain it at once.
         rtic::pend(rins_firmware::pac::Interrupt::UART0RX);
+        let init_us = init_clock.elapsed_ticks() / (SYSCLK_HZ / 1_000_000);
+        heprintln!(
+            "RINS-BOOT init_us={} (from init's start to the timers' start)",
+            init_us
+        );
+        let mut timer0 = init_clock;
         let init_stack = rins_firmware::board::stack_high_water_bytes();
         heprintln!("RINS-STACK init_high_water_bytes={}", init_stack);
         timer1.start_periodic(CONTROL_PERIOD_TICKS);
@@ -164,18 +230,21 @@ mod app {
         (
             Shared {
                 encoder,
-                health: StatusReport {
-                    table_mode: Some(TableMode::Running),
-                    ..StatusReport::default()
-                },
+                health: health.status,
                 outcome: None,
                 nav,
                 uplink: up,
+                stage,
+                saves: SaveCounters::default(),
             },
             Local {
                 imu,
-                stage,
                 rx,
+                slots,
+                fp,
+                boot,
+                warm_boot,
+                worst: health.worst_ticks,
                 timer0,
                 timer1,
                 ctl,
@@ -183,6 +252,33 @@ mod app {
                 uart: p.uart0,
             },
         )
+    }
+
+    /// The boot window (cold boot): a position from the uplink before the alignment starts.
+    /// The core sleeps between polls (WFI wakes on TIMER1, whose NVIC line RTIC has enabled;
+    /// with interrupts still masked nothing runs), which is also when QEMU delivers input.
+    fn boot_window(nav: &mut NavLoop, rx: &mut UartRx, up: &mut UplinkRx, timer1: &mut ApbTimer) {
+        timer1.start_periodic(SYSCLK_HZ / 10_000);
+        let mut positioned = false;
+        for _ in 0..BOOT_UPLINK_WAKES {
+            while let Some(b) = rx.read_byte() {
+                if let Some(msg) = up.push(b) {
+                    // During coarse alignment a fix has no filter to go to: refused, counted.
+                    let _ = uplink::apply(nav, &msg);
+                    positioned |= matches!(msg, Uplink::SetPosition { .. });
+                }
+            }
+            if positioned {
+                break;
+            }
+            cortex_m::asm::wfi();
+            // Both the timer's flag and the NVIC's latched pending bit: with the latter left
+            // set, WFI would return at once from then on.
+            timer1.clear_interrupt();
+            cortex_m::peripheral::NVIC::unpend(rins_firmware::pac::Interrupt::TIMER1);
+        }
+        timer1.stop();
+        cortex_m::peripheral::NVIC::unpend(rins_firmware::pac::Interrupt::TIMER1);
     }
 
     fn fail(why: &str) -> ! {
@@ -204,13 +300,13 @@ mod app {
     }
 
     #[task(binds = TIMER0, priority = 3,
-           local = [imu, timer0, sample: u32 = 0, worst: [u32; 3] = [0; 3]],
+           local = [imu, timer0, warm_boot, worst],
            shared = [encoder, health, outcome, nav])]
     fn imu_ready(cx: imu_ready::Context) {
         let imu_ready::LocalResources {
             imu,
             timer0,
-            sample,
+            warm_boot,
             worst,
             ..
         } = cx.local;
@@ -222,7 +318,11 @@ mod app {
             ..
         } = cx.shared;
         // The highest priority that uses `nav`: this lock costs nothing.
-        nav.lock(|nav| on_imu_sample(imu, timer0, sample, worst, nav, encoder, health, outcome));
+        nav.lock(|nav| {
+            on_imu_sample(
+                imu, timer0, *warm_boot, worst, nav, encoder, health, outcome,
+            )
+        });
     }
 
     /// The IMU task's body, with the navigation side locked.
@@ -230,7 +330,7 @@ mod app {
     fn on_imu_sample(
         imu: &mut Imu<SimImu<'static>>,
         timer0: &mut ApbTimer,
-        sample: &mut u32,
+        warm_boot: bool,
         worst: &mut [u32; 3],
         nav: &mut NavLoop,
         mut encoder: impl rtic::Mutex<T = Encoder<SimEncoder<'static>>>,
@@ -238,8 +338,9 @@ mod app {
         mut outcome: impl rtic::Mutex<T = Option<FilterOutcome>>,
     ) {
         timer0.clear_interrupt();
-        let k = *sample;
-        *sample += 1;
+        // The plant's sample count: the truth's clock, which a controller reset does not
+        // restart (the read below advances it).
+        let k = CLOCK.samples();
         // The filter's answer to the last job first (it ran in the 5 ms since), so the loop
         // is where the inline navigator would have it; then a fix that waited for it.
         let answered = match outcome.lock(Option::take) {
@@ -253,6 +354,10 @@ mod app {
             send_job(job);
         }
         let fed = nav.on_sample(imu, || encoder.lock(|e| e.read_angle_rad()));
+        let n = CLOCK.samples();
+        if let SampleOutcome::StaleCheckpoint { gap } = fed {
+            heprintln!("RINS-BOOT stale gap_samples={}: aligning again", gap);
+        }
         if let Some(job) = fed.job() {
             send_job(job);
         }
@@ -273,7 +378,38 @@ mod app {
             // Injected overrun: 1.5 periods of work (2 instructions per loop, 1 ns each).
             cortex_m::asm::delay(IMU_PERIOD_TICKS / 2 * 3 * (1_000_000_000 / SYSCLK_HZ) / 2);
         }
-        let done = *sample == scenario::TOTAL_SAMPLES;
+        // A checkpoint between filter epochs (none in flight), in the lowest-priority task.
+        if warm::due(n) && !nav.front().awaiting_outcome() {
+            let status = health.lock(|h| *h);
+            let snap = Health {
+                status: nav.counters().into_report(status),
+                uplink: Default::default(),
+                worst_ticks: *worst,
+            };
+            if checkpoint::spawn(nav.clone(), snap).is_err() {
+                // The previous one is still being written: this one is skipped.
+                defmt::warn!("checkpoint skipped: the last is still being written");
+            }
+        }
+        // The self-check's reset, on the first boot only: the plant's record first (the
+        // simulated world does not reset), then AIRCR SYSRESETREQ.
+        if n == scenario::RESET_AT_SAMPLE && !warm_boot {
+            let plant = PlantState {
+                sample_clock: n,
+                remainders: imu.device().remainders(),
+            };
+            if !noinit::plant_save(&plant) {
+                fail("plant record busy");
+            }
+            noinit::system_reset();
+        }
+        // The fallback test ends 10 s after the reset.
+        let end = if scenario::RESET_CORRUPTS_CHECKPOINT {
+            scenario::RESET_AT_SAMPLE + scenario::REBOOT_SAMPLES + 10 * scenario::IMU_RATE_HZ
+        } else {
+            scenario::TOTAL_SAMPLES
+        };
+        let done = n >= end;
         if done {
             timer0.stop();
         }
@@ -287,15 +423,9 @@ mod app {
             nav.counters().into_report(*h)
         });
         let alignment = nav.alignment_report();
-        let sent = *sample % scenario::TELEMETRY_EVERY_SAMPLES == 0
-            && match telemetry::spawn(
-                *sample,
-                nav.solution(),
-                report,
-                alignment,
-                nav.fine_end(),
-                *worst,
-            ) {
+        let sent = n % scenario::TELEMETRY_EVERY_SAMPLES == 0
+            && match telemetry::spawn(n, nav.solution(), report, alignment, nav.fine_end(), *worst)
+            {
                 Ok(()) => true,
                 Err(_) => {
                     health.lock(|h| h.telemetry_dropped = h.telemetry_dropped.saturating_add(1));
@@ -312,6 +442,32 @@ mod app {
         }
     }
 
+    /// Writes a checkpoint of the navigation side (a copy taken by the IMU task between filter
+    /// epochs) and the filter (locked meanwhile) into the no-init store (`app::warm`).
+    #[task(priority = 1, local = [slots, fp, buf: [u8; CHECKPOINT_PAYLOAD_BYTES] = [0; CHECKPOINT_PAYLOAD_BYTES]],
+           shared = [stage, saves, uplink])]
+    async fn checkpoint(cx: checkpoint::Context, nav: NavLoop, health: Health) {
+        let checkpoint::LocalResources { slots, fp, buf, .. } = cx.local;
+        let checkpoint::SharedResources {
+            mut stage,
+            mut saves,
+            mut uplink,
+            ..
+        } = cx.shared;
+        let health = Health {
+            uplink: uplink.lock(|u| u.counters()),
+            ..health
+        };
+        let r = stage.lock(|s| warm::save(slots, buf, *fp, &nav, s, &health));
+        saves.lock(|c| match r {
+            Ok(seq) => {
+                c.written = c.written.saturating_add(1);
+                c.last_seq = Some(seq);
+            }
+            Err(_) => c.skipped = c.skipped.saturating_add(1),
+        });
+    }
+
     /// Hands a job to the filter task. The navigation side keeps one job outstanding and
     /// the task's queue holds one: a refusal would be a broken invariant.
     fn send_job(job: FilterJob) {
@@ -320,9 +476,9 @@ mod app {
         }
     }
 
-    #[task(priority = 2, local = [stage], shared = [outcome])]
+    #[task(priority = 2, shared = [stage, outcome])]
     async fn filter(mut cx: filter::Context, job: FilterJob) {
-        let done = cx.local.stage.run(&job);
+        let done = cx.shared.stage.lock(|s| s.run(&job));
         cx.shared.outcome.lock(|o| *o = Some(done));
     }
 
@@ -391,7 +547,7 @@ mod app {
         }
     }
 
-    #[task(priority = 1, shared = [uplink, nav])]
+    #[task(priority = 1, local = [boot], shared = [uplink, nav, saves])]
     async fn finish(
         mut cx: finish::Context,
         sol: Solution,
@@ -439,6 +595,56 @@ mod app {
             rx.decode_errors,
             rx.overruns
         );
+        let boot = *cx.local.boot;
+        let saves = cx.shared.saves.lock(|s| *s);
+        let (lost, clock_error_s, mode) = cx.shared.nav.lock(|n| {
+            let ins = n.front().ins();
+            let truth_s = f64::from(CLOCK.samples()) / f64::from(scenario::IMU_RATE_HZ);
+            (
+                ins.status().lost_samples,
+                ins.time_s() - truth_s,
+                n.front().mode(),
+            )
+        });
+        heprintln!(
+            "RINS-WARM warm_boot={} resumed_seq={:?} refused={:?} checkpoints_written={} \
+             checkpoints_skipped={} last_seq={:?} lost_samples={} clock_error_s={:e} mode={:?}",
+            boot.warm,
+            boot.resumed_seq,
+            boot.refused,
+            saves.written,
+            saves.skipped,
+            saves.last_seq,
+            lost,
+            clock_error_s,
+            mode
+        );
+        if scenario::RESET_CORRUPTS_CHECKPOINT {
+            // The fallback test: both copies refused as corrupt, aligning again.
+            let ok = boot.warm
+                && boot.refused == Some(warm::ResumeRefusal::Store(Refusal::Corrupt))
+                && mode == Mode::CoarseAlign;
+            heprintln!(
+                "RINS-CHECK {}",
+                if ok { "pass" } else { "fail: no fallback" }
+            );
+            debug::exit(if ok {
+                debug::EXIT_SUCCESS
+            } else {
+                debug::EXIT_FAILURE
+            });
+            return;
+        }
+        // The reset resumed, cost exactly the periods since the checkpoint and the reboot,
+        // and they are on the clock (to round-off: 1e-6 s is 2e-4 of a period).
+        if boot.resumed_seq.is_none()
+            || lost != selfcheck::expected_lost_samples()
+            || clock_error_s.abs() > 1e-6
+        {
+            heprintln!("RINS-CHECK fail: the reset was not resumed from the checkpoint");
+            debug::exit(debug::EXIT_FAILURE);
+            return;
+        }
         let errors = selfcheck::nav_errors(&sol);
         print_line::<512>(|l| report::write_final(l, &sol));
         print_line::<256>(|l| report::write_errors(l, &errors));
@@ -463,7 +669,7 @@ mod app {
             rins_firmware::board::stack_high_water_bytes()
         );
         let verdict = selfcheck::check_alignment(&alignment, align.as_ref())
-            .and_then(|()| selfcheck::check(&sol, &errors, &status));
+            .and_then(|()| selfcheck::check(&sol, &errors, &status, lost));
         match verdict {
             Ok(()) => {
                 heprintln!("RINS-CHECK pass");

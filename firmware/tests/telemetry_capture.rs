@@ -2,6 +2,8 @@
 //! check.sh) and checks it against the host run: every frame intact and on time, the
 //! injected overrun reported, every solution and alignment report equal bit for bit to the
 //! host's, and the navigator's modes in order (coarse, fine from 120 s, navigate from 420 s).
+//! The run is reset once (the warm restart, `app::warm`): the frame counter starts again at
+//! 0 with the first slot after the reset, and no slot is missing.
 //!
 //! The capture exists only after the QEMU run, so the test is `#[ignore]`d: a plain
 //! `cargo test --tests` (check.sh's host-test step, before QEMU has run) lists it as ignored,
@@ -51,10 +53,13 @@ fn qemu_telemetry_decodes_and_matches_the_host_run() {
     .unwrap();
     let mut overrun_seen_at = None;
     let mut modes: Vec<(u32, AlignMode)> = Vec::new();
+    // The first slot after the reset: its frame counter starts at 0 (a new boot).
+    let reboot_slot = (scenario::RESET_AT_SAMPLE / every) as usize;
     for (i, slot) in frames.chunks(per).enumerate() {
         let due = (i as u32 + 1) * every;
+        let first = if i >= reboot_slot { reboot_slot } else { 0 };
         for (j, f) in slot.iter().enumerate() {
-            assert_eq!(f.seq, (per * i + j) as u32, "no frame lost");
+            assert_eq!(f.seq, (per * (i - first) + j) as u32, "no frame lost");
             assert_eq!(f.sample, due, "frame {} on time", f.seq);
         }
         match (&slot[0].msg, &slot[1].msg, &slot[2].msg) {

@@ -12,3 +12,4 @@ pub mod report;
 pub mod scenario;
 pub mod selfcheck;
 pub mod uplink;
+pub mod warm;

@@ -21,7 +21,7 @@ use crate::drivers::encoder::EncoderError;
 use crate::drivers::imu::{Imu, ImuError};
 
 /// Counters of the navigation path (a part of the telemetry status).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct NavCounters {
     /// Samples read and accepted by the driver.
     pub imu_samples: u32,
@@ -75,6 +75,13 @@ pub enum SampleOutcome {
     },
     /// The IMU read failed (counted); the loop bridges the gap at the next sample.
     ImuFailed,
+    /// The first sample after a warm restart is `gap` ahead of the checkpoint's last (0:
+    /// not ahead): the checkpoint was stale; the navigation side restarted the alignment
+    /// and took the sample there.
+    StaleCheckpoint {
+        /// Samples ahead of the checkpoint's last (wrapping).
+        gap: u32,
+    },
     /// The navigator refused the sample or its step (counted).
     Rejected(NavigatorError),
 }
@@ -118,7 +125,7 @@ pub enum UplinkRefused {
 }
 
 /// A position fix waiting for the filter (lat, lon rad; h m; σ m).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 struct Fix {
     lat_rad: f64,
     lon_rad: f64,
@@ -126,8 +133,9 @@ struct Fix {
     sigma_m: f64,
 }
 
-/// The navigation side with its input bookkeeping.
-#[derive(Clone, Debug)]
+/// The navigation side with its input bookkeeping (serialisable whole: the warm-restart
+/// checkpoint, [`super::warm`]).
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct NavLoop {
     cfg: NavigatorConfig,
     front: Front,
@@ -140,7 +148,17 @@ pub struct NavLoop {
     fix_in_flight: Option<u32>,
     /// The last fix's verdict from the filter's gate.
     last_fix: Option<Update>,
+    /// The sequence number of the last sample read (a warm restart continues from it).
+    last_imu_seq: Option<u32>,
+    /// Resumed from a checkpoint whose last sample was this: the first sample read must be
+    /// ahead of it by at most [`MAX_RESUME_GAP_SAMPLES`].
+    resumed_from: Option<u32>,
 }
+
+/// The longest gap a warm restart resumes across (10 s at 200 Hz): the checkpoint's age
+/// (≤ 1 s) and the reboot. A longer one (or none, or a count behind) means the checkpoint
+/// is stale: the navigation side restarts the alignment.
+pub const MAX_RESUME_GAP_SAMPLES: u32 = 2_000;
 
 fn bump(n: &mut u32) {
     *n = n.saturating_add(1);
@@ -162,6 +180,8 @@ impl NavLoop {
                 waiting_fix: None,
                 fix_in_flight: None,
                 last_fix: None,
+                last_imu_seq: None,
+                resumed_from: None,
             },
             stage,
         ))
@@ -281,6 +301,16 @@ impl NavLoop {
             Ok(a) => self.last_angle_rad = a,
             Err(_) => bump(&mut self.counters.encoder_errors),
         }
+        self.last_imu_seq = Some(sample.seq);
+        let stale = self.resumed_from.take().and_then(|from| {
+            let gap = sample.seq.wrapping_sub(from);
+            (gap == 0 || gap > MAX_RESUME_GAP_SAMPLES).then_some(gap)
+        });
+        if let Some(gap) = stale {
+            self.restart_alignment();
+            let _ = self.front.feed(&sample, self.last_angle_rad);
+            return SampleOutcome::StaleCheckpoint { gap };
+        }
         match self.front.feed(&sample, self.last_angle_rad) {
             Ok(s) => SampleOutcome::Fed {
                 step: s.step,
@@ -291,6 +321,37 @@ impl NavLoop {
                 SampleOutcome::Rejected(e)
             }
         }
+    }
+
+    /// Back to coarse alignment from the configured position, at the encoder's angle now
+    /// (the counters kept).
+    pub fn restart_alignment(&mut self) {
+        let cfg = NavigatorConfig {
+            table_angle_rad: self.last_angle_rad,
+            ..self.cfg
+        };
+        if let Ok(front) = Front::new(cfg) {
+            self.front = front;
+            self.fine_end = None;
+            self.waiting_fix = None;
+            self.fix_in_flight = None;
+        }
+    }
+
+    /// Marks the navigation side as resumed from a checkpoint (module [`super::warm`]): the
+    /// first sample is checked against its age.
+    pub fn mark_resumed(&mut self) {
+        self.resumed_from = self.last_imu_seq;
+    }
+
+    /// The sequence number of the last sample read.
+    pub fn last_imu_seq(&self) -> Option<u32> {
+        self.last_imu_seq
+    }
+
+    /// The table angle the navigation side last used (rad).
+    pub fn last_angle_rad(&self) -> f64 {
+        self.last_angle_rad
     }
 
     fn refused(&mut self, e: &NavigatorError) {

@@ -43,6 +43,42 @@ pub const IMU_FAULTS: [(u32, ImuFault); 2] = [
 ];
 /// The sample whose task is made to overrun its period once (busy for 1.5 periods).
 pub const OVERRUN_AT_SAMPLE: u32 = 3 * TOTAL_SAMPLES / 4;
+/// The self-check's system reset (AIRCR SYSRESETREQ) in mid-navigation: after this many
+/// samples (500.5 s, half a second after the checkpoint at 500.25 s), on the first boot
+/// only. The warm restart resumes from the checkpoint (`app::warm`).
+pub const RESET_AT_SAMPLE: u32 = 5 * TOTAL_SAMPLES / 6 + IMU_RATE_HZ / 2;
+/// Samples the simulated IMU produces while the controller reboots (50 ms, a model: the
+/// reset, startup and `init`; the plant's clock counts samples, not time).
+pub const REBOOT_SAMPLES: u32 = IMU_RATE_HZ / 20;
+/// The reset test of this build (`RINS_RESET_TEST`): `resume` (the default: the checkpoint
+/// is valid and navigation goes on) or `corrupt` (the reset also flips a bit in both
+/// checkpoint slots: the controller must refuse them and align again).
+pub const RESET_CORRUPTS_CHECKPOINT: bool = parse_reset_test(option_env!("RINS_RESET_TEST"));
+
+/// `RINS_RESET_TEST` at compile time: unset or `resume` → false, `corrupt` → true; anything
+/// else fails the build.
+const fn parse_reset_test(s: Option<&str>) -> bool {
+    let Some(s) = s else { return false };
+    let corrupt = same(s.as_bytes(), b"corrupt");
+    assert!(
+        corrupt || same(s.as_bytes(), b"resume"),
+        "RINS_RESET_TEST: `resume` or `corrupt`"
+    );
+    corrupt
+}
+
+const fn same(mut a: &[u8], mut b: &[u8]) -> bool {
+    loop {
+        match (a.split_first(), b.split_first()) {
+            (None, None) => return true,
+            (Some((x, ra)), Some((y, rb))) if *x == *y => {
+                a = ra;
+                b = rb;
+            }
+            _ => return false,
+        }
+    }
+}
 
 // Evaluated at compile time only: a bad value fails the build, never the target.
 #[allow(clippy::indexing_slicing)]

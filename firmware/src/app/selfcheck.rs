@@ -161,15 +161,32 @@ pub fn check_alignment(
     Ok(())
 }
 
-/// Checks the run; the first failed condition, if any.
-pub fn check(sol: &Solution, e: &NavErrors, st: &StatusReport) -> Result<(), CheckFailure> {
+/// Sample periods the self-check's reset costs: from the last checkpoint before it to the
+/// reset, the reboot, and the first sample after it (refused until the next confirms the
+/// count, docs/physics.md §4.9).
+pub const fn expected_lost_samples() -> u32 {
+    let since_checkpoint = (scenario::RESET_AT_SAMPLE + scenario::IMU_RATE_HZ
+        - crate::app::warm::CHECKPOINT_PHASE)
+        % crate::app::warm::CHECKPOINT_EVERY_SAMPLES;
+    since_checkpoint + scenario::REBOOT_SAMPLES + 1
+}
+
+/// Checks the run; the first failed condition, if any. `lost_samples`: periods the loop put
+/// on its clock unintegrated (the reset's, [`expected_lost_samples`]).
+pub fn check(
+    sol: &Solution,
+    e: &NavErrors,
+    st: &StatusReport,
+    lost_samples: u32,
+) -> Result<(), CheckFailure> {
     let injected_crc = scenario::IMU_FAULTS
         .iter()
         .filter(|(_, f)| *f == crate::sim::imu::ImuFault::BitFlip)
         .count();
     let injected_faults = scenario::IMU_FAULTS.len() - injected_crc;
-    let expected_updates =
-        u64::from(scenario::TOTAL_SAMPLES / u32::from(scenario::SAMPLES_PER_UPDATE));
+    let expected_updates = u64::from(
+        (scenario::TOTAL_SAMPLES - lost_samples) / u32::from(scenario::SAMPLES_PER_UPDATE),
+    );
     if sol.updates != expected_updates {
         return Err(CheckFailure::Samples);
     }

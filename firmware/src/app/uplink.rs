@@ -8,7 +8,7 @@ use super::nav::{NavLoop, UplinkOutcome};
 use rins_core::navigator::FilterJob;
 
 /// What the receiver has seen.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct UplinkRxCounters {
     /// Frames decoded (CRC and layout good).
     pub frames: u32,
@@ -43,6 +43,14 @@ impl UplinkRx {
     /// Counts a byte lost by the UART (the frame it was in fails its CRC).
     pub fn overrun(&mut self) {
         self.counters.overruns = self.counters.overruns.saturating_add(1);
+    }
+
+    /// A receiver that goes on counting from `counters` (a warm restart).
+    pub fn resumed(counters: UplinkRxCounters) -> Self {
+        Self {
+            split: UplinkSplitter::default(),
+            counters,
+        }
     }
 
     /// The counters.

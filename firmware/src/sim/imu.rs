@@ -83,6 +83,19 @@ impl<'c> SimImu<'c> {
         frame
     }
 
+    /// The quantisation remainders carried to the next sample (Δθ x y z, Δv x y z): the
+    /// part's state, which a controller reset does not touch.
+    pub fn remainders(&self) -> [f64; 6] {
+        let (t, v) = (self.rem_dtheta, self.rem_dvel);
+        [t[0], t[1], t[2], v[0], v[1], v[2]]
+    }
+
+    /// Restores [`Self::remainders`].
+    pub fn restore_remainders(&mut self, r: [f64; 6]) {
+        self.rem_dtheta = [r[0], r[1], r[2]];
+        self.rem_dvel = [r[3], r[4], r[5]];
+    }
+
     /// The ODR divider last written.
     pub fn odr_div(&self) -> u8 {
         self.odr_div

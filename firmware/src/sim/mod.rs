@@ -34,6 +34,11 @@ impl SimClock {
         self.0.load(Ordering::Relaxed)
     }
 
+    /// Sets the count (the plant's record restored after a controller reset).
+    pub fn set(&self, samples: u32) {
+        self.0.store(samples, Ordering::Relaxed);
+    }
+
     fn advance(&self) {
         // Single writer (the IMU task): load + store needs no atomic read-modify-write.
         self.0

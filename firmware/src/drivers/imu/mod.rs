@@ -60,6 +60,9 @@ struct SeqExtender {
     last: Option<(u16, u32)>,
     /// A reading off the window, and the number passed on for it.
     stray: Option<(u16, u32)>,
+    /// After a warm restart: the next reading may be any step ahead (the samples the part
+    /// produced while the controller rebooted and the checkpoint's age), once.
+    resumed: bool,
 }
 
 impl SeqExtender {
@@ -69,6 +72,11 @@ impl SeqExtender {
             return u32::from(raw);
         };
         let step = raw.wrapping_sub(r);
+        if core::mem::take(&mut self.resumed) && step != 0 {
+            let seq = s.wrapping_add(u32::from(step));
+            self.last = Some((raw, seq));
+            return seq;
+        }
         if step <= SEQ_WINDOW {
             let seq = s.wrapping_add(u32::from(step));
             self.last = Some((raw, seq));
@@ -182,9 +190,25 @@ impl<SPI: SpiDevice> Imu<SPI> {
         })
     }
 
+    /// Continues the extended counter from `last_seq` (a warm restart: the part kept
+    /// counting while the controller rebooted). The next reading is taken as up to 65 535
+    /// samples ahead of it, once; the loop puts that gap on its clock.
+    pub fn resume_sequence(&mut self, last_seq: u32) {
+        self.seq = SeqExtender {
+            last: Some((last_seq as u16, last_seq)),
+            stray: None,
+            resumed: true,
+        };
+    }
+
     /// Sample period (s).
     pub fn dt_s(&self) -> f64 {
         self.dt_s
+    }
+
+    /// The bus device (the simulated part's state, for the QEMU plant's record).
+    pub fn device(&self) -> &SPI {
+        &self.spi
     }
 
     /// Hands the bus back.
