@@ -9,6 +9,7 @@
 #![deny(missing_docs)]
 
 pub mod alignment;
+pub mod campaign;
 pub mod delivery;
 pub mod design;
 pub mod errors;

@@ -8,7 +8,7 @@ use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use rins_core::ins::InsConfig;
 use rins_sim::static_run::{run_static, StaticRun};
-use rins_sim::{design, output, paper, run, scenario, telemetry};
+use rins_sim::{campaign, design, output, paper, run, scenario, telemetry};
 
 /// Host simulator of the rins rotary INS: synthetic IMU and turntable around the same
 /// navigation core the firmware runs.
@@ -91,6 +91,11 @@ enum Command {
         #[arg(long, default_value = "zero-error-tilted")]
         scenario: String,
     },
+    /// Monte-Carlo campaigns: many runs of one scenario with random constant errors.
+    Campaign {
+        #[command(subcommand)]
+        action: CampaignAction,
+    },
     /// List the built-in scenarios.
     Scenarios {
         /// JSON instead of a table.
@@ -123,6 +128,31 @@ enum Command {
         /// Table rate in deg/s (0: no rotation).
         #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
         table_rate_deg_per_s: f64,
+    },
+}
+
+#[derive(Subcommand, Debug)]
+enum CampaignAction {
+    /// Run a campaign (or one shard of it) into DIR: one record per run in DIR/runs, skipping
+    /// runs already recorded; without --shard, merge at the end.
+    Run {
+        /// Campaign file (TOML: base, duration_h, runs, seed, [sigma]).
+        campaign: PathBuf,
+        /// Campaign directory (created).
+        #[arg(long)]
+        out: PathBuf,
+        /// Run only the indices i with i mod N = I.
+        #[arg(long, requires = "of")]
+        shard: Option<u64>,
+        /// N, the number of shards.
+        #[arg(long, requires = "shard")]
+        of: Option<u64>,
+    },
+    /// Merge the records in DIR into DIR/campaign.json and campaign.md; lists missing runs
+    /// (exit code 3).
+    Merge {
+        /// Campaign directory.
+        dir: PathBuf,
     },
 }
 
@@ -292,6 +322,15 @@ fn main() -> ExitCode {
             );
             ExitCode::SUCCESS
         }
+        Command::Campaign { action } => match action {
+            CampaignAction::Run {
+                campaign,
+                out,
+                shard,
+                of,
+            } => campaign::run_command(&campaign, &out, shard, of, cli.quiet),
+            CampaignAction::Merge { dir } => campaign::merge_command(&dir),
+        },
         Command::Scenarios { json } => {
             let list = scenario::builtin::list();
             if json {

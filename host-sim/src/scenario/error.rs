@@ -38,7 +38,8 @@ pub fn table_at(src: &str, line: usize) -> Option<String> {
     src.lines().take(line).filter_map(header).last()
 }
 
-fn header(l: &str) -> Option<String> {
+/// The table a header line `[a.b]` or `[[a.b]]` names, if the line is one.
+pub fn header(l: &str) -> Option<String> {
     let t = l.split('#').next().unwrap_or("").trim();
     let inner = t.strip_prefix("[[").and_then(|x| x.strip_suffix("]]"));
     let inner = inner.or_else(|| t.strip_prefix('[').and_then(|x| x.strip_suffix(']')));

@@ -10,10 +10,10 @@ pub mod file;
 mod resolve;
 
 pub use error::ScenarioError;
+/// Where in a TOML source a key or a byte is (shared with the campaign loader).
+pub(crate) use error::{header, key_on_line, line_of, line_of_key, table_at};
 pub use file::ScenarioFile;
 pub use resolve::{AlignSetup, Scenario, TableSetup};
-
-use error::{key_on_line, line_of, table_at};
 
 /// Parses and validates scenario text `src` read from `file` (for messages).
 pub fn parse(src: &str, file: &str) -> Result<Scenario, ScenarioError> {

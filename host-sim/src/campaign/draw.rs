@@ -1,0 +1,57 @@
+//! Run i's constants: the base's drift and bias + N(0, σ²) per axis, and its noise seed, all
+//! from a ChaCha8 stream keyed by the campaign seed and numbered by i. Nothing else enters:
+//! the same (seed, i) gives the same run whatever the thread, shard or order.
+
+use core::f64::consts::PI;
+
+use nalgebra::Vector3;
+use rand::{Rng, RngCore, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::StandardNormal;
+
+use super::spec::Campaign;
+use crate::scenario::Scenario;
+
+/// What run i draws.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Draw {
+    /// Constant gyro drift ε in s (°/h).
+    pub drift_deg_per_h: [f64; 3],
+    /// Constant accelerometer bias ∇ in s (µg).
+    pub bias_ug: [f64; 3],
+    /// The run's own seed (its noise, and anything else the scenario draws).
+    pub noise_seed: u64,
+}
+
+/// Run `index`'s draw: six standard normals (drift x, y, z, bias x, y, z), then the seed.
+pub fn draw(c: &Campaign, index: u64) -> Draw {
+    let mut rng = ChaCha8Rng::seed_from_u64(c.file.seed);
+    rng.set_stream(index);
+    let mut axis = |base: f64, sigma: f64| {
+        let z: f64 = rng.sample(StandardNormal);
+        base + sigma * z
+    };
+    let (g, a, s) = (&c.base.file.gyro, &c.base.file.accel, &c.file.sigma);
+    let drift_deg_per_h = [0, 1, 2].map(|k| axis(g.drift_deg_per_h[k], s.drift_deg_per_h[k]));
+    let bias_ug = [0, 1, 2].map(|k| axis(a.bias_ug[k], s.bias_ug[k]));
+    Draw {
+        drift_deg_per_h,
+        bias_ug,
+        noise_seed: rng.next_u64(),
+    }
+}
+
+/// The base scenario with `d`'s constants and seed, converted to SI exactly as the scenario
+/// loader converts `[gyro] drift_deg_per_h` and `[accel] bias_ug` (so a draw equal to the
+/// base's values gives the base's run, bit for bit).
+pub fn scenario(c: &Campaign, d: &Draw) -> Scenario {
+    let deg_per_h = (PI / 180.0) / 3600.0;
+    let ug = 9.80665e-6;
+    let mut sc = c.base.clone();
+    sc.file.gyro.drift_deg_per_h = d.drift_deg_per_h;
+    sc.file.accel.bias_ug = d.bias_ug;
+    sc.file.seed = d.noise_seed;
+    sc.errors.gyro.bias = Vector3::from(d.drift_deg_per_h) * deg_per_h;
+    sc.errors.accel.bias = Vector3::from(d.bias_ug) * ug;
+    sc
+}

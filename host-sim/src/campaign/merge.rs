@@ -1,0 +1,184 @@
+//! `merge DIR`: every record of the campaign read in index order, the statistics of the final
+//! errors into `DIR/campaign.json` and `DIR/campaign.md`; or, when runs have no record, their
+//! list (in `campaign.md` and the error) and no `campaign.json` (a stale one is removed, so
+//! that no tool reads statistics of an incomplete campaign).
+
+use std::fmt::Write as _;
+use std::fs;
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::error::{ranges, CampaignError};
+use super::manifest::{self, Manifest};
+use super::record::{self, Record};
+use super::stats::{final_stats, Point};
+use crate::output::write_atomic;
+
+/// Wall-clock data: the only part of `campaign.json` that differs between equal campaigns.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Timing {
+    /// Σ over the runs of each run's wall time (s). A run is single-threaded, so on an
+    /// otherwise idle machine this is the campaign's core time; on a shared one, more.
+    pub run_wall_s_sum: f64,
+    /// `run_wall_s_sum` / runs (s).
+    pub run_wall_s_mean: f64,
+    /// The `run` invocation that merged, if one did.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub invocation: Option<Invocation>,
+}
+
+/// What the invocation that ran the last runs and merged did.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Invocation {
+    /// Its wall time (s).
+    pub wall_s: f64,
+    /// Rayon threads.
+    pub threads: usize,
+    /// Runs it simulated (the others were already recorded).
+    pub ran: u64,
+}
+
+/// `campaign.json`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CampaignJson {
+    /// One point (no grid yet).
+    pub points: Vec<Point>,
+    /// Wall-clock data.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub timing: Option<Timing>,
+}
+
+/// Reads every record of the campaign in `dir`; `Ok(Err(missing))` when some have none.
+fn records(dir: &Path, m: &Manifest) -> Result<Result<Vec<Record>, Vec<u64>>, CampaignError> {
+    let mut found = Vec::with_capacity(m.campaign.runs as usize);
+    let mut missing = Vec::new();
+    for i in 0..m.campaign.runs {
+        let p = record::path(dir, i);
+        match fs::read(&p) {
+            Ok(bytes) => match Record::decode(&bytes) {
+                Some(r) if r.fingerprint == m.fingerprint && r.index == i => found.push(r),
+                _ => {
+                    return Err(CampaignError::Foreign {
+                        path: p,
+                        why: "not a record of this campaign (delete it and rerun)".into(),
+                    })
+                }
+            },
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => missing.push(i),
+            Err(e) => return Err(CampaignError::io(p, &e)),
+        }
+    }
+    Ok(if missing.is_empty() {
+        Ok(found)
+    } else {
+        Err(missing)
+    })
+}
+
+fn header(m: &Manifest) -> String {
+    let c = &m.campaign;
+    format!(
+        "# Campaign: {}\n\n{} runs of `{}` over {} h, seed {}; σ drift {:?} °/h, σ bias {:?} µg \
+         per axis (from {}).\n\n",
+        m.label,
+        c.runs,
+        c.base,
+        m.duration_h,
+        c.seed,
+        c.sigma.drift_deg_per_h,
+        c.sigma.bias_ug,
+        m.source
+    )
+}
+
+fn markdown(m: &Manifest, j: &CampaignJson) -> String {
+    let mut s = header(m);
+    s.push_str("| final error | mean | σ | CEP50 | CEP95 |\n|---|---|---|---|---|\n");
+    for p in &j.points {
+        let f = &p.final_;
+        let _ = writeln!(
+            s,
+            "| δL (arcmin) | {:.5} | {:.5} | | |\n| δλ (arcmin) | {:.5} | {:.5} | | |\n\
+             | δp (m) | {:.1} | {:.1} | {:.1} | {:.1} |",
+            f.dlat_arcmin.mean,
+            f.dlat_arcmin.sigma,
+            f.dlon_arcmin.mean,
+            f.dlon_arcmin.sigma,
+            f.dpos_m.mean,
+            f.dpos_m.sigma,
+            f.dpos_m.cep50,
+            f.dpos_m.cep95
+        );
+    }
+    if let Some(t) = &j.timing {
+        let _ = writeln!(
+            s,
+            "\nRun time (wall, one thread each): {:.3} s per run, {:.1} s in all.",
+            t.run_wall_s_mean, t.run_wall_s_sum
+        );
+    }
+    s
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> Result<(), CampaignError> {
+    let p = dir.join(name);
+    write_atomic(&p, text.as_bytes()).map_err(|e| CampaignError::io(&p, &e))
+}
+
+/// Merges the records in `dir`; `invocation` is the `run` that ends with this merge, if any.
+pub fn merge(dir: &Path, invocation: Option<Invocation>) -> Result<CampaignJson, CampaignError> {
+    let m = manifest::read(dir)?;
+    let recs = match records(dir, &m)? {
+        Ok(r) => r,
+        Err(missing) => {
+            let mut md = header(&m);
+            let _ = writeln!(
+                md,
+                "Incomplete: {} of {} runs have no record: {}.",
+                missing.len(),
+                m.campaign.runs,
+                ranges(&missing, usize::MAX)
+            );
+            write(dir, "campaign.md", &md)?;
+            let stale = dir.join("campaign.json");
+            match fs::remove_file(&stale) {
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                    return Err(CampaignError::io(stale, &e))
+                }
+                _ => {}
+            }
+            return Err(CampaignError::Missing {
+                dir: dir.to_path_buf(),
+                runs: m.campaign.runs,
+                indices: missing,
+            });
+        }
+    };
+    let col = |f: fn(&Record) -> f64| recs.iter().map(f).collect::<Vec<f64>>();
+    let final_ = final_stats(
+        &col(|r| r.dlat_arcmin),
+        &col(|r| r.dlon_arcmin),
+        &col(|r| r.dpos_m),
+    );
+    let run_wall_s_sum = recs.iter().fold(0.0, |s, r| s + r.wall_s);
+    let j = CampaignJson {
+        points: vec![Point {
+            label: m.label.clone(),
+            runs: m.campaign.runs,
+            final_,
+        }],
+        timing: Some(Timing {
+            run_wall_s_sum,
+            run_wall_s_mean: run_wall_s_sum / recs.len() as f64,
+            invocation,
+        }),
+    };
+    let json = serde_json::to_string_pretty(&j).map_err(|e| CampaignError::Io {
+        path: dir.join("campaign.json"),
+        message: e.to_string(),
+    })?;
+    write(dir, "campaign.md", &markdown(&m, &j))?;
+    write(dir, "campaign.json", &json)?;
+    Ok(j)
+}

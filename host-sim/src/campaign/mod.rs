@@ -1,0 +1,37 @@
+//! Monte-Carlo campaigns (issue 14, first slice): one base scenario run many times, each run
+//! with its own constant drift and bias drawn from the campaign's σ's and its own noise seed.
+//!
+//! - [`load`] reads and checks a campaign file ([`CampaignFile`]: exactly the issue's fixed
+//!   keys; refusals name file, line and key like the scenario loader's);
+//! - [`run`] runs the campaign's runs (or one shard of them) on every core through the same
+//!   [`crate::run::run`] as `rins-sim run`, one fixed-size [`Record`] per run, skipping the
+//!   runs whose record exists (resume);
+//! - [`merge`] reads every record of a directory, in index order, and writes `campaign.json`
+//!   and `campaign.md` (or names the missing runs).
+//!
+//! Run i depends on (campaign seed, i) and the base scenario only ([`draw()`]), and the
+//! statistics are summed in index order, so the same campaign gives the same bits whatever
+//! the threads, the shards or the order in which the runs finished.
+
+mod cli;
+mod draw;
+mod error;
+mod exec;
+mod file;
+mod locate;
+mod manifest;
+mod merge;
+mod record;
+mod spec;
+mod stats;
+
+pub use cli::{merge_command, run_command};
+pub use draw::{draw, scenario, Draw};
+pub use error::CampaignError;
+pub use exec::{run, RunReport, Shard};
+pub use file::{CampaignFile, Sigma, MAX_RUNS};
+pub use manifest::Manifest;
+pub use merge::{merge, CampaignJson, Invocation, Timing};
+pub use record::{Record, RECORD_BYTES};
+pub use spec::{load, parse, Campaign};
+pub use stats::{final_stats, mean_sigma, quantile, FinalStats, MeanSigma, Point, PositionStats};

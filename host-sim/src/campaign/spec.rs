@@ -1,0 +1,118 @@
+//! Loading a campaign: the file parsed and checked, its base scenario resolved (with the
+//! duration override), and the fingerprint that ties records to this campaign.
+
+use std::path::Path;
+
+use super::file::{CampaignFile, MAX_RUNS};
+use super::locate::{at_key, toml_error};
+use crate::scenario::{self, builtin, Scenario, ScenarioError};
+
+/// A checked campaign, ready to run.
+#[derive(Clone, Debug)]
+pub struct Campaign {
+    /// As written.
+    pub file: CampaignFile,
+    /// The campaign file (for messages).
+    pub source: String,
+    /// The base scenario, its duration overridden when the file says so.
+    pub base: Scenario,
+    /// The point's label: the base scenario's name.
+    pub label: String,
+    /// FNV-1a hash of everything that decides a run's result: the base scenario's text, the
+    /// effective duration, the seed and the σ's (not `runs`: a campaign can be extended).
+    pub fingerprint: u64,
+}
+
+/// FNV-1a, 64 bits: stable across Rust releases (std's hasher is not).
+pub(crate) fn fnv1a(bytes: &[u8], mut h: u64) -> u64 {
+    for b in bytes {
+        h ^= u64::from(*b);
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    h
+}
+
+/// FNV-1a's offset basis.
+pub(crate) const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+
+/// Loads and checks the campaign file at `path`.
+pub fn load(path: &Path) -> Result<Campaign, ScenarioError> {
+    let name = path.display().to_string();
+    let src = std::fs::read_to_string(path).map_err(|e| ScenarioError {
+        file: name.clone(),
+        line: 0,
+        key: String::new(),
+        message: format!("cannot read it ({e})"),
+    })?;
+    parse(&src, &name, path.parent().unwrap_or(Path::new(".")))
+}
+
+/// Parses and checks campaign text `src` read from `file`; a relative `base` path is taken
+/// from `dir`.
+pub fn parse(src: &str, file: &str, dir: &Path) -> Result<Campaign, ScenarioError> {
+    let f: CampaignFile = toml::from_str(src).map_err(|e| toml_error(src, file, &e))?;
+    let refuse = |table: Option<&str>, key: &str, why: String| at_key(src, file, table, key, why);
+    if !(1..=MAX_RUNS).contains(&f.runs) {
+        return Err(refuse(None, "runs", format!("must be 1 … {MAX_RUNS}")));
+    }
+    for (key, v) in [
+        ("drift_deg_per_h", f.sigma.drift_deg_per_h),
+        ("bias_ug", f.sigma.bias_ug),
+    ] {
+        if !v.iter().all(|x| x.is_finite() && *x >= 0.0) {
+            return Err(refuse(
+                Some("sigma"),
+                key,
+                format!("must be finite and ≥ 0 (got {v:?})"),
+            ));
+        }
+    }
+    let (text, scenario_file) = match builtin::source(&f.base) {
+        Some(s) => (s.to_string(), format!("builtin:{}", f.base)),
+        None => {
+            let p = dir.join(&f.base);
+            let text = std::fs::read_to_string(&p).map_err(|e| {
+                refuse(
+                    None,
+                    "base",
+                    format!(
+                        "`{}` is neither a built-in nor a readable scenario file ({e}); built-ins: {}",
+                        p.display(),
+                        builtin::names().join(", ")
+                    ),
+                )
+            })?;
+            (text, p.display().to_string())
+        }
+    };
+    let mut base = scenario::parse(&text, &scenario_file)?;
+    if let Some(h) = f.duration_h {
+        if !(h.is_finite() && h > 0.0 && h <= 1000.0) {
+            return Err(refuse(None, "duration_h", "must be in (0, 1000]".into()));
+        }
+        let aligning_s = base.align.map_or(0.0, |a| a.coarse_s + a.fine_s);
+        if aligning_s > h * 3600.0 {
+            return Err(refuse(
+                None,
+                "duration_h",
+                format!("the base's alignment ({aligning_s} s) does not fit in it"),
+            ));
+        }
+        base.duration_s = h * 3600.0;
+        base.file.duration_h = h;
+    }
+    let mut fp = fnv1a(b"rins-campaign-1\0", FNV_OFFSET);
+    fp = fnv1a(text.as_bytes(), fp);
+    fp = fnv1a(&base.duration_s.to_bits().to_le_bytes(), fp);
+    fp = fnv1a(&f.seed.to_le_bytes(), fp);
+    for x in f.sigma.drift_deg_per_h.iter().chain(&f.sigma.bias_ug) {
+        fp = fnv1a(&x.to_bits().to_le_bytes(), fp);
+    }
+    Ok(Campaign {
+        label: base.file.name.clone(),
+        source: file.to_string(),
+        base,
+        file: f,
+        fingerprint: fp,
+    })
+}
