@@ -6,7 +6,9 @@
 #   UART0 (-serial)            telemetry, to $RINS_TELEMETRY_OUT (default target/telemetry.bin);
 #                              with $RINS_UPLINK_IN set, UART0 also receives that file's bytes
 #                              (uplink frames: SetPosition, PositionFix) from boot on
-#   stdout                     defmt frames (decode: defmt-print -e ELF)
+#   stdout                     defmt frames (decode: defmt-print -e ELF); when stdout is a
+#                              terminal they go to $RINS_DEFMT_OUT (default target/defmt.bin)
+#                              instead, so the terminal shows only the text report
 # The run is killed after $RINS_QEMU_TIMEOUT seconds (default 300), exit code 124.
 set -euo pipefail
 elf=${1:?usage: qemu-run.sh ELF}
@@ -29,6 +31,11 @@ run=(timeout "${RINS_QEMU_TIMEOUT:-300}" qemu-system-arm
   -semihosting-config enable=on,target=native
   -icount shift=0,sleep=off
   -kernel "$elf")
+if [ -t 1 ]; then
+  defmt_out=${RINS_DEFMT_OUT:-target/defmt.bin}
+  echo "qemu-run: defmt frames to $defmt_out (defmt-print -e $elf < $defmt_out)" >&2
+  exec >"$defmt_out"
+fi
 if [ -n "${RINS_UPLINK_IN:-}" ]; then
   "${run[@]}"
 else

@@ -647,6 +647,7 @@ mod app {
         }
         let errors = selfcheck::nav_errors(&sol);
         print_line::<512>(|l| report::write_final(l, &sol));
+        print_line::<256>(|l| report::write_result(l, &sol));
         print_line::<256>(|l| report::write_errors(l, &errors));
         heprintln!(
             "RINS-STATUS imu_samples={} crc_errors={} imu_faults={} spi_errors={} ins_rejected={} \

@@ -35,3 +35,27 @@ impl<D: SpiDevice<Error = ErrorKind>> SpiDevice for Flaky<D> {
         self.inner.transaction(ops)
     }
 }
+
+/// The QEMU scenario's simulated IMU (no injected faults) and encoder on one sample clock,
+/// the IMU initialised: what the navigation tests feed `NavLoop` from. The clock is leaked
+/// so the parts can borrow it for the whole test.
+pub fn scenario_parts() -> (
+    &'static rins_firmware::sim::SimClock,
+    rins_firmware::drivers::imu::Imu<rins_firmware::sim::imu::SimImu<'static>>,
+    rins_firmware::drivers::encoder::Encoder<rins_firmware::sim::encoder::SimEncoder<'static>>,
+) {
+    use rins_firmware::app::scenario;
+    let clock: &'static _ = Box::leak(Box::new(rins_firmware::sim::SimClock::new()));
+    let truth = scenario::truth();
+    let mut imu = rins_firmware::drivers::imu::Imu::new(
+        rins_firmware::sim::imu::SimImu::new(truth.clone(), clock, &[]),
+        scenario::imu_config(),
+    );
+    imu.init(scenario::imu_config())
+        .expect("the simulated IMU initialises");
+    let encoder = rins_firmware::drivers::encoder::Encoder::new(
+        rins_firmware::sim::encoder::SimEncoder::new(truth, clock),
+        scenario::encoder_config(),
+    );
+    (clock, imu, encoder)
+}

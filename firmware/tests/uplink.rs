@@ -2,17 +2,14 @@
 //! before the alignment, position fixes once the filter runs, each refusal typed and counted,
 //! and the wire frames decoded by the telemetry crate's uplink decoder.
 
+mod common;
+
 use rins_firmware::app::nav::{settle, NavLoop, UplinkOutcome, UplinkRefused};
 use rins_firmware::app::{scenario, selfcheck};
-use rins_firmware::drivers::encoder::Encoder;
-use rins_firmware::drivers::imu::Imu;
 use rins_firmware::rins_core::navigator::{Mode, NavigatorError};
 use rins_firmware::rins_telemetry::{
     encode_uplink, Uplink, UplinkError, UplinkFrame, UplinkSplitter, MAX_UPLINK_WIRE_LEN,
 };
-use rins_firmware::sim::encoder::SimEncoder;
-use rins_firmware::sim::imu::SimImu;
-use rins_firmware::sim::SimClock;
 
 fn site() -> (f64, f64, f64) {
     let (lat, lon, h) = scenario::SITE_DEG_DEG_M;
@@ -25,14 +22,7 @@ fn run(
     samples: u32,
     mut at: impl FnMut(u32, &mut NavLoop) -> Option<rins_firmware::rins_core::navigator::FilterJob>,
 ) -> NavLoop {
-    let clock = SimClock::new();
-    let truth = scenario::truth();
-    let mut imu = Imu::new(
-        SimImu::new(truth.clone(), &clock, &[]),
-        scenario::imu_config(),
-    );
-    imu.init(scenario::imu_config()).unwrap();
-    let mut encoder = Encoder::new(SimEncoder::new(truth, &clock), scenario::encoder_config());
+    let (_clock, mut imu, mut encoder) = common::scenario_parts();
     let (mut nav, mut stage) = NavLoop::new(scenario::navigator_config()).unwrap();
     for k in 0..samples {
         let job = at(k, &mut nav);
@@ -156,14 +146,7 @@ fn a_fix_that_finds_the_filter_busy_waits_for_its_outcome() {
         height_m: h,
         sigma_m: 5.0,
     };
-    let clock = SimClock::new();
-    let truth = scenario::truth();
-    let mut imu = Imu::new(
-        SimImu::new(truth.clone(), &clock, &[]),
-        scenario::imu_config(),
-    );
-    imu.init(scenario::imu_config()).unwrap();
-    let mut encoder = Encoder::new(SimEncoder::new(truth, &clock), scenario::encoder_config());
+    let (_clock, mut imu, mut encoder) = common::scenario_parts();
     let (mut nav, mut stage) = NavLoop::new(scenario::navigator_config()).unwrap();
     let mut held = None;
     let mut k = 0u32;

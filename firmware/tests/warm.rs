@@ -3,16 +3,13 @@
 //! reset; a stale checkpoint sends the navigation side back to alignment; a checkpoint is
 //! never written with a filter job in flight.
 
+mod common;
+
 use rins_firmware::app::checkpoint::{Slots, CHECKPOINT_PAYLOAD_BYTES};
 use rins_firmware::app::nav::{NavLoop, SampleOutcome, MAX_RESUME_GAP_SAMPLES};
 use rins_firmware::app::replay::{run_with, Reset};
 use rins_firmware::app::{scenario, selfcheck, warm};
-use rins_firmware::drivers::encoder::Encoder;
-use rins_firmware::drivers::imu::Imu;
 use rins_firmware::rins_core::navigator::Mode;
-use rins_firmware::sim::encoder::SimEncoder;
-use rins_firmware::sim::imu::SimImu;
-use rins_firmware::sim::SimClock;
 
 #[test]
 fn a_reset_in_navigation_resumes_and_costs_what_the_encoder_cannot_tell() {
@@ -49,14 +46,7 @@ fn a_reset_in_navigation_resumes_and_costs_what_the_encoder_cannot_tell() {
 
 #[test]
 fn a_stale_checkpoint_restarts_the_alignment() {
-    let clock = SimClock::new();
-    let truth = scenario::truth();
-    let mut imu = Imu::new(
-        SimImu::new(truth.clone(), &clock, &[]),
-        scenario::imu_config(),
-    );
-    imu.init(scenario::imu_config()).unwrap();
-    let mut encoder = Encoder::new(SimEncoder::new(truth, &clock), scenario::encoder_config());
+    let (clock, mut imu, mut encoder) = common::scenario_parts();
     let cfg = scenario::navigator_config();
     let fp = warm::fingerprint(&cfg);
     let (mut nav, mut stage) = NavLoop::new(cfg).unwrap();

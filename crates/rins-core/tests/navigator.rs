@@ -6,7 +6,7 @@
 
 use rins_core::earth::WGS84_OMEGA_IE_RAD_PER_S;
 use rins_core::filter::Update;
-use rins_core::ins::{ConfigProblem, InsConfig};
+use rins_core::ins::ConfigProblem;
 use rins_core::navigator::{
     Base, Mode, Navigator, NavigatorConfig, NavigatorConfigError, NavigatorError, NavigatorField,
 };
@@ -21,16 +21,7 @@ const ARCMIN: f64 = DEG / 60.0;
 const ARCSEC: f64 = DEG / 3600.0;
 
 fn config(t: &Truth, coarse_s: f64, fine_s: f64) -> NavigatorConfig {
-    NavigatorConfig {
-        ins: InsConfig {
-            table_axis_b: t.axis_b.into(),
-            ..InsConfig::default()
-        },
-        coarse_s,
-        fine_s,
-        table_angle_rad: t.table0_rad,
-        ..NavigatorConfig::at(t.lat_rad, t.lon_rad, t.height_m)
-    }
+    t.navigator_config(coarse_s, fine_s)
 }
 
 struct End {

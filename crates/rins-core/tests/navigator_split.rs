@@ -5,7 +5,6 @@
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use rins_core::earth::WGS84_OMEGA_IE_RAD_PER_S;
-use rins_core::ins::InsConfig;
 use rins_core::navigator::{
     FilterJob, FilterOutcome, FilterStage, Front, JobKind, Mode, Navigator, NavigatorConfig,
     NavigatorError,
@@ -28,16 +27,7 @@ fn turning() -> Truth {
 }
 
 fn config(t: &Truth, coarse_s: f64, fine_s: f64) -> NavigatorConfig {
-    NavigatorConfig {
-        ins: InsConfig {
-            table_axis_b: t.axis_b.into(),
-            ..InsConfig::default()
-        },
-        coarse_s,
-        fine_s,
-        table_angle_rad: t.table0_rad,
-        ..NavigatorConfig::at(t.lat_rad, t.lon_rad, t.height_m)
-    }
+    t.navigator_config(coarse_s, fine_s)
 }
 
 /// The two halves with the filter's answers `delay` samples late (0: before the next

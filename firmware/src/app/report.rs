@@ -37,6 +37,30 @@ pub fn write_final(w: &mut impl Write, sol: &Solution) -> fmt::Result {
     Ok(())
 }
 
+/// Writes the final solution for people: `RINS-RESULT t=… s lat=…° lon=…° v_enu=(…) m/s
+/// yaw=…° pitch=…° roll=…°` (body attitude, docs/physics.md §1).
+pub fn write_result(w: &mut impl Write, sol: &Solution) -> fmt::Result {
+    let s = &sol.nav;
+    let att = sol.attitude_b();
+    let deg = 180.0 / core::f64::consts::PI;
+    let [ve, vn, vu] = s.v_n_m_per_s;
+    write!(
+        w,
+        "RINS-RESULT t={:.3} s lat={:.9}° lon={:.9}° h={:.3} m v_enu=({:.2e}, {:.2e}, {:.2e}) m/s \
+         yaw={:.6}° pitch={:.6}° roll={:.6}°",
+        sol.time_s,
+        s.lat_rad * deg,
+        s.lon_rad * deg,
+        s.height_m,
+        ve,
+        vn,
+        vu,
+        att.yaw_rad * deg,
+        att.pitch_rad * deg,
+        att.roll_rad * deg
+    )
+}
+
 /// Prefix of the end-of-fine-alignment line.
 pub const ALIGN_PREFIX: &str = "RINS-ALIGN";
 

@@ -14,8 +14,8 @@
 //! one, and moves neither the counter nor the clock. When the next sample follows the
 //! candidate, the counter really moved: a gap ahead puts its periods on the clock
 //! ([`SolutionStatus::lost_samples`]), the body's motion held and the table's rotation over
-//! them taken from the encoder (docs/physics.md (4.18a)); a jump behind is a counter reset, with no time lost
-//! and the candidate's period bridged. A sample refused for any other reason is simply not
+//! them taken from the encoder (docs/physics.md (4.18a)); a jump behind is a counter reset,
+//! with no time lost and the candidate's period bridged. A sample refused for any other reason is simply not
 //! integrated, so the one after it arrives one step ahead and is bridged the same way.
 //!
 //! On any `Err` the loop is as it was (state, clock, buffer, bridge memory), but for the

@@ -141,6 +141,25 @@ impl Truth {
         (c_bs * w_ib + self.axis_b * self.table_rate(t), c_bs * f_b)
     }
 
+    /// A navigator told this truth's site, table axis and power-on table angle (never the
+    /// attitude), with the given coarse and fine alignment spans (s).
+    pub fn navigator_config(
+        &self,
+        coarse_s: f64,
+        fine_s: f64,
+    ) -> rins_core::navigator::NavigatorConfig {
+        rins_core::navigator::NavigatorConfig {
+            ins: rins_core::ins::InsConfig {
+                table_axis_b: self.axis_b.into(),
+                ..rins_core::ins::InsConfig::default()
+            },
+            coarse_s,
+            fine_s,
+            table_angle_rad: self.table0_rad,
+            ..rins_core::navigator::NavigatorConfig::at(self.lat_rad, self.lon_rad, self.height_m)
+        }
+    }
+
     /// Sample k (covering [k·dt, (k+1)·dt]) and the encoder angle at its end.
     pub fn sample(&self, k: u64) -> (ImuSample, f64) {
         const X: [f64; 5] = [
