@@ -1,5 +1,5 @@
-//! The campaign file as written (TOML, serde): exactly the keys of issue 14's fixed
-//! interface. Unknown keys are refused.
+//! The campaign file as written (TOML, serde): exactly the keys of the campaign's fixed
+//! interface (README, "Campaigns"). Unknown keys are refused.
 
 use serde::{Deserialize, Serialize};
 

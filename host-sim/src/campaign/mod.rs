@@ -1,5 +1,6 @@
-//! Monte-Carlo campaigns (issue 14, first slice): one base scenario run many times, each run
-//! with its own constant drift and bias drawn from the campaign's σ's and its own noise seed.
+//! Monte-Carlo campaigns: one base scenario run many times, each run with its own constant
+//! drift and bias drawn from the campaign's σ's and its own noise seed (no grids, covariance
+//! prediction or Slurm yet).
 //!
 //! - [`load`] reads and checks a campaign file ([`CampaignFile`]: exactly the issue's fixed
 //!   keys; refusals name file, line and key like the scenario loader's);
