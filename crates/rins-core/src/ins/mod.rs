@@ -304,7 +304,8 @@ impl Ins {
     /// Periods put on the clock unintegrated (docs/physics.md §4.9): the body's motion over
     /// them is unknown and held (`C_b^n` and v^n constant, the position dead-reckoned with
     /// v^n), but the table's is known from the encoder, so the sensor attitude is turned by
-    /// it, `C_s^n ← C_s^n·R(U, α)`. α is the lost periods' share of the encoder's turn since
+    /// it, `C_s^n ← C_s^n·R(U, α)`, and a pending sub-sample re-expressed in the turned frame.
+    /// α is the lost periods' share of the encoder's turn since
     /// the last integrated sample (the bridged and the next samples carry theirs), its 2π
     /// ambiguity resolved by the table rate of that sample (its Δθ along U). Exact for a
     /// static body on a table at constant rate, however long the gap.
@@ -325,6 +326,11 @@ impl Ins {
         let turn = predicted
             + crate::turntable::angle::wrap_pi(angle_next_rad - self.table_angle_rad - predicted);
         let alpha = turn * f64::from(lost) / periods;
+        // A sample pending in the buffer was measured before the turn: re-expressed in the
+        // turned frame, `C·R(Δθ)·R(U, α) = C·R(U, α)·R(R(U, −α)Δθ)`, so the update still
+        // composes the rotations in their true order (the body part of Δθ does not commute
+        // with the turn: 8e-8 rad after 1.5 s at 5 °/s otherwise).
+        self.subs.rotate(&rodrigues(axis, -alpha));
         let s = self.mech.state;
         let c_sn = crate::attitude::dcm_from_quat(&s.quat()) * rodrigues(axis, alpha);
         let q = quat_from_dcm(&c_sn);

@@ -112,6 +112,20 @@ impl Subsamples {
         }
     }
 
+    /// Re-expresses the samples held in a frame turned by `c` (`x ← c·x` for every Δθ and
+    /// Δv): after a gap the sensor frame has turned under a pending sample.
+    pub fn rotate(&mut self, c: &crate::Mat3) {
+        let n = self.len;
+        for x in self
+            .dtheta_rad
+            .iter_mut()
+            .take(n)
+            .chain(self.dvel_m_per_s.iter_mut().take(n))
+        {
+            *x = c * *x;
+        }
+    }
+
     /// Empties the buffer.
     pub fn clear(&mut self) {
         self.len = 0;
