@@ -145,7 +145,8 @@ pub struct BootReport {
 pub struct SaveCounters {
     /// Written.
     pub written: u32,
-    /// Not written ([`SaveError`]), or not taken because the task was still busy.
+    /// Not written ([`SaveError`]). (A checkpoint not taken because the task was still busy
+    /// with the last one is logged by the IMU task, not counted here.)
     pub skipped: u32,
     /// The sequence number of the last one written.
     pub last_seq: Option<u32>,
