@@ -76,6 +76,13 @@ mod app {
 
     const IMU_PERIOD_TICKS: u32 = SYSCLK_HZ / scenario::IMU_RATE_HZ;
     const CONTROL_PERIOD_TICKS: u32 = SYSCLK_HZ / scenario::CONTROL_RATE_HZ;
+    /// The run's last sample: the scenario's end, or 10 s after the reset for the fallback
+    /// test.
+    const END_SAMPLE: u32 = if scenario::RESET_CORRUPTS_CHECKPOINT {
+        scenario::RESET_AT_SAMPLE + scenario::REBOOT_SAMPLES + 10 * scenario::IMU_RATE_HZ
+    } else {
+        scenario::TOTAL_SAMPLES
+    };
     /// The boot window: at most this many TIMER1 periods of 100 µs (5 s) listening to the
     /// uplink; it closes at once when a `SetPosition` arrives.
     const BOOT_UPLINK_WAKES: u32 = 25_000;
@@ -403,13 +410,7 @@ mod app {
             }
             noinit::system_reset();
         }
-        // The fallback test ends 10 s after the reset.
-        let end = if scenario::RESET_CORRUPTS_CHECKPOINT {
-            scenario::RESET_AT_SAMPLE + scenario::REBOOT_SAMPLES + 10 * scenario::IMU_RATE_HZ
-        } else {
-            scenario::TOTAL_SAMPLES
-        };
-        let done = n >= end;
+        let done = n >= END_SAMPLE;
         if done {
             timer0.stop();
         }

@@ -268,13 +268,13 @@ impl Ins {
         dt_s: f64,
     ) -> Result<bool, InsError> {
         let axis = Vec3::from(self.cfg.table_axis_b);
+        let periods = f64::from(lost) + f64::from(missing) + 1.0;
+        let turn = self.gap_turn(&axis, angle_next_rad, periods * dt_s);
         if lost > 0 {
-            self.hold_through_lost(lost, missing, &axis, angle_next_rad, dt_s)?;
+            self.hold_through_lost(lost, &axis, turn * f64::from(lost) / periods)?;
         }
         self.time_s += f64::from(lost) * self.nominal_dt_s;
         let mut updated = false;
-        let periods = f64::from(lost) + f64::from(missing) + 1.0;
-        let turn = crate::turntable::angle::wrap_pi(angle_next_rad - self.table_angle_rad);
         for j in 1..=missing {
             let (th, dv) = match &self.prev_sample {
                 Some(prev) => bridge::bridged(
@@ -301,31 +301,25 @@ impl Ins {
         Ok(updated)
     }
 
-    /// Periods put on the clock unintegrated (docs/physics.md §4.9): the body's motion over
-    /// them is unknown and held (`C_b^n` and v^n constant, the position dead-reckoned with
-    /// v^n), but the table's is known from the encoder, so the sensor attitude is turned by
-    /// it, `C_s^n ← C_s^n·R(U, α)`, and a pending sub-sample re-expressed in the turned frame.
-    /// α is the lost periods' share of the encoder's turn since
-    /// the last integrated sample (the bridged and the next samples carry theirs), its 2π
-    /// ambiguity resolved by the table rate of that sample (its Δθ along U). Exact for a
-    /// static body on a table at constant rate, however long the gap.
-    fn hold_through_lost(
-        &mut self,
-        lost: u32,
-        missing: u32,
-        axis: &Vec3,
-        angle_next_rad: f64,
-        dt_s: f64,
-    ) -> Result<(), InsError> {
-        let periods = f64::from(lost) + f64::from(missing) + 1.0;
-        let span_s = periods * dt_s;
+    /// The encoder's turn from the last integrated sample to one ending at `angle_next_rad`,
+    /// `span_s` later: Θ of docs/physics.md (4.18a), its 2π ambiguity resolved by the table
+    /// rate of that sample (its Δθ along U).
+    fn gap_turn(&self, axis: &Vec3, angle_next_rad: f64, span_s: f64) -> f64 {
         let rate = self
             .prev_sample
             .map_or(0.0, |(th, _)| th.dot(axis) / self.nominal_dt_s);
         let predicted = rate * span_s;
-        let turn = predicted
-            + crate::turntable::angle::wrap_pi(angle_next_rad - self.table_angle_rad - predicted);
-        let alpha = turn * f64::from(lost) / periods;
+        predicted
+            + crate::turntable::angle::wrap_pi(angle_next_rad - self.table_angle_rad - predicted)
+    }
+
+    /// `lost` periods put on the clock unintegrated (docs/physics.md §4.9): the body's motion
+    /// over them is unknown and held (`C_b^n` and v^n constant, the position dead-reckoned
+    /// with v^n), but the table's is known from the encoder, so the sensor attitude is turned
+    /// by `alpha`, their share of [`Self::gap_turn`] (the bridged and the next samples carry
+    /// theirs): `C_s^n ← C_s^n·R(U, α)`, and a pending sub-sample re-expressed in the turned
+    /// frame. Exact for a static body on a table at constant rate, however long the gap.
+    fn hold_through_lost(&mut self, lost: u32, axis: &Vec3, alpha: f64) -> Result<(), InsError> {
         // A sample pending in the buffer was measured before the turn: re-expressed in the
         // turned frame, `C·R(Δθ)·R(U, α) = C·R(U, α)·R(R(U, −α)Δθ)`, so the update still
         // composes the rotations in their true order (the body part of Δθ does not commute
