@@ -149,10 +149,38 @@ enum CampaignAction {
         of: Option<u64>,
     },
     /// Merge the records in DIR into DIR/campaign.json and campaign.md; lists missing runs
-    /// (exit code 3).
+    /// and the shards holding them (exit code 3).
     Merge {
         /// Campaign directory.
         dir: PathBuf,
+        /// N of the shards to name when runs are missing (default: DIR/slurm.json's, if any).
+        #[arg(long)]
+        of: Option<u64>,
+    },
+    /// Write DIR/slurm.sbatch, a Slurm job array with one task per shard (`campaign run
+    /// --shard I --of N`); with --submit, submit it, wait for it and merge.
+    Slurm {
+        /// Campaign file (TOML: base, duration_h, runs, seed, [sigma]).
+        campaign: PathBuf,
+        /// Campaign directory (created; must be on a file system every node sees).
+        #[arg(long)]
+        out: PathBuf,
+        /// N, the shards (array tasks) [default: 16, or the runs if fewer].
+        #[arg(long)]
+        shards: Option<u64>,
+        /// Partition [default: the cluster's default].
+        #[arg(long)]
+        partition: Option<String>,
+        /// Time limit per task, HH:MM:SS (or another Slurm form) [default: the partition's].
+        #[arg(long)]
+        time: Option<String>,
+        /// CPUs per task, also its rayon threads [default: 1].
+        #[arg(long)]
+        cpus_per_task: Option<u32>,
+        /// Submit with sbatch, wait until the array has left the queue, merge and report the
+        /// shards that failed or are missing.
+        #[arg(long)]
+        submit: bool,
     },
 }
 
@@ -329,7 +357,27 @@ fn main() -> ExitCode {
                 shard,
                 of,
             } => campaign::run_command(&campaign, &out, shard, of, cli.quiet),
-            CampaignAction::Merge { dir } => campaign::merge_command(&dir),
+            CampaignAction::Merge { dir, of } => campaign::merge_command(&dir, of),
+            CampaignAction::Slurm {
+                campaign,
+                out,
+                shards,
+                partition,
+                time,
+                cpus_per_task,
+                submit,
+            } => campaign::slurm_command(
+                &campaign,
+                &out,
+                &campaign::slurm::SlurmOptions {
+                    shards,
+                    partition,
+                    time,
+                    cpus_per_task,
+                },
+                submit,
+                cli.quiet,
+            ),
         },
         Command::Scenarios { json } => {
             let list = scenario::builtin::list();

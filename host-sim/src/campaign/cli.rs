@@ -1,11 +1,12 @@
-//! `rins-sim campaign run|merge`: the commands' messages and exit codes.
+//! `rins-sim campaign run|merge|slurm`: the commands' messages and exit codes.
 
 use std::path::Path;
 use std::process::ExitCode;
 
 use super::error::CampaignError;
 use super::exec::{run, Shard};
-use super::merge::{merge, CampaignJson};
+use super::merge::{merge_sharded, CampaignJson};
+use super::slurm::{self, SlurmOptions, SlurmTools};
 use super::spec::load;
 
 fn fail(e: &CampaignError) -> ExitCode {
@@ -69,13 +70,84 @@ pub fn run_command(
     }
 }
 
-/// `rins-sim campaign merge DIR`.
-pub fn merge_command(dir: &Path) -> ExitCode {
-    match merge(dir, None) {
+/// `rins-sim campaign merge DIR [--of N]`.
+pub fn merge_command(dir: &Path, of: Option<u64>) -> ExitCode {
+    if of == Some(0) {
+        return fail(&CampaignError::Shard("--of 0: need N ≥ 1".into()));
+    }
+    match merge_sharded(dir, None, of) {
         Ok(j) => {
             summary(dir, &j);
             ExitCode::SUCCESS
         }
         Err(e) => fail(&e),
+    }
+}
+
+/// `rins-sim campaign slurm CAMPAIGN --out DIR [--shards N] [--partition P] [--time T]
+/// [--cpus-per-task C] [--submit]`.
+pub fn slurm_command(
+    campaign: &Path,
+    out: &Path,
+    opts: &SlurmOptions,
+    submit: bool,
+    quiet: bool,
+) -> ExitCode {
+    let exe = match std::env::current_exe() {
+        Ok(p) => p,
+        Err(e) => {
+            return fail(&CampaignError::SlurmOption(format!(
+                "cannot find the running rins-sim executable: {e}"
+            )))
+        }
+    };
+    let job = match slurm::prepare(campaign, out, &exe, opts).and_then(|j| Ok((j.write()?, j))) {
+        Ok((script, job)) => {
+            println!(
+                "{}: {} shards of {} runs, {} CPU(s) per task -> {}",
+                job.label,
+                job.shards,
+                job.runs,
+                job.cpus_per_task,
+                script.display()
+            );
+            job
+        }
+        Err(e) => return fail(&e),
+    };
+    if !submit {
+        println!(
+            "submit it with `sbatch {}`, then merge with `rins-sim campaign merge {}`",
+            job.script_path().display(),
+            job.dir.display()
+        );
+        return ExitCode::SUCCESS;
+    }
+    let mut progress = |s: &str| {
+        if !quiet {
+            eprintln!("{s}");
+        }
+    };
+    let report = match slurm::submit_and_merge(&job, &SlurmTools::default(), &mut progress) {
+        Ok(r) => r,
+        Err(e) => return fail(&e),
+    };
+    let bad: Vec<_> = report.outcomes.iter().filter(|o| !o.ok()).collect();
+    println!(
+        "job {}: {} of {} shards exited 0, {:.1} s from submission to the last task",
+        report.job_id,
+        report.outcomes.len() - bad.len(),
+        report.outcomes.len(),
+        report.wait_s
+    );
+    for o in &bad {
+        eprintln!("warning: {}", o.describe());
+    }
+    match &report.merged {
+        Ok(j) => {
+            summary(&job.dir, j);
+            ExitCode::SUCCESS
+        }
+        Err(e) => fail(e),
     }
 }

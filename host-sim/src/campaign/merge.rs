@@ -1,7 +1,9 @@
 //! `merge DIR`: every record of the campaign read in index order, the statistics of the final
 //! errors into `DIR/campaign.json` and `DIR/campaign.md`; or, when runs have no record, their
 //! list (in `campaign.md` and the error) and no `campaign.json` (a stale one is removed, so
-//! that no tool reads statistics of an incomplete campaign).
+//! that no tool reads statistics of an incomplete campaign). When the shard count is known
+//! (`merge --of N`, or the `slurm.json` of `campaign slurm`), the incomplete shards are named
+//! too, with the command that reruns only them.
 
 use std::fmt::Write as _;
 use std::fs;
@@ -9,9 +11,10 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::error::{ranges, CampaignError};
+use super::error::{ranges, CampaignError, MissingShards};
 use super::manifest::{self, Manifest};
 use super::record::{self, Record};
+use super::slurm;
 use super::stats::{final_stats, Point};
 use crate::output::write_atomic;
 
@@ -126,8 +129,43 @@ fn write(dir: &Path, name: &str, text: &str) -> Result<(), CampaignError> {
     write_atomic(&p, text.as_bytes()).map_err(|e| CampaignError::io(&p, &e))
 }
 
+/// The shards of `of` (else of the `slurm.json` in `dir`) that hold the `missing` runs.
+fn missing_shards(
+    dir: &Path,
+    m: &Manifest,
+    missing: &[u64],
+    of: Option<u64>,
+) -> Option<Box<MissingShards>> {
+    let job = slurm::layout(dir);
+    let of = of.or(job.as_ref().map(|j| j.shards)).filter(|n| *n > 0)?;
+    let mut indices: Vec<u64> = missing.iter().map(|i| i % of).collect();
+    indices.sort_unstable();
+    indices.dedup();
+    let script = dir.join(slurm::SCRIPT);
+    let same = job.as_ref().filter(|j| j.shards == of);
+    Some(Box::new(MissingShards {
+        of,
+        indices,
+        campaign: job
+            .as_ref()
+            .map_or(m.source.clone(), |j| j.campaign.display().to_string()),
+        script: same.filter(|_| script.exists()).map(|_| script),
+    }))
+}
+
 /// Merges the records in `dir`; `invocation` is the `run` that ends with this merge, if any.
+/// Missing runs are named with their shards when `dir` holds a `slurm.json`.
 pub fn merge(dir: &Path, invocation: Option<Invocation>) -> Result<CampaignJson, CampaignError> {
+    merge_sharded(dir, invocation, None)
+}
+
+/// [`merge`], naming the incomplete shards of `of` (N of `--shard I --of N`) when runs are
+/// missing; `None`: of the `slurm.json` in `dir`, if any.
+pub fn merge_sharded(
+    dir: &Path,
+    invocation: Option<Invocation>,
+    of: Option<u64>,
+) -> Result<CampaignJson, CampaignError> {
     let m = manifest::read(dir)?;
     let recs = match records(dir, &m)? {
         Ok(r) => r,
@@ -140,6 +178,16 @@ pub fn merge(dir: &Path, invocation: Option<Invocation>) -> Result<CampaignJson,
                 m.campaign.runs,
                 ranges(&missing, usize::MAX)
             );
+            let shards = missing_shards(dir, &m, &missing, of);
+            if let Some(s) = &shards {
+                let _ = writeln!(
+                    md,
+                    "\nIncomplete shards (of {}): {}. Rerun only them: {}.",
+                    s.of,
+                    ranges(&s.indices, usize::MAX),
+                    s.rerun_hint(dir)
+                );
+            }
             write(dir, "campaign.md", &md)?;
             let stale = dir.join("campaign.json");
             match fs::remove_file(&stale) {
@@ -152,6 +200,7 @@ pub fn merge(dir: &Path, invocation: Option<Invocation>) -> Result<CampaignJson,
                 dir: dir.to_path_buf(),
                 runs: m.campaign.runs,
                 indices: missing,
+                shards,
             });
         }
     };

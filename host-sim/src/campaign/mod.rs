@@ -1,6 +1,6 @@
 //! Monte-Carlo campaigns: one base scenario run many times, each run with its own constant
-//! drift and bias drawn from the campaign's σ's and its own noise seed (no grids, covariance
-//! prediction or Slurm yet).
+//! drift and bias drawn from the campaign's σ's and its own noise seed (no grids or
+//! covariance prediction yet).
 //!
 //! - [`load`] reads and checks a campaign file ([`CampaignFile`]: exactly the fixed
 //!   keys; refusals name file, line and key like the scenario loader's);
@@ -8,7 +8,9 @@
 //!   [`crate::run::run`] as `rins-sim run`, one fixed-size [`Record`] per run, skipping the
 //!   runs whose record exists (resume);
 //! - [`merge`] reads every record of a directory, in index order, and writes `campaign.json`
-//!   and `campaign.md` (or names the missing runs).
+//!   and `campaign.md` (or names the missing runs, and their shards when it knows N);
+//! - [`slurm`] writes the campaign as an `sbatch --array` script, one task per shard, and
+//!   with `--submit` submits it, waits for it and merges.
 //!
 //! Run i depends on (campaign seed, i) and the base scenario only ([`draw()`]), and the
 //! statistics are summed in index order, so the same campaign gives the same bits whatever
@@ -23,16 +25,17 @@ mod locate;
 mod manifest;
 mod merge;
 mod record;
+pub mod slurm;
 mod spec;
 mod stats;
 
-pub use cli::{merge_command, run_command};
+pub use cli::{merge_command, run_command, slurm_command};
 pub use draw::{draw, scenario, Draw};
-pub use error::CampaignError;
+pub use error::{CampaignError, MissingShards};
 pub use exec::{run, RunReport, Shard};
 pub use file::{CampaignFile, Sigma, MAX_RUNS};
 pub use manifest::Manifest;
-pub use merge::{merge, CampaignJson, Invocation, Timing};
+pub use merge::{merge, merge_sharded, CampaignJson, Invocation, Timing};
 pub use record::{Record, RECORD_BYTES};
 pub use spec::{load, parse, Campaign};
 pub use stats::{final_stats, mean_sigma, quantile, FinalStats, MeanSigma, Point, PositionStats};
