@@ -27,7 +27,12 @@ fn host_run_of_the_qemu_scenario() {
     let mut line = Line::<256>::default();
     write_errors(&mut line, &errors).unwrap();
     println!("{}", line.as_str());
-    assert_eq!(run.counters.imu_crc_errors, 1);
+    // One CRC error, one status fault, and the 10-sample gap of frames failing their CRC
+    // (bridged from both sides, docs/physics.md §4.10).
+    assert_eq!(
+        run.counters.imu_crc_errors,
+        1 + rins_firmware::app::scenario::GAP_SAMPLES
+    );
     assert_eq!(run.counters.imu_faults, 1);
     println!("{:?}", run.alignment.counters);
     assert_eq!(run.alignment.mode, AlignMode::Navigate);

@@ -37,11 +37,25 @@ fn a_reset_in_navigation_resumes_and_costs_what_the_encoder_cannot_tell() {
     );
     // The gap's table turn comes from the encoder (docs/physics.md (4.18a)), exact but for
     // its LSB, 2π/2²⁴ = 3.7e-7 rad: a tilt of at most half of it, φ ≤ 1.9e-7 rad, grows
-    // into ½gφt² = 9 mm over the 99.5 s to the end. Bound 1 cm; the clean run is at 7 µm.
-    assert!(er.position_m < 0.01, "{er:?}");
-    assert!(er.velocity_m_per_s < 9.81 * 1.9e-7 * 100.0, "{er:?}");
-    assert!(er.attitude_arcsec < 0.1, "{er:?}");
-    assert!(ec.position_m < 1e-4, "{ec:?}");
+    // into ½gφt² = 9 mm over the 99.5 s to the end. Bound 1 cm on what the reset adds to the
+    // run without it (measured 3.0 mm).
+    assert!(
+        (er.position_m - ec.position_m).abs() < 0.01,
+        "{er:?} vs {ec:?}"
+    );
+    assert!(
+        (er.velocity_m_per_s - ec.velocity_m_per_s).abs() < 9.81 * 1.9e-7 * 100.0,
+        "{er:?}"
+    );
+    assert!(
+        (er.attitude_arcsec - ec.attitude_arcsec).abs() < 0.1,
+        "{er:?}"
+    );
+    // Both runs carry the scenario's 10-sample gap at 480 s, bridged from both sides: on a
+    // static bench the fit holds the body and the turn is the encoder's, so it costs the
+    // same LSB-sized tilt, from 120 s earlier (measured 2.4 cm at the end; without the gap
+    // the run was at 7 µm). Bound 5 cm.
+    assert!(ec.position_m < 0.05, "{ec:?}");
 }
 
 #[test]

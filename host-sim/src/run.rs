@@ -71,6 +71,9 @@ pub struct Counters {
     pub filled_samples: u32,
     /// Samples lost in gaps too long to bridge.
     pub lost_samples: u32,
+    /// Samples accepted after a gap and withdrawn when a later one was numbered inside it
+    /// (an early or stray-numbered sample; its slot bridged instead).
+    pub withdrawn_samples: u32,
     /// IMU delivery faults injected.
     pub imu_faults_injected: u64,
     /// The table controller's mode at the end.
@@ -232,7 +235,17 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
         } else {
             [0.0; 3]
         },
-        max_gap_fill: f.nav.max_gap_fill,
+        max_gap_fill: f
+            .nav
+            .max_gap_fill
+            .unwrap_or(default_gap_fill(f.imu_rate_hz)),
+        gyro_arw_rad_per_sqrt_s: white_noise(&sc.errors.gyro, dt),
+        accel_vrw_m_per_s_per_sqrt_s: white_noise(&sc.errors.accel, dt),
+        encoder_resolution_rad: if ts.encoder_bits == 0 {
+            0.0
+        } else {
+            std::f64::consts::TAU / f64::from(1u32 << ts.encoder_bits.min(31))
+        },
         ..InsConfig::default()
     };
     let mut ctl = TableController::new(
@@ -287,6 +300,8 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
             let mut ins = Ins::new(cfg, init).map_err(|e| RunError::Config(format!("{e:?}")))?;
             rec.first_row(&ins);
             parts.drive(&mut rec, |rec, s, a, last| rec.feed(&mut ins, s, a, last));
+            // A sample held after a gap at the very end: bridged from the history alone.
+            let _ = ins.flush();
             (ins.solution().status, ins.time_s(), Vec::new(), None)
         }
         Some(a) => {
@@ -302,6 +317,7 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
     let steps = last.map_or(0, |(n, _)| n);
     counters.filled_samples = status.filled_samples;
     counters.lost_samples = status.lost_samples;
+    counters.withdrawn_samples = status.withdrawn_samples;
     counters.imu_faults_injected = delivery.injected;
     counters.final_table_mode = Some(ctl.mode());
     counters.clock_error_s = time_s - total as f64 * dt;
@@ -473,4 +489,16 @@ impl Recorder<'_> {
         }
         c.last_error = Some(name);
     }
+}
+
+/// The bridge limit when the scenario gives none: 0.5 s of samples, at most 100.
+pub fn default_gap_fill(imu_rate_hz: f64) -> u8 {
+    (0.5 * imu_rate_hz).round().clamp(0.0, 100.0) as u8
+}
+
+/// The white noise of a triad as the loop is told it (per √s, the worst axis): the random
+/// walk and the quantisation (σ = LSB/√12 per sample of `dt_s`).
+fn white_noise(t: &crate::imu::errors::TriadErrors, dt_s: f64) -> f64 {
+    let rw = t.random_walk.amax();
+    (rw * rw + t.lsb * t.lsb / (12.0 * dt_s)).sqrt()
 }

@@ -50,7 +50,9 @@ fn imu_faults_are_refused_or_bridged_and_navigation_continues() {
         ("drop", 1, &[], 1),
         ("drop", 50, &[], 50),
         ("duplicate", 1, &[("RepeatedSequence", 1)], 0),
-        ("swap", 1, &[("OutOfOrder", 1)], 1),
+        // The early one is held after the gap it seems to leave, then withdrawn when the late
+        // one arrives inside that gap: nothing refused, its slot bridged.
+        ("swap", 1, &[], 1),
         ("late", 1, &[], 0),
         ("nan", 1, &[("NonFinite", 1)], 1),
         ("inf", 1, &[("NonFinite", 1)], 1),
@@ -222,12 +224,17 @@ fn late_and_swapped_samples_are_told_apart_from_a_clean_run() {
     assert_eq!((c.refused_samples, c.filled_samples), (0, 0), "{c:?}");
     assert_eq!(late.rows, clean.rows);
     // A swap after a late one is still a swap (each hold is released by its own fault): the
-    // early sample bridges the one it overtook and the late one is refused as out of order.
+    // early sample is held after the gap it seems to leave; the late one arrives inside that
+    // gap, so the early one's place in time is in doubt: it is withdrawn, the late one taken,
+    // and the early one's slot bridged from both sides.
     let both = go(&tilted(&(fault("late", 3600.0) + &fault("swap", 3700.0))));
     let c = &both.summary.counters;
     assert_eq!(c.imu_faults_injected, 2);
-    assert_eq!(refused(&both, "OutOfOrder"), 1, "{c:?}");
-    assert_eq!((c.refused_samples, c.filled_samples), (1, 1), "{c:?}");
+    assert_eq!(
+        (c.refused_samples, c.withdrawn_samples, c.filled_samples),
+        (0, 1, 1),
+        "{c:?}"
+    );
     // The bridge is exact at constant table rate on a static body, so the swap costs
     // nothing measurable either (the zero-error floor, well below 1 mm).
     assert!(both.summary.max_abs.dpos_m < 1e-3);

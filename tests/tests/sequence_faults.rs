@@ -53,19 +53,23 @@ fn single_bit_flips_resets_and_wraps_cost_nothing() {
         let o = go(&tilted(fault, imu));
         let c = &o.summary.counters;
         println!(
-            "{name}: refused {}, bridged {}, lost {}, clock error {:.1e} s, final δp {:.2e} m",
+            "{name}: refused {}, withdrawn {}, bridged {}, lost {}, clock error {:.1e} s, \
+             final δp {:.2e} m",
             c.refused_samples,
+            c.withdrawn_samples,
             c.filled_samples,
             c.lost_samples,
             c.clock_error_s,
             o.summary.final_.dpos_m
         );
-        // Recognised within two samples: a flip inside the bridging window (bits 0, 1) is
-        // taken as that number and the genuine ones it overtook are refused; any other stray
-        // number, and the first sample of a restarted counter, is refused alone. Each refused
-        // period is bridged, none is lost, and every update of the clean run runs.
-        assert!(c.refused_samples <= 2, "{name}: {c:?}");
-        assert_eq!(u64::from(c.filled_samples), c.refused_samples, "{name}");
+        // Recognised within two samples: a flip inside the bridging window (0.5 s: bits 0 … 5
+        // here) is held as the sample after a gap and withdrawn when the genuine next one
+        // arrives inside that gap; any other stray number, and the first sample of a
+        // restarted counter, is refused alone. Each refused or withdrawn period is bridged,
+        // none is lost, and every update of the clean run runs.
+        let seen = c.refused_samples + u64::from(c.withdrawn_samples);
+        assert!(seen <= 2, "{name}: {c:?}");
+        assert_eq!(u64::from(c.filled_samples), seen, "{name}");
         assert_eq!(c.lost_samples, 0, "{name}");
         assert_eq!(o.summary.steps, clean.summary.steps, "{name}");
         assert!(
@@ -85,23 +89,16 @@ fn single_bit_flips_resets_and_wraps_cost_nothing() {
             .max((a.dyaw_arcsec - b.dyaw_arcsec).abs());
         let d = (o.summary.max_abs.dpos_m - clean.summary.max_abs.dpos_m).abs();
         println!("{name}: end differs by {dv:.1e} m/s, {datt:.1e}″; max δp by {d:.1e} m");
-        if name == "bit 0" || name == "bit 1" {
-            // Taken inside the bridging window: that sample's increments stand one or two
-            // periods late and the bridge fills the slots before it, so the rotation is kept
-            // (from the encoder) but not its timing within 0.02 s. Measured 7.6 cm (bit 0)
-            // and 20 cm (bit 1) of Schuler error; bound 3× the larger (a lost sample of
-            // rotation costs kilometres).
-            assert!(d < 0.6, "{name}: max δp differs by {d} m");
-        } else {
-            // The bridge is exact for a static body at constant table rate, so the run must
-            // stay on the clean one to the zero-error floor (1.6e-8 m/s, 4.8e-6″ over 72 h).
-            assert!(d < 1e-3, "{name}: max δp differs by {d} m");
-            assert!(dv < 1e-7 && datt < 1e-4, "{name}: {dv} m/s, {datt}″");
-        }
+        // The bridge is exact for a static body at constant table rate, so the run must stay
+        // on the clean one to the zero-error floor (1.6e-8 m/s, 4.8e-6″ over 72 h). (Before
+        // the withdrawal, a flip by 1 or 2 was taken as that number and its increments stood
+        // one or two periods late: 7.6 cm and 20 cm of Schuler error.)
+        assert!(d < 1e-3, "{name}: max δp differs by {d} m");
+        assert!(dv < 1e-7 && datt < 1e-4, "{name}: {dv} m/s, {datt}″");
         if name != "wrap" {
-            assert!(c.refused_samples >= 1, "{name}: the fault was not seen");
+            assert!(seen >= 1, "{name}: the fault was not seen");
         } else {
-            assert_eq!(c.refused_samples, 0, "a wrap is not a fault");
+            assert_eq!(seen, 0, "a wrap is not a fault");
         }
     });
 }

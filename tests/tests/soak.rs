@@ -89,12 +89,14 @@ fn every_paper_case_for_72_hours_with_faults_sprinkled_in() {
             "{name}: table rate at the frozen fault {sp:?}"
         );
         let frozen_refused = if rotating { u64::from(*n_frozen) } else { 0 };
-        // 33 faulty samples injected; the loop refused the corrupt ones (duplicate, swap's
-        // late twin, nan, inf, crc, 4 saturated, 10 stuck = 19, and the 10 frozen where the
-        // table turns), bridged every gap, and ran every update.
+        // 33 faulty samples injected; the loop refused the corrupt ones (duplicate, nan, inf,
+        // crc, 4 saturated, 10 stuck = 18, and the 10 frozen where the table turns), withdrew
+        // the swap's early twin (held after the gap it seemed to leave, then shown early by
+        // its late twin), bridged every gap, and ran every update.
         assert_eq!(c.imu_faults_injected, 33, "{name}: {c:?}");
         assert_eq!(refused(&a, "FrozenData"), frozen_refused, "{name}: {c:?}");
-        assert_eq!(c.refused_samples, 19 + frozen_refused, "{name}: {c:?}");
+        assert_eq!(c.refused_samples, 18 + frozen_refused, "{name}: {c:?}");
+        assert_eq!(c.withdrawn_samples, 1, "{name}: {c:?}");
         assert_eq!(c.lost_samples, 0, "{name}: {c:?}");
         assert_eq!(a.summary.steps, 72 * 3600 * 50, "{name}");
         // The faults cost nothing visible: the final longitude is still within 2 % of the

@@ -26,7 +26,17 @@ fn ins() -> Ins {
         lat_rad: 0.7,
         ..InitialState::default()
     };
-    let mut ins = Ins::new(InsConfig::default(), init).unwrap();
+    // A bridging window of 2 samples, so that the window's edges are close at hand, and an
+    // ideal encoder and perfect sensors (the table angle is 0 throughout; the samples are
+    // exact): the bridge then takes the data's rotation about U as it is.
+    let cfg = InsConfig {
+        max_gap_fill: 2,
+        encoder_resolution_rad: 0.0,
+        gyro_arw_rad_per_sqrt_s: 0.0,
+        accel_vrw_m_per_s_per_sqrt_s: 0.0,
+        ..InsConfig::default()
+    };
+    let mut ins = Ins::new(cfg, init).unwrap();
     for k in 0..5 {
         ins.feed(&good(k), 0.0).unwrap();
     }
@@ -188,8 +198,11 @@ fn repeated_and_out_of_order_sequence_numbers() {
 
 #[test]
 fn short_gap_is_bridged_and_flagged() {
-    // Static increments are all equal, so bridging a lost sample by repetition is exact:
-    // the run with sample 5 missing ends identical to the clean run, with one fill counted.
+    // Static increments are all equal, so the bridge (a polynomial through the samples on
+    // both sides) rebuilds the lost sample exactly but for rounding: the run with sample 5
+    // missing ends equal to the clean run to 1e-15 (a few ulps of the quaternion and of
+    // the velocity's 1e-2 m/s), with one fill counted. The sample after the gap waits for
+    // its successor: pending, and the clock still before the gap.
     let mut a = ins();
     let mut b = ins();
     for k in 5..9 {
@@ -197,8 +210,22 @@ fn short_gap_is_bridged_and_flagged() {
         if k != 5 {
             a.feed(&good(k), 0.0).unwrap();
         }
+        if k == 6 {
+            assert!(a.holds_a_sample());
+            assert!(a.time_s() < b.time_s());
+        }
     }
-    assert_eq!(a.solution().nav, b.solution().nav);
+    assert!(!a.holds_a_sample());
+    let (na, nb) = (a.solution().nav, b.solution().nav);
+    let dq = na.q_sn.iter().zip(nb.q_sn).map(|(x, y)| (x - y).abs());
+    let dv = na
+        .v_n_m_per_s
+        .iter()
+        .zip(nb.v_n_m_per_s)
+        .map(|(x, y)| (x - y).abs());
+    let worst = dq.chain(dv).fold(0.0, f64::max);
+    assert!(worst < 1e-15, "{worst:e}");
+    assert!((na.lat_rad - nb.lat_rad).abs() < 1e-18 && (na.lon_rad - nb.lon_rad).abs() < 1e-18);
     assert_eq!(a.solution().time_s, b.solution().time_s);
     assert_eq!(a.solution().status.filled_samples, 1);
     assert!(a.solution().status.is_degraded() && !b.solution().status.is_degraded());
@@ -410,7 +437,9 @@ fn feed_sample_is_feed_without_the_solution() {
         let ra = a.feed(&s, 0.0);
         let rb = b.feed_sample(&s, 0.0);
         // `true` exactly when an update ran, and the state moves only then.
-        let ran = b.updates() == updates_before + 1;
+        // (The sample after the NaN's gap is held; the next completes the bridge and runs
+        // every update it covers.)
+        let ran = b.updates() > updates_before;
         assert_eq!(rb == Ok(true), ran, "sample {k}");
         if !ran {
             assert_eq!(*b.nav(), nav_before, "sample {k}");
@@ -418,7 +447,10 @@ fn feed_sample_is_feed_without_the_solution() {
         match (ra, rb) {
             (Ok(Step::Updated(x)), Ok(true)) => {
                 assert_eq!(&x.nav, b.nav());
-                assert_eq!(x.time_s, b.time_s());
+                // The update's instant: the last sample's, but when the held sample after a
+                // gap completes a bridge whose last update came one sample earlier.
+                assert_eq!(x.time_s, b.solution().time_s);
+                assert!(x.time_s <= b.time_s() && x.time_s >= b.time_s() - 0.011);
             }
             (Ok(Step::Pending), Ok(false)) => {}
             (Err(x), Err(y)) => assert_eq!(x, y),

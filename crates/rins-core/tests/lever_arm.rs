@@ -107,16 +107,17 @@ fn the_tangential_term_follows_the_encoder_acceleration() {
 
 #[test]
 fn a_lost_span_does_not_inflate_the_table_rate() {
-    // 20 samples lost (beyond max_gap_fill): the encoder's turn across the rejoin spans 21
-    // periods, not one. Read as one, the rate would be 21× too high and its square would
-    // leave a 3.7 mm/s step per lost span at 0.1 m and 5 °/s; the loop told the lever arm
+    // 60 samples lost (beyond max_gap_fill, 50): the encoder's turn across the rejoin spans
+    // 61 periods, not one. Read as one, the rate would be 61× too high and its square would
+    // leave a step of centimetres per second per lost span at 0.1 m and 5 °/s (3.7 mm/s for
+    // 20 samples); the loop told the lever arm
     // must stay on the clean loop through the same gap.
     let r = Vec3::new(0.1, 0.0, 0.0);
     let u = Vec3::z();
     let size = u.cross(&u.cross(&r)) * (W * W);
     let (mut told, mut plain) = (ins(r.into()), ins([0.0; 3]));
     for k in 0..1000u32 {
-        if (500..520).contains(&k) {
+        if (500..560).contains(&k) {
             continue;
         }
         let angle = W * DT_S * f64::from(k + 1);
@@ -128,7 +129,7 @@ fn a_lost_span_does_not_inflate_the_table_rate() {
         let b = plain.feed_sample(&clean(k), angle);
         assert_eq!(a.is_ok(), b.is_ok(), "sample {k}");
     }
-    assert_eq!(told.status().lost_samples, 21);
+    assert_eq!(told.status().lost_samples, 61);
     let d = (told.nav().v_n() - plain.nav().v_n()).norm();
     // Rounding only (measured below 1e-15 m/s); the bug gave 3.7e-3 m/s.
     assert!(d < 1e-9, "{d}");

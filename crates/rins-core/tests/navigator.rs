@@ -374,8 +374,9 @@ fn navigate_mode_takes_gated_position_fixes() {
 #[test]
 fn samples_lost_during_coarse_alignment_do_not_bias_it() {
     // A turning table (tilted axis, 5 °/s) and dropped samples in the coarse span: one
-    // (bridged), two (bridged) and five (lost, the counter rejoined). The sample after each
-    // gap spans more than one period of encoder turn and is left out of the static means;
+    // (bridged), two (bridged) and sixty (beyond the bridge's 50: lost, the counter
+    // rejoined). The sample after each gap spans more than one period of encoder turn and is
+    // left out of the static means;
     // the coarse solution must stay exact (perfect data) and must not be refused.
     let t = Truth {
         axis_b: Vec3::new(-0.857, 0.0, 0.514).normalize(),
@@ -384,12 +385,12 @@ fn samples_lost_during_coarse_alignment_do_not_bias_it() {
         ..Truth::static_at(LAT, [1.0, -2.0, 37.0])
     };
     let mut nav = Navigator::new(config(&t, 60.0, 30.0)).unwrap();
-    let dropped = |k: u64| matches!(k, 1000 | 2000 | 2001 | 3000..=3004);
+    let dropped = |k: u64| matches!(k, 1000 | 2000 | 2001 | 3000..=3059);
     let mut k = 0u64;
     while nav.mode() == Mode::CoarseAlign {
         let (s, angle) = t.sample(k);
         if !dropped(k) {
-            // The sample after the 5-sample gap is refused once (candidate), as documented.
+            // The sample after the 60-sample gap is refused once (candidate), as documented.
             match nav.feed(&s, angle) {
                 Ok(_) | Err(NavigatorError::Ins(_)) => {}
                 Err(e) => panic!("sample {k}: {e:?}"),
@@ -405,5 +406,5 @@ fn samples_lost_during_coarse_alignment_do_not_bias_it() {
     // averages; before the fix the mis-spanned samples gave a 0.087 rad/s "rate" each).
     assert!(phi.norm() < 1e-9, "{phi:?}");
     let st = nav.ins().status();
-    assert_eq!((st.filled_samples, st.lost_samples), (3, 6), "{st:?}");
+    assert_eq!((st.filled_samples, st.lost_samples), (3, 61), "{st:?}");
 }

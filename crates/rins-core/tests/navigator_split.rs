@@ -230,8 +230,64 @@ fn a_correction_the_loop_refuses_stays_in_the_filter() {
             position: Default::default(),
             measurement: rins_core::navigator::Measurement::None,
             feedback: rins_core::navigator::Feedback::Never,
+            gap_attitude_var_rad2: 0.0,
         },
         ..next
     });
     assert_eq!(*kept.filter().unwrap().state(), x_before);
+}
+
+#[test]
+fn a_gap_s_attitude_variance_goes_into_the_filter_s_covariance() {
+    // The front hands the loop's gap variance (docs/physics.md §4.9–§4.10) to the next step;
+    // the stage adds it to each attitude axis of P after propagating. Same job, with and
+    // without 1e-8 rad²: P differs by exactly that on the attitude diagonal and nowhere else.
+    let t = turning();
+    let (mut split, _, o, mut k) = first_step(&t);
+    split.front.apply(&o).unwrap();
+    let job = loop {
+        let (s, a) = t.sample(k);
+        k += 1;
+        assert!(k < 1_000_000);
+        if let Some(j) = split.front.feed(&s, a).unwrap().job {
+            break j;
+        }
+    };
+    let JobKind::Step {
+        gap_attitude_var_rad2,
+        ..
+    } = job.kind
+    else {
+        panic!("{job:?}");
+    };
+    assert_eq!(gap_attitude_var_rad2, 0.0, "no gap yet");
+    let with = |var: f64| {
+        let mut stage = split.stage.clone();
+        let mut j = job;
+        if let JobKind::Step {
+            gap_attitude_var_rad2,
+            ..
+        } = &mut j.kind
+        {
+            *gap_attitude_var_rad2 = var;
+        }
+        let _ = stage.run(&j);
+        *stage.filter().unwrap().covariance()
+    };
+    let d = with(1e-8) - with(0.0);
+    for i in 0..15 {
+        for j in 0..15 {
+            let want = if i == j && i < 3 { 1e-8 } else { 0.0 };
+            assert!(
+                (d[(i, j)] - want).abs() < 1e-20,
+                "P[{i}][{j}]: {:e}",
+                d[(i, j)]
+            );
+        }
+    }
+    // Refused as input: the filter says which field.
+    let mut f = split.stage.filter().unwrap().clone();
+    assert!(f.add_attitude_variance(-1.0).is_err());
+    assert!(f.add_attitude_variance(f64::NAN).is_err());
+    assert_eq!(f.covariance(), split.stage.filter().unwrap().covariance());
 }

@@ -27,7 +27,15 @@ fn ins() -> Ins {
         lat_rad: 0.7,
         ..InitialState::default()
     };
-    Ins::new(InsConfig::default(), init).unwrap()
+    // Perfect sensors and an ideal encoder: the stream is exact, and a bridged sample must be
+    // the one it replaces bit for bit.
+    let cfg = InsConfig {
+        encoder_resolution_rad: 0.0,
+        gyro_arw_rad_per_sqrt_s: 0.0,
+        accel_vrw_m_per_s_per_sqrt_s: 0.0,
+        ..InsConfig::default()
+    };
+    Ins::new(cfg, init).unwrap()
 }
 
 /// Feeds samples `0 … n` with sequence numbers `seq(k)` (None: not delivered); returns the
@@ -55,14 +63,16 @@ fn every_single_bit_flip_costs_at_most_two_samples_and_no_time() {
     for bit in 0..32 {
         let (ins, refused) = run(N, |k| Some(if k == AT { k ^ (1 << bit) } else { k }));
         let st = ins.solution().status;
-        // A flip to a number inside the bridging window (bits 0 and 1 here) is taken as that
-        // number; the genuine ones it overtook are then refused and bridged: at most two.
-        // Further off it is refused alone and bridged by the next genuine sample.
-        assert!(
-            (1..=2).contains(&refused.len()),
-            "bit {bit}: {refused:?} {st:?}"
-        );
-        assert_eq!(st.filled_samples as usize, refused.len(), "bit {bit}");
+        // A flip up to a number inside the bridging window (0.5 s) is held as
+        // the sample after a gap, and withdrawn when the genuine next one arrives inside that
+        // gap: nothing refused, one slot bridged. Further off it is refused alone and bridged
+        // by the next genuine sample.
+        let seen = refused.len() + st.withdrawn_samples as usize;
+        assert_eq!(seen, 1, "bit {bit}: {refused:?} {st:?}");
+        // (Withdrawn: a flip up, 0 → 1, by at most 51; AT = 1001 has bits 0, 3, 5 … 9 set.)
+        let up_inside = AT & (1 << bit) == 0 && (1u32 << bit) <= 51;
+        assert_eq!(st.withdrawn_samples == 1, up_inside, "bit {bit}");
+        assert_eq!(st.filled_samples as usize, seen, "bit {bit}");
         assert_eq!(st.lost_samples, 0, "bit {bit}");
         // The clock: every period integrated once, none lost or doubled.
         assert_eq!(ins.time_s(), clean.time_s(), "bit {bit}");
@@ -158,23 +168,41 @@ fn a_refused_update_leaves_the_whole_loop_as_it_was() {
     let mut ins = Ins::new(InsConfig::default(), init).unwrap();
     ins.feed_sample(&good(0), 0.0).unwrap();
     let before = ins.clone();
+    let same = |a: &Ins, b: &Ins| {
+        let (mut a, mut b) = (a.clone(), b.clone());
+        a.reset_counters();
+        b.reset_counters();
+        a == b
+    };
+    // 1: refused. 2: one sample after the gap that 1's refusal left, held until its
+    // successor confirms the stream. 3: completes the bridge (1 rebuilt, 2, 3), whose update
+    // is refused: put back to holding 2.
+    let mut refusals = 0;
     for seq in [1, 2, 3] {
-        assert!(matches!(
-            ins.feed_sample(&good(seq), 0.0),
-            Err(InsError::Diverged(_))
-        ));
+        let was = ins.clone();
+        match ins.feed_sample(&good(seq), 0.0) {
+            Err(InsError::Diverged(_)) => {
+                refusals += 1;
+                // Nothing moved: clock, buffer, sequence, bridge memory, state.
+                assert!(same(&ins, &was), "seq {seq}");
+            }
+            Ok(false) if seq == 2 => assert!(ins.holds_a_sample()),
+            other => panic!("seq {seq}: {other:?}"),
+        }
     }
+    assert_eq!(refusals, 2);
+    assert!(ins.holds_a_sample());
     let st = ins.solution().status;
     // Each refusal is counted as a refused update and a rejected sample …
-    assert_eq!((st.refused_updates, st.rejected_samples), (3, 3));
-    // … and nothing else moved: clock, buffer, sequence, bridge memory, state.
+    assert_eq!((st.refused_updates, st.rejected_samples), (2, 2));
+    // … and the clock and the state are those before.
     assert_eq!(ins.time_s(), before.time_s());
     assert_eq!(ins.updates(), before.updates());
-    let mut same = ins.clone();
-    same.reset_counters();
-    let mut was = before.clone();
-    was.reset_counters();
-    assert_eq!(same, was);
+    assert_eq!(ins.nav(), before.nav());
+    // At the end of the data the held sample is bridged from the history alone: refused too.
+    let was = ins.clone();
+    assert!(matches!(ins.flush(), Err(InsError::Diverged(_))));
+    assert!(same(&ins, &was));
 }
 
 #[test]

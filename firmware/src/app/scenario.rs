@@ -36,11 +36,39 @@ pub const TELEMETRY_EVERY_SAMPLES: u32 = IMU_RATE_HZ;
 pub const SITE_DEG_DEG_M: (f64, f64, f64) = (39.9461, 140.0, 0.0);
 /// Table rate (deg/s).
 pub const TABLE_RATE_DEG_PER_S: f64 = 5.0;
-/// Samples whose IMU frame is corrupted in the run (a CRC error, then a status fault).
-pub const IMU_FAULTS: [(u32, ImuFault); 2] = [
-    (TOTAL_SAMPLES / 4, ImuFault::BitFlip),
-    (TOTAL_SAMPLES / 2, ImuFault::GyroFault),
-];
+/// Samples whose IMU frame is corrupted in the run: a CRC error, a status fault, and a
+/// 10-sample gap in free navigation (ten frames in a row failing their CRC, from
+/// [`GAP_AT_SAMPLE`]): each is bridged from both sides (docs/physics.md §4.10).
+pub const IMU_FAULTS: [(u32, ImuFault); 2 + GAP_SAMPLES as usize] = imu_faults();
+/// The first sample of the 10-sample gap (480 s, free navigation).
+pub const GAP_AT_SAMPLE: u32 = 4 * TOTAL_SAMPLES / 5;
+/// Its length (samples).
+pub const GAP_SAMPLES: u32 = 10;
+
+// Evaluated at compile time only (it builds a `const`): an index out of range fails the
+// build, it cannot panic at run time.
+#[allow(clippy::indexing_slicing)]
+const fn imu_faults() -> [(u32, ImuFault); 2 + GAP_SAMPLES as usize] {
+    let mut f = [(TOTAL_SAMPLES / 4, ImuFault::BitFlip); 2 + GAP_SAMPLES as usize];
+    f[1] = (TOTAL_SAMPLES / 2, ImuFault::GyroFault);
+    let mut i = 0;
+    while i < GAP_SAMPLES {
+        f[2 + i as usize] = (GAP_AT_SAMPLE + i, ImuFault::BitFlip);
+        i += 1;
+    }
+    f
+}
+
+/// The longest gap the loop bridges (`InsConfig::max_gap_fill`): 0.25 s of samples (50 at
+/// 200 Hz), at most 100. Shorter than the core's default 0.5 s on purpose: the warm restart's
+/// gap (0.3 s: the checkpoint's age and the reboot) is then a lost span, whose hold is exact
+/// on this static bench, while a bridge of it would carry the 24-bit encoder's reading error
+/// through the fit (measured 9 cm at the end of the run, against 5 mm).
+pub const GAP_FILL: u8 = if IMU_RATE_HZ / 4 < 100 {
+    (IMU_RATE_HZ / 4) as u8
+} else {
+    100
+};
 /// The sample whose task is made to overrun its period once (busy for 1.5 periods).
 pub const OVERRUN_AT_SAMPLE: u32 = 3 * TOTAL_SAMPLES / 4;
 /// The self-check's system reset (AIRCR SYSRESETREQ) in mid-navigation: after this many
@@ -136,6 +164,7 @@ pub fn ins_config() -> InsConfig {
         imu_rate_hz: f64::from(IMU_RATE_HZ),
         samples_per_update: SAMPLES_PER_UPDATE,
         table_axis_b: TABLE_AXIS_B,
+        max_gap_fill: GAP_FILL,
         ..InsConfig::default()
     }
 }

@@ -161,14 +161,25 @@ pub fn check_alignment(
     Ok(())
 }
 
-/// Sample periods the self-check's reset costs: from the last checkpoint before it to the
-/// reset, the reboot, and the first sample after it (refused until the next confirms the
-/// count, docs/physics.md §4.9).
-pub const fn expected_lost_samples() -> u32 {
+/// Sample periods the self-check's reset leaves unseen: from the last checkpoint before it
+/// to the reset, and the reboot.
+pub const fn reset_gap_samples() -> u32 {
     let since_checkpoint = (scenario::RESET_AT_SAMPLE + scenario::IMU_RATE_HZ
         - crate::app::warm::CHECKPOINT_PHASE)
         % crate::app::warm::CHECKPOINT_EVERY_SAMPLES;
-    since_checkpoint + scenario::REBOOT_SAMPLES + 1
+    since_checkpoint + scenario::REBOOT_SAMPLES
+}
+
+/// Sample periods the reset costs the loop's clock: none when its gap is bridged (within
+/// [`scenario::GAP_FILL`], docs/physics.md §4.10); otherwise the gap and the first sample
+/// after it (refused until the next confirms the count, §4.9).
+pub const fn expected_lost_samples() -> u32 {
+    let gap = reset_gap_samples();
+    if gap <= scenario::GAP_FILL as u32 {
+        0
+    } else {
+        gap + 1
+    }
 }
 
 /// Checks the run; the first failed condition, if any. `lost_samples`: periods the loop put

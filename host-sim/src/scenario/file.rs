@@ -375,10 +375,11 @@ pub struct Nav {
     /// Compensate the lever arm (`accel.lever_arm_m`) in the loop.
     #[serde(default = "yes")]
     pub compensate_lever_arm: bool,
-    /// Longest IMU sequence gap bridged (0 … 100): the last sample turned by the encoder's
-    /// table rotation over the gap (rins-core's `ins::bridge`).
-    #[serde(default = "two")]
-    pub max_gap_fill: u8,
+    /// Longest IMU sequence gap bridged (0 … 100 samples): the missing samples rebuilt from
+    /// both sides of the gap (docs/physics.md §4.10). Absent: 0.5 s of samples (50 at
+    /// 100 Hz), at most 100.
+    #[serde(default)]
+    pub max_gap_fill: Option<u8>,
     /// Aiding after alignment (needs `[align]`).
     #[serde(default)]
     pub aiding: AidingName,
@@ -392,10 +393,6 @@ pub struct Nav {
 
 fn default_fix_sigma() -> f64 {
     5.0
-}
-
-fn two() -> u8 {
-    2
 }
 
 fn default_tau() -> f64 {

@@ -513,7 +513,7 @@ pub(crate) fn resolve(f: ScenarioFile, src: &str, file: &str) -> Result<Scenario
     }
     let nav = &f.nav;
     ctx.check(
-        nav.max_gap_fill <= 100,
+        nav.max_gap_fill.is_none_or(|n| n <= 100),
         Some("nav"),
         "max_gap_fill",
         "must be 0 … 100",

@@ -23,6 +23,8 @@ pub enum FilterField {
     Measurement,
     /// A covariance given to [`super::Eskf::set_covariance`].
     Covariance,
+    /// The attitude variance of an IMU gap ([`super::Eskf::add_attitude_variance`]).
+    GapVariance,
 }
 
 /// Why a filter operation was refused.

@@ -125,6 +125,29 @@ impl Eskf {
         Ok(())
     }
 
+    /// Adds `var_rad2` to each axis of the attitude covariance: the uncertainty an IMU gap
+    /// added ([`crate::ins::GapReport`], docs/physics.md §4.9–§4.10). Refused, with nothing
+    /// changed, when negative or not finite.
+    pub fn add_attitude_variance(&mut self, var_rad2: f64) -> Result<(), FilterError> {
+        if !var_rad2.is_finite() {
+            return Err(FilterError::NonFinite {
+                field: super::FilterField::GapVariance,
+            });
+        }
+        if var_rad2 < 0.0 {
+            return Err(FilterError::OutOfRange {
+                field: super::FilterField::GapVariance,
+            });
+        }
+        let mut p = self.p;
+        for i in PHI..PHI + 3 {
+            if let Some(e) = p.get_mut((i, i)) {
+                *e += var_rad2;
+            }
+        }
+        self.commit(self.x, p)
+    }
+
     /// Symmetrises and clamps `p`, applies the held vertical channel, checks finiteness,
     /// then stores `x` and `p`; on `Err` nothing changed.
     pub(super) fn commit(&mut self, mut x: Vec15, mut p: Mat15) -> Result<(), FilterError> {

@@ -20,11 +20,23 @@ pub struct InsConfig {
     pub gyro_range_rad_per_s: f64,
     /// Accelerometer range per axis (m/s²); a larger increment is refused.
     pub accel_range_m_per_s2: f64,
-    /// Longest sequence gap bridged, 0 … 100 samples (the bridge turns the last sample by the
-    /// encoder's rotation: exact for a static body at constant table rate); longer gaps are
-    /// refused: their periods go on the clock with the body's motion held and the table's
-    /// rotation taken from the encoder (docs/physics.md (4.18a)).
+    /// Longest sequence gap bridged, 0 … 100 samples: the missing samples are rebuilt from
+    /// both sides of the gap (docs/physics.md §4.10; the default, 50, is 0.5 s at 100 Hz);
+    /// longer gaps are refused: their periods go on the clock with the body's motion held and
+    /// the table's rotation taken from the encoder (docs/physics.md (4.18a)).
     pub max_gap_fill: u8,
+    /// Gyro angle random walk (rad/√s), ≥ 0: the noise the gap bridge weighs against the
+    /// motion when it chooses its degree (docs/physics.md §4.10). 0 is a perfect gyro.
+    #[serde(default = "nav_grade_arw")]
+    pub gyro_arw_rad_per_sqrt_s: f64,
+    /// Accelerometer velocity random walk (m/s/√s), ≥ 0, likewise.
+    #[serde(default = "nav_grade_vrw")]
+    pub accel_vrw_m_per_s_per_sqrt_s: f64,
+    /// Encoder resolution (rad per count), ≥ 0: the table's turn over a sample is a
+    /// difference of two readings, and the bridge separates it from the gyro's (0 is an ideal
+    /// encoder; f64 rounding of the angle is always counted).
+    #[serde(default = "encoder_24_bit")]
+    pub encoder_resolution_rad: f64,
     /// Refuse a sample identical bit for bit to the last accepted one while the encoder shows
     /// the table turned by more than 1e-7 rad ([`super::InsError::FrozenData`]).
     #[serde(default = "yes")]
@@ -47,7 +59,10 @@ impl Default for InsConfig {
             period_tolerance: 0.01,
             gyro_range_rad_per_s: 7.0,
             accel_range_m_per_s2: 160.0,
-            max_gap_fill: 2,
+            max_gap_fill: 50,
+            gyro_arw_rad_per_sqrt_s: nav_grade_arw(),
+            accel_vrw_m_per_s_per_sqrt_s: nav_grade_vrw(),
+            encoder_resolution_rad: encoder_24_bit(),
             detect_frozen: true,
             table_axis_b: [0.0, 0.0, 1.0],
             vertical: Vertical::Hold,
@@ -58,6 +73,21 @@ impl Default for InsConfig {
 
 fn yes() -> bool {
     true
+}
+
+/// 0.002 °/√h, a navigation-grade gyro.
+fn nav_grade_arw() -> f64 {
+    0.002 * core::f64::consts::PI / 180.0 / 60.0
+}
+
+/// 10 µg/√Hz, a navigation-grade accelerometer.
+fn nav_grade_vrw() -> f64 {
+    10e-6 * 9.80665
+}
+
+/// A 24-bit absolute encoder.
+fn encoder_24_bit() -> f64 {
+    core::f64::consts::TAU / f64::from(1u32 << 24)
 }
 
 /// The initial (true or aligned) state.
@@ -93,6 +123,9 @@ pub enum ConfigField {
     GyroRange,
     AccelRange,
     MaxGapFill,
+    GyroNoise,
+    AccelNoise,
+    EncoderResolution,
     TableAxis,
     VerticalTimeConstant,
     LeverArm,
@@ -192,6 +225,14 @@ impl InsConfig {
                 problem: ConfigProblem::OutOfRange,
             });
         }
+        let (arw, vrw) = (
+            self.gyro_arw_rad_per_sqrt_s,
+            self.accel_vrw_m_per_s_per_sqrt_s,
+        );
+        require(F::GyroNoise, arw, arw >= 0.0)?;
+        require(F::AccelNoise, vrw, vrw >= 0.0)?;
+        let res = self.encoder_resolution_rad;
+        require(F::EncoderResolution, res, res >= 0.0)?;
         if let Vertical::Damped { time_constant_s } = self.vertical {
             require(
                 F::VerticalTimeConstant,

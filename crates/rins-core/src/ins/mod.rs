@@ -5,18 +5,22 @@
 //! [`Solution`]. Bad input gives a typed [`InsError`] and leaves the navigation state as it
 //! was; the loop never panics.
 //!
-//! Recovery of the sample counter (documented behaviour, [`guard::SequenceTracker`]): a gap
-//! of up to `max_gap_fill` samples is bridged by the last integrated sample turned by the
-//! table's rotation over the gap (the `bridge` module; exact for a static body at constant
-//! table rate), counted in [`SolutionStatus::filled_samples`]. A number outside that window
-//! is refused ([`InsError::SequenceGap`] ahead, [`InsError::OutOfOrder`] behind) and kept as
-//! a candidate: a single corrupt number costs that one sample, bridged by the next genuine
-//! one, and moves neither the counter nor the clock. When the next sample follows the
+//! Recovery of the sample counter (documented behaviour, [`guard::SequenceTracker`]): after
+//! a gap of up to `max_gap_fill` samples the first sample is held; when the next confirms the
+//! stream, the missing samples are rebuilt from both sides of the gap, the table separated by
+//! the encoder (the `bridge` module, docs/physics.md §4.10), and all are integrated, counted in
+//! [`SolutionStatus::filled_samples`] and reported in [`GapReport`]. A sample then numbered
+//! inside the held one's gap shows that the held one's place in time is unknown: it is
+//! withdrawn ([`SolutionStatus::withdrawn_samples`]) and its slot bridged. A number outside
+//! that window is refused ([`InsError::SequenceGap`] ahead, [`InsError::OutOfOrder`] behind)
+//! and kept as a candidate: a single corrupt number costs that one sample, bridged by the next
+//! genuine one, and moves neither the counter nor the clock. When the next sample follows the
 //! candidate, the counter really moved: a gap ahead puts its periods on the clock
 //! ([`SolutionStatus::lost_samples`]), the body's motion held and the table's rotation over
 //! them taken from the encoder (docs/physics.md (4.18a)); a jump behind is a counter reset,
-//! with no time lost and the candidate's period bridged. A sample refused for any other reason is simply not
-//! integrated, so the one after it arrives one step ahead and is bridged the same way.
+//! with no time lost and the candidate's period bridged. A sample refused for any other reason
+//! is simply not integrated, so the one after it arrives one step ahead and is bridged the same
+//! way. At the end of the data, [`Ins::flush`] bridges a held sample from the history alone.
 //!
 //! On any `Err` the loop is as it was (state, clock, buffer, bridge memory), but for the
 //! refusal counters and the tracker's candidate.
@@ -25,19 +29,46 @@ mod bridge;
 mod config;
 mod error;
 pub mod guard;
+mod history;
 mod lever_arm;
+mod polyfit;
 mod solution;
 
 pub(crate) use config::unit_axis;
 pub use config::{ConfigError, ConfigField, ConfigProblem, InitialState, InsConfig};
 pub use error::{InsError, SampleField};
-pub use solution::{Solution, SolutionStatus};
+pub use solution::{GapReport, Solution, SolutionStatus};
 
 use crate::attitude::{dcm_from_euler, quat_from_dcm, rodrigues};
 use crate::sensors::ImuSample;
 use crate::strapdown::{Mechanisation, NavState, Subsamples};
 use crate::Vec3;
+use bridge::{After, Bridge};
 use guard::{SeqVerdict, SequenceTracker};
+use history::History;
+
+/// The first sample after a gap, held until the next confirms the stream (or breaks again):
+/// the gap's bridge is fitted through it and its successor.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+struct Held {
+    after: After,
+    /// Samples missing before it.
+    missing: u32,
+    dt_s: f64,
+    /// The input bookkeeping from before it was accepted, to withdraw it.
+    before: Before,
+}
+
+/// What accepting a sample changes besides the state: kept with a held sample so that it can
+/// be withdrawn.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+struct Before {
+    seq: SequenceTracker,
+    table_angle_rad: f64,
+    table_rate_rad_per_s: f64,
+    prev_sample: Option<(Vec3, Vec3)>,
+    prev_raw_dvel: [f64; 3],
+}
 
 /// What one accepted sample did.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -67,8 +98,13 @@ pub struct Ins {
     update_table_angle_rad: f64,
     /// Mean table rate over the last sample (rad/s), for the lever-arm compensation.
     table_rate_rad_per_s: f64,
-    /// The last integrated sample (Δθ, Δv after compensation), for bridging gaps.
+    /// The last accepted sample (Δθ, Δv after compensation; held or integrated), for the
+    /// frozen-data check and the lost periods' table turn.
     prev_sample: Option<(Vec3, Vec3)>,
+    /// The last integrated samples, the before side of a bridged gap.
+    history: History,
+    /// The first sample after a bridged gap, not yet integrated.
+    held: Option<Held>,
     /// Δv of the last accepted sample as received (before the lever-arm compensation), for
     /// the frozen-data check; its Δθ (after the sensor compensation, which is the same for
     /// the same raw Δθ and period) is `prev_sample.0`.
@@ -77,6 +113,7 @@ pub struct Ins {
     /// every accepted sample (the filter's feedback, docs/physics.md §10).
     sensor_comp: Option<(Vec3, Vec3)>,
     status: SolutionStatus,
+    gap: GapReport,
 }
 
 impl Ins {
@@ -108,9 +145,12 @@ impl Ins {
             update_table_angle_rad: init.table_angle_rad,
             table_rate_rad_per_s: init.table_rate_rad_per_s,
             prev_sample: None,
+            history: History::starting_at(init.table_angle_rad),
+            held: None,
             prev_raw_dvel: [0.0; 3],
             sensor_comp: None,
             status: SolutionStatus::default(),
+            gap: GapReport::default(),
         })
     }
 
@@ -154,6 +194,9 @@ impl Ins {
             SeqVerdict::Bridge { missing } => (0, missing),
             SeqVerdict::Rejoin { lost, missing } => (lost, missing),
             SeqVerdict::Refuse(e) => {
+                if self.withdraw_held(sample) {
+                    return self.retake(sample, table_angle_rad);
+                }
                 self.seq = seq_next;
                 return Err(e);
             }
@@ -189,15 +232,28 @@ impl Ins {
                 &mut rate,
             );
         }
-        let updated = if missing == 0 && lost == 0 {
+        let updated = if missing == 0 && lost == 0 && self.held.is_none() {
             // The rule: one sample, one push; on a refused update nothing was committed.
             let updated = self.integrate(dtheta, dvel, sample.dt_s)?;
             if updated {
                 self.update_table_angle_rad = table_angle_rad;
             }
+            self.history.push(dtheta, dvel, table_angle_rad);
             updated
         } else {
-            self.recover(lost, missing, (dtheta, dvel), table_angle_rad, sample.dt_s)?
+            let x = After {
+                dtheta,
+                dvel,
+                angle_rad: table_angle_rad,
+            };
+            let before = Before {
+                seq: self.seq,
+                table_angle_rad: self.table_angle_rad,
+                table_rate_rad_per_s: self.table_rate_rad_per_s,
+                prev_sample: self.prev_sample,
+                prev_raw_dvel: self.prev_raw_dvel,
+            };
+            self.recover(lost, missing, x, sample.dt_s, before)?
         };
         self.seq = seq_next;
         self.table_rate_rad_per_s = rate;
@@ -205,6 +261,42 @@ impl Ins {
         self.prev_sample = Some((dtheta, dvel));
         self.prev_raw_dvel = sample.dvel_m_per_s;
         Ok(updated)
+    }
+
+    /// `sample` judged again after [`Self::withdraw_held`] (nothing is held then, so this
+    /// happens once).
+    #[cold]
+    #[inline(never)]
+    fn retake(&mut self, sample: &ImuSample, table_angle_rad: f64) -> Result<bool, InsError> {
+        self.take_sample(sample, table_angle_rad)
+    }
+
+    /// A sample numbered inside the held sample's gap, or as it but with other data, shows
+    /// that the held one's number was wrong (a stray value) or that it came early (out of
+    /// order): its place in time is unknown. It is withdrawn (counted as rejected, its slot
+    /// then bridged like any missing sample) and the loop is put back to before it; true when
+    /// that was done, and `sample` is then judged again.
+    #[cold]
+    #[inline(never)]
+    fn withdraw_held(&mut self, sample: &ImuSample) -> bool {
+        let (Some(h), Some(last)) = (self.held, self.seq.last()) else {
+            return false;
+        };
+        let behind = last.wrapping_sub(sample.seq);
+        let repeat = behind == 0 && sample.dvel_m_per_s == self.prev_raw_dvel;
+        if behind > h.missing || repeat {
+            return false;
+        }
+        let b = h.before;
+        self.held = None;
+        self.seq = b.seq;
+        self.table_angle_rad = b.table_angle_rad;
+        self.table_rate_rad_per_s = b.table_rate_rad_per_s;
+        self.prev_sample = b.prev_sample;
+        self.prev_raw_dvel = b.prev_raw_dvel;
+        self.status.rejected_samples = self.status.rejected_samples.saturating_add(1);
+        self.status.withdrawn_samples = self.status.withdrawn_samples.saturating_add(1);
+        true
     }
 
     /// [`InsError::FrozenData`] when `sample` repeats the last accepted one bit for bit
@@ -229,51 +321,196 @@ impl Ins {
         Ok(())
     }
 
-    /// A rejoined or bridged sequence (off the hot path): `lost` periods go on the clock,
-    /// `missing` rebuilt samples (the `bridge` module) and then `next` are integrated. On a
-    /// refused update the whole loop is put back as it was.
+    /// A rejoined or bridged sequence, or the sample after a held one (off the hot path). The
+    /// first sample after a bridged gap is held; the next one, if it follows, completes the
+    /// bridge (both sides fitted, docs/physics.md §4.10), and if the stream breaks again the
+    /// held sample is bridged from the history and itself alone. `lost` periods go on the
+    /// clock with the body held (docs/physics.md (4.18a)). On a refused update the whole loop
+    /// is put back as it was.
     #[cold]
     #[inline(never)]
     fn recover(
         &mut self,
         lost: u32,
         missing: u32,
-        next: (Vec3, Vec3),
-        angle_next_rad: f64,
+        next: After,
         dt_s: f64,
+        before: Before,
     ) -> Result<bool, InsError> {
         let saved = self.clone();
-        let result = self.bridge_and_integrate(lost, missing, next, angle_next_rad, dt_s);
-        match result {
-            Ok(updated) => {
-                self.status.lost_samples = self.status.lost_samples.saturating_add(lost);
-                self.status.filled_samples = self.status.filled_samples.saturating_add(missing);
-                Ok(updated)
-            }
-            Err(e) => {
-                let status = self.status;
-                *self = saved;
-                self.status.refused_updates = status.refused_updates;
-                Err(e)
-            }
+        let result = self.resume(lost, missing, next, dt_s, before);
+        if result.is_err() {
+            let status = self.status;
+            *self = saved;
+            self.status.refused_updates = status.refused_updates;
         }
+        result
     }
 
-    fn bridge_and_integrate(
+    fn resume(
         &mut self,
         lost: u32,
         missing: u32,
-        next: (Vec3, Vec3),
-        angle_next_rad: f64,
+        next: After,
+        dt_s: f64,
+        before: Before,
+    ) -> Result<bool, InsError> {
+        let mut updated = false;
+        if let Some(held) = self.held.take() {
+            if lost == 0 && missing == 0 {
+                return self.bridge_fitted(&held, Some((&next, dt_s)));
+            }
+            updated |= self.bridge_fitted(&held, None)?;
+        }
+        if lost == 0 && missing == 0 {
+            // Unreachable with nothing held (the hot path takes it); integrated all the same.
+            updated |= self.integrate_pushed(next.dtheta, next.dvel, next.angle_rad, dt_s)?;
+        } else if lost == 0 {
+            self.held = Some(Held {
+                after: next,
+                missing,
+                dt_s,
+                before,
+            });
+        } else {
+            updated |= self.hold_and_integrate(lost, missing, next, dt_s)?;
+        }
+        Ok(updated)
+    }
+
+    /// Integrates one sample and keeps it in the history; true when the update ran.
+    fn integrate_pushed(
+        &mut self,
+        dtheta: Vec3,
+        dvel: Vec3,
+        angle_rad: f64,
+        dt_s: f64,
+    ) -> Result<bool, InsError> {
+        let updated = self.integrate(dtheta, dvel, dt_s)?;
+        if updated {
+            self.update_table_angle_rad = angle_rad;
+        }
+        self.history.push(dtheta, dvel, angle_rad);
+        Ok(updated)
+    }
+
+    /// Bridges the gap before `held` (docs/physics.md §4.10) and integrates the rebuilt
+    /// samples, `held` and `second` (its successor, when it came).
+    fn bridge_fitted(
+        &mut self,
+        held: &Held,
+        second: Option<(&After, f64)>,
+    ) -> Result<bool, InsError> {
+        let axis = Vec3::from(self.cfg.table_axis_b);
+        let m = held.missing;
+        let rate = self.history.newest_first().next().map(|(_, s, ..)| s.0);
+        let turn = turn_over(
+            &axis,
+            rate.as_ref(),
+            self.history.last_angle_rad(),
+            held.after.angle_rad,
+            (f64::from(m) + 1.0) * held.dt_s,
+            self.nominal_dt_s,
+        );
+        let hist = self.history;
+        let fit = {
+            let noise = bridge::Noise::per_sample(&self.cfg, held.dt_s);
+            let w_in_b = self.nav_rate_b(&axis) * held.dt_s;
+            let after = &held.after;
+            Bridge::fit(
+                &axis,
+                &hist,
+                m,
+                after,
+                second.map(|s| s.0),
+                turn,
+                &w_in_b,
+                noise,
+            )
+        };
+        let mut updated = false;
+        for j in 1..=m {
+            let (th, dv, angle) = match &fit {
+                Some(b) => b.sample(j),
+                None => {
+                    // Not reached for distinct periods; the zeroth-order bridge all the same.
+                    let prev = rate.map_or((held.after.dtheta, held.after.dvel), |th| {
+                        (th, hist.newest_first().next().map_or(th, |(_, s, ..)| s.1))
+                    });
+                    let a0 = hist.last_angle_rad();
+                    let (th, dv) = bridge::bridged(&axis, &prev, a0, held.after.angle_rad, j, m);
+                    (th, dv, a0 + turn * f64::from(j) / (f64::from(m) + 1.0))
+                }
+            };
+            updated |= self.integrate_pushed(th, dv, angle, held.dt_s)?;
+        }
+        let a = &held.after;
+        updated |= self.integrate_pushed(a.dtheta, a.dvel, a.angle_rad, held.dt_s)?;
+        if let Some((s, dt_s)) = second {
+            updated |= self.integrate_pushed(s.dtheta, s.dvel, s.angle_rad, dt_s)?;
+        }
+        self.status.filled_samples = self.status.filled_samples.saturating_add(m);
+        let sigma = fit.map_or(0.0, |b| b.sigma_rad);
+        self.gap.note(m, true, self.time_s, sigma);
+        Ok(updated)
+    }
+
+    /// The navigation frame's rate in b at the last update, `C_n^b·(ω_ie^n + ω_en^n)` (rad/s),
+    /// with `C_b^n = C_s^n·R(U, −θ)` at that update's table angle (docs/physics.md §1–§2).
+    fn nav_rate_b(&self, axis: &Vec3) -> Vec3 {
+        let s = self.mech.state;
+        let (sin_l, cos_l) = (libm::sin(s.lat_rad), libm::cos(s.lat_rad));
+        let w_in = crate::earth::Earth::at(sin_l, cos_l, s.height_m, &s.v_n()).omega_in_n();
+        let c_bn = crate::attitude::dcm_from_quat(&s.quat())
+            * rodrigues(axis, -self.update_table_angle_rad);
+        c_bn.transpose() * w_in
+    }
+
+    /// Integrates a sample held after a bridged gap as if the stream had ended there: the gap
+    /// is bridged from the history and that one sample (docs/physics.md §4.10). Call it at the
+    /// end of the data; nothing happens when no sample is held. On `Err` nothing changed.
+    pub fn flush(&mut self) -> Result<bool, InsError> {
+        let Some(held) = self.held else {
+            return Ok(false);
+        };
+        let saved = self.clone();
+        self.held = None;
+        let result = self.bridge_fitted(&held, None);
+        if result.is_err() {
+            let status = self.status;
+            *self = saved;
+            self.status.refused_updates = status.refused_updates;
+        }
+        result
+    }
+
+    /// True while the first sample after a bridged gap waits for its successor.
+    pub fn holds_a_sample(&self) -> bool {
+        self.held.is_some()
+    }
+
+    /// `lost` periods on the clock with the body held, then `missing` bridged from the last
+    /// sample (zeroth order: the history before the lost span is not adjacent), then `next`.
+    fn hold_and_integrate(
+        &mut self,
+        lost: u32,
+        missing: u32,
+        next: After,
         dt_s: f64,
     ) -> Result<bool, InsError> {
         let axis = Vec3::from(self.cfg.table_axis_b);
+        let angle_next_rad = next.angle_rad;
         let periods = f64::from(lost) + f64::from(missing) + 1.0;
         let turn = self.gap_turn(&axis, angle_next_rad, periods * dt_s);
-        if lost > 0 {
-            self.hold_through_lost(lost, &axis, turn * f64::from(lost) / periods)?;
-        }
+        let lost_s = f64::from(lost) * dt_s;
+        let sigma = self.hold_sigma_rad(&axis, &next, turn, turn / periods, lost_s);
+        let alpha = turn * f64::from(lost) / periods;
+        self.hold_through_lost(lost, &axis, alpha)?;
         self.time_s += f64::from(lost) * self.nominal_dt_s;
+        // The held state is of the end of the lost span, turned by its share of the table.
+        self.update_time_s += f64::from(lost) * self.nominal_dt_s;
+        self.update_table_angle_rad += alpha;
+        self.history.clear();
         let mut updated = false;
         for j in 1..=missing {
             let (th, dv) = match &self.prev_sample {
@@ -285,32 +522,47 @@ impl Ins {
                     j,
                     missing,
                 ),
-                None => next,
+                None => (next.dtheta, next.dvel),
             };
-            if self.integrate(th, dv, dt_s)? {
-                updated = true;
-                // Constant table rate over the gap, as the bridge assumes.
-                self.update_table_angle_rad =
-                    self.table_angle_rad + turn * (f64::from(lost) + f64::from(j)) / periods;
-            }
+            let angle = self.table_angle_rad + turn * (f64::from(lost) + f64::from(j)) / periods;
+            updated |= self.integrate_pushed(th, dv, angle, dt_s)?;
         }
-        if self.integrate(next.0, next.1, dt_s)? {
-            updated = true;
-            self.update_table_angle_rad = angle_next_rad;
-        }
+        updated |= self.integrate_pushed(next.dtheta, next.dvel, angle_next_rad, dt_s)?;
+        self.status.lost_samples = self.status.lost_samples.saturating_add(lost);
+        self.status.filled_samples = self.status.filled_samples.saturating_add(missing);
+        self.gap.note(lost + missing, false, self.time_s, sigma);
         Ok(updated)
     }
 
-    /// The encoder's turn from the last integrated sample to one ending at `angle_next_rad`,
-    /// `span_s` later: Θ of docs/physics.md (4.18a), its 2π ambiguity resolved by the table
-    /// rate of that sample (its Δθ along U).
+    /// The attitude uncertainty of holding the body still for `span_s` (docs/physics.md
+    /// §4.9): the trapezoid estimate `½·T·(|ω_nb| before + |ω_nb| after)` of the rotation the
+    /// hold left out, from the body rates of the last sample and of `next` (the table's part
+    /// removed at `tau` per period, the Earth's rate at the last attitude, turned by the
+    /// table's `turn` for `next`). Zero for a static
+    /// body; for motion faster than the gap it says only that the gap was not quiet.
+    fn hold_sigma_rad(&self, axis: &Vec3, next: &After, turn: f64, tau: f64, span_s: f64) -> f64 {
+        let s = self.mech.state;
+        let (sin_l, cos_l) = (libm::sin(s.lat_rad), libm::cos(s.lat_rad));
+        let c_ns = crate::attitude::dcm_from_quat(&s.quat()).transpose();
+        let w_ie_s = c_ns * crate::earth::omega_ie_n(sin_l, cos_l);
+        let body = |th: &Vec3, w: &Vec3| ((th - axis * tau) / self.nominal_dt_s - w).norm();
+        let before = self.prev_sample.map_or(0.0, |(th, _)| body(&th, &w_ie_s));
+        // After the gap the sensor frame has turned by the table's `periods·tau`.
+        let w_ie_next = rodrigues(axis, -turn) * w_ie_s;
+        0.5 * span_s * (before + body(&next.dtheta, &w_ie_next))
+    }
+
+    /// The encoder's turn from the last accepted sample to one ending at `angle_next_rad`,
+    /// `span_s` later ([`turn_over`]).
     fn gap_turn(&self, axis: &Vec3, angle_next_rad: f64, span_s: f64) -> f64 {
-        let rate = self
-            .prev_sample
-            .map_or(0.0, |(th, _)| th.dot(axis) / self.nominal_dt_s);
-        let predicted = rate * span_s;
-        predicted
-            + crate::turntable::angle::wrap_pi(angle_next_rad - self.table_angle_rad - predicted)
+        turn_over(
+            axis,
+            self.prev_sample.as_ref().map(|s| &s.0),
+            self.table_angle_rad,
+            angle_next_rad,
+            span_s,
+            self.nominal_dt_s,
+        )
     }
 
     /// `lost` periods put on the clock unintegrated (docs/physics.md §4.9): the body's motion
@@ -442,6 +694,7 @@ impl Ins {
     /// Clears the recovery counters ([`SolutionStatus`]), e.g. once an operator has seen them.
     pub fn reset_counters(&mut self) {
         self.status = SolutionStatus::default();
+        self.gap = GapReport::default();
     }
 
     /// The last encoder angle fed (rad).
@@ -484,6 +737,7 @@ impl Ins {
             table_angle_rad: self.update_table_angle_rad,
             table_axis_b: self.cfg.table_axis_b,
             status: self.status,
+            gap: self.gap,
         }
     }
 
@@ -491,4 +745,20 @@ impl Ins {
     pub fn config(&self) -> &InsConfig {
         &self.cfg
     }
+}
+
+/// The encoder's turn from `angle_from_rad` to `angle_next_rad`, `span_s` later: Θ of
+/// docs/physics.md (4.18a), its 2π ambiguity resolved by the table rate of the sample before
+/// (`dtheta_prev` along U over `dt_s`).
+fn turn_over(
+    axis: &Vec3,
+    dtheta_prev: Option<&Vec3>,
+    angle_from_rad: f64,
+    angle_next_rad: f64,
+    span_s: f64,
+    dt_s: f64,
+) -> f64 {
+    let rate = dtheta_prev.map_or(0.0, |th| th.dot(axis) / dt_s);
+    let predicted = rate * span_s;
+    predicted + crate::turntable::angle::wrap_pi(angle_next_rad - angle_from_rad - predicted)
 }

@@ -9,12 +9,18 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct SolutionStatus {
-    /// Samples bridged by repetition over short sequence gaps.
+    /// Samples bridged over short sequence gaps (rebuilt from both sides, docs/physics.md
+    /// §4.10).
     pub filled_samples: u32,
     /// Samples lost in gaps too long to bridge.
     pub lost_samples: u32,
-    /// Samples refused (bad data, bad status, bad sequence).
+    /// Samples refused (bad data, bad status, bad sequence), and those withdrawn.
     pub rejected_samples: u32,
+    /// Samples accepted after a gap and then withdrawn, because a later one was numbered
+    /// inside that gap or as it with other data (a stray number, an early delivery): their
+    /// place in time was unknown, so their slots were bridged instead. Counted in
+    /// `rejected_samples` too.
+    pub withdrawn_samples: u32,
     /// Updates refused because they would have diverged.
     pub refused_updates: u32,
 }
@@ -23,6 +29,39 @@ impl SolutionStatus {
     /// True when the loop has had to recover from anything.
     pub fn is_degraded(&self) -> bool {
         *self != Self::default()
+    }
+}
+
+/// The last gap in the IMU stream and the attitude uncertainty the gaps added.
+#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct GapReport {
+    /// Sample periods of the last gap, bridged or lost (0: none yet).
+    pub periods: u32,
+    /// True when it was bridged (rebuilt from both sides), false when its periods were lost
+    /// (the body held, the table turned by the encoder).
+    pub bridged: bool,
+    /// The loop's clock once the samples after it were integrated (s).
+    pub end_s: f64,
+    /// The attitude uncertainty it added (rad): for a bridge the difference between the fit
+    /// and the fit without its oldest sample, for a lost span the trapezoid estimate of the
+    /// body's rotation that the hold left out (docs/physics.md §4.9–§4.10).
+    pub attitude_sigma_rad: f64,
+    /// The sum of the squares of those estimates since start (rad²): what a filter adds to
+    /// each axis of its attitude covariance.
+    pub attitude_var_rad2: f64,
+}
+
+impl GapReport {
+    /// Records a gap of `periods`.
+    pub(crate) fn note(&mut self, periods: u32, bridged: bool, end_s: f64, sigma_rad: f64) {
+        *self = Self {
+            periods,
+            bridged,
+            end_s,
+            attitude_sigma_rad: sigma_rad,
+            attitude_var_rad2: self.attitude_var_rad2 + sigma_rad * sigma_rad,
+        };
     }
 }
 
@@ -43,6 +82,8 @@ pub struct Solution {
     pub table_axis_b: [f64; 3],
     /// Recovery counters.
     pub status: SolutionStatus,
+    /// The last gap and the attitude uncertainty added by gaps.
+    pub gap: GapReport,
 }
 
 impl Solution {

@@ -90,6 +90,9 @@ pub struct Front {
     applied_last: bool,
     /// This epoch's lag is counted (it is retried at every update until the filter is free).
     lag_counted: bool,
+    /// The loop's gap variance ([`crate::ins::GapReport::attitude_var_rad2`]) already handed
+    /// to the filter.
+    gap_var_given_rad2: f64,
 }
 
 impl Front {
@@ -132,6 +135,7 @@ impl Front {
             outstanding: None,
             applied_last: false,
             lag_counted: false,
+            gap_var_given_rad2: 0.0,
         })
     }
 
@@ -144,15 +148,18 @@ impl Front {
         let angle_start = self.ins.table_angle_rad();
         let (_, bias_comp) = self.ins.sensor_compensation();
         let before = self.ins.status();
+        let held_before = self.ins.holds_a_sample();
         let updated = self
             .ins
             .feed_sample(sample, table_angle_rad)
             .map_err(NavigatorError::Ins)?;
         // Did the loop bridge or lose periods before this sample? Then the encoder's turn
-        // since `angle_start` spans more than this one sample.
+        // since `angle_start` spans more than this one sample. The first sample after a
+        // bridged gap is held (it is that sample); the one completing its bridge follows it.
         let after = self.ins.status();
-        let gap = after.filled_samples != before.filled_samples
-            || after.lost_samples != before.lost_samples;
+        let gap = self.ins.holds_a_sample()
+            || after.lost_samples != before.lost_samples
+            || (after.filled_samples != before.filled_samples && !held_before);
         let mut step = NavigatorStep {
             mode: self.mode,
             nav_updated: updated,
@@ -344,12 +351,22 @@ impl Front {
             .means
             .propagation(&nav.v_n(), nav.lat_rad, nav.height_m);
         self.means.clear();
+        // What the gaps added since the last step (the loop's sum restarts when its counters
+        // are reset).
+        let var = self.ins.solution().gap.attitude_var_rad2;
+        let given = if var < self.gap_var_given_rad2 {
+            0.0
+        } else {
+            self.gap_var_given_rad2
+        };
+        self.gap_var_given_rad2 = var;
         JobKind::Step {
             propagation,
             v_n_m_per_s: nav.v_n(),
             position: geo(&nav),
             measurement,
             feedback,
+            gap_attitude_var_rad2: var - given,
         }
     }
 

@@ -45,6 +45,9 @@ pub enum JobKind {
         measurement: Measurement,
         /// When the correction is to be fed back.
         feedback: Feedback,
+        /// Attitude variance (rad², each axis) added by IMU gaps since the last step
+        /// ([`crate::ins::GapReport`]); the filter adds it to its P after propagating.
+        gap_attitude_var_rad2: f64,
     },
 }
 

@@ -79,12 +79,17 @@ impl FilterStage {
                 position,
                 measurement,
                 feedback,
+                gap_attitude_var_rad2,
             } => {
                 let Some(f) = self.filter.as_mut() else {
                     return Err(NavigatorError::FilterNotRunning);
                 };
                 if let Some(p) = &propagation {
                     f.propagate(p).map_err(NavigatorError::Filter)?;
+                }
+                if gap_attitude_var_rad2 > 0.0 {
+                    f.add_attitude_variance(gap_attitude_var_rad2)
+                        .map_err(NavigatorError::Filter)?;
                 }
                 let update: Option<Update> = match measurement {
                     Measurement::None => None,
