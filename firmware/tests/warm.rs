@@ -23,22 +23,28 @@ fn a_reset_in_navigation_resumes_and_costs_what_the_encoder_cannot_tell() {
     // Checkpoints once a second from 0.25 s: the one at 500.25 s is the 501st.
     assert_eq!(reset.resumed_seq, Some(501));
     let st = reset.solution.status;
+    // The reset leaves 60 periods unseen (50 since the checkpoint, 10 of reboot): within the
+    // 0.5 s bridge, so they are rebuilt from both sides (docs/physics.md §4.10) and none is
+    // lost.
+    assert_eq!(selfcheck::reset_gap_samples(), 50 + 10);
     assert_eq!(st.lost_samples, selfcheck::expected_lost_samples());
-    assert_eq!(selfcheck::expected_lost_samples(), 50 + 10 + 1);
-    // The lost time is on the clock: the solution (of the last update; the 61 lost periods
-    // leave one sample pending at the end) is one period behind the plant's clock, to
-    // round-off.
+    assert_eq!(selfcheck::expected_lost_samples(), 0);
+    assert!(st.filled_samples >= 60, "{st:?}");
+    // Every period is on the clock: the solution (of the last update) is at the plant's
+    // clock or one period behind it, to round-off.
     let dt = 1.0 / f64::from(scenario::IMU_RATE_HZ);
     let truth_s = f64::from(reset.plant_samples) * dt;
+    let behind = truth_s - reset.solution.time_s;
     assert!(
-        (reset.solution.time_s - (truth_s - dt)).abs() < 1e-6,
+        behind.abs() < 1e-6 || (behind - dt).abs() < 1e-6,
         "{}",
         reset.solution.time_s
     );
-    // The gap's table turn comes from the encoder (docs/physics.md (4.18a)), exact but for
-    // its LSB, 2π/2²⁴ = 3.7e-7 rad: a tilt of at most half of it, φ ≤ 1.9e-7 rad, grows
-    // into ½gφt² = 9 mm over the 99.5 s to the end. Bound 1 cm on what the reset adds to the
-    // run without it (measured 3.0 mm).
+    // The bridge's rotation about U comes from the gyro fitted through both sides, the
+    // encoder only confirming it, so not even the encoder's LSB (2π/2²⁴ = 3.7e-7 rad, which
+    // as a tilt would grow into ½gφt² ≤ 9 mm over the 99.5 s to the end) is paid: measured
+    // 8.0e-6 m added to the run without the reset (held as a lost span, the reset cost
+    // 3.07 mm). Bound 1 cm, the LSB's.
     assert!(
         (er.position_m - ec.position_m).abs() < 0.01,
         "{er:?} vs {ec:?}"
@@ -51,11 +57,9 @@ fn a_reset_in_navigation_resumes_and_costs_what_the_encoder_cannot_tell() {
         (er.attitude_arcsec - ec.attitude_arcsec).abs() < 0.1,
         "{er:?}"
     );
-    // Both runs carry the scenario's 10-sample gap at 480 s, bridged from both sides: on a
-    // static bench the fit holds the body and the turn is the encoder's, so it costs the
-    // same LSB-sized tilt, from 120 s earlier (measured 2.4 cm at the end; without the gap
-    // the run was at 7 µm). Bound 5 cm.
-    assert!(ec.position_m < 0.05, "{ec:?}");
+    // Both runs carry the scenario's 10-sample gap at 480 s, bridged from both sides: 1.3e-5 m
+    // at the end (7.0 µm without the gap). Bound 1e-4 m (the clean run's was).
+    assert!(ec.position_m < 1e-4, "{ec:?}");
 }
 
 #[test]

@@ -106,6 +106,31 @@ fn a_static_base_bridges_every_gap_to_a_centimetre() {
 }
 
 #[test]
+fn a_quantised_encoder_in_the_servo_loop_costs_next_to_nothing() {
+    // A 24-bit encoder (3.7e-7 rad a count), which the table's servo also reads. Separating
+    // the table by the encoder would put its reading error (σ ≈ LSB/√6 per turn) on the
+    // rotation about U; where the gyro's own U component, fitted through both sides, agrees
+    // with the encoder's turn within that noise, the bridge takes the gyro's (docs/physics.md
+    // §4.10), so the encoder's quantisation costs nothing but in the rotation of the rebuilt
+    // samples. Measured: 1 sample 0 m, 10: 1.7e-4 m, 50: 4.1e-3 m, continuous; the hold of a
+    // 10-sample lost span 8.8 cm, and before the gyro's fit the bridge 1.2 m, 3.1 m, 2.2 m.
+    // Four-position: ramps are no polynomial, the encoder's turn stands there. Bound 1 cm.
+    let enc = |src: String| src.replace("[table]\n", "[table]\nencoder_bits = 24\n");
+    for (name, base) in [
+        ("continuous", enc(STATIC.to_string())),
+        ("four-position", enc(four_position(STATIC))),
+    ] {
+        let clean = go(&scenario(&base, 100, ""));
+        for n in [1u32, 10, 50] {
+            let o = go(&scenario(&base, 100, &fault("drop", 3600.0, n)));
+            let d = max_diff_m(&o, &clean);
+            println!("24-bit encoder, static {name}: gap of {n}: {d:.2e} m");
+            assert!(d < 0.01, "{name}: gap of {n}: {d} m");
+        }
+    }
+}
+
+#[test]
 fn a_moored_ship_bridges_its_motion() {
     // The moored ship (roll 5° at 9 s, pitch 2° at 7 s, heave 0.8 m …) on the tilted axis at
     // 5 °/s. The bridge fits a degree-5 polynomial through four samples before the gap and

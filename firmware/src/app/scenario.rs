@@ -59,13 +59,11 @@ const fn imu_faults() -> [(u32, ImuFault); 2 + GAP_SAMPLES as usize] {
     f
 }
 
-/// The longest gap the loop bridges (`InsConfig::max_gap_fill`): 0.25 s of samples (50 at
-/// 200 Hz), at most 100. Shorter than the core's default 0.5 s on purpose: the warm restart's
-/// gap (0.3 s: the checkpoint's age and the reboot) is then a lost span, whose hold is exact
-/// on this static bench, while a bridge of it would carry the 24-bit encoder's reading error
-/// through the fit (measured 9 cm at the end of the run, against 5 mm).
-pub const GAP_FILL: u8 = if IMU_RATE_HZ / 4 < 100 {
-    (IMU_RATE_HZ / 4) as u8
+/// The longest gap the loop bridges (`InsConfig::max_gap_fill`): 0.5 s of samples (100 at
+/// 200 Hz), at most 100. The warm restart's gap (0.3 s: the checkpoint's age and the reboot)
+/// is within it and is bridged from both sides.
+pub const GAP_FILL: u8 = if IMU_RATE_HZ / 2 < 100 {
+    (IMU_RATE_HZ / 2) as u8
 } else {
     100
 };

@@ -18,9 +18,11 @@
 //! The degree is chosen per gap (`Bridge::fit`): a high degree follows the motion, a low one
 //! averages the sensor noise, which the extrapolation from closely spaced samples amplifies
 //! by the fit's gain. With the noise the configuration states, the fit with the least
-//! expected error is taken, and that error is the uncertainty the solution reports. Perfect
-//! data takes the highest degree: for the moored ship's motion `≈ T⁶·|ω⁽⁶⁾|`-small (measured
-//! in docs/physics.md §4.10).
+//! expected error is taken, and that error is the uncertainty the solution reports. The body's
+//! rotation about U, which the encoder's quantisation falls on, is held at zero where no low
+//! degree shows it; and the gyro's whole U component, fitted through both sides, replaces the
+//! encoder's turn where the two agree within the encoder's noise (a table at constant rate),
+//! so that the encoder's LSB costs nothing there (docs/physics.md §4.10).
 
 use super::history::History;
 use super::polyfit::{Constraint, Fit, MAX_TERMS};
@@ -74,6 +76,10 @@ pub(crate) struct Bridge {
     /// The body's rotation about U relative to n is held at zero: no fit shows it above the
     /// noise (the encoder's quantisation falls on it).
     hold_u: bool,
+    /// The gyro's whole U component (body and table) fitted through the samples on both
+    /// sides, when it agrees with the encoder's turn plus the body's: the rebuilt samples'
+    /// rotation about U then owes nothing to the encoder's quantisation.
+    total_u: Option<Fit<1>>,
     /// The estimated attitude uncertainty the gap added (rad).
     pub sigma_rad: f64,
 }
@@ -106,6 +112,10 @@ pub(crate) struct Noise {
     /// The body's rotation about U in a sample: the gyro's U component less the encoder's
     /// turn.
     pub about_u_rad: f64,
+    /// The encoder's turn over a span: two readings, σ = LSB/√12 each.
+    pub turn_rad: f64,
+    /// The gyro alone.
+    pub gyro_rad: f64,
 }
 
 impl Noise {
@@ -116,14 +126,54 @@ impl Noise {
     pub fn per_sample(cfg: &super::InsConfig, dt_s: f64) -> Self {
         let root_dt = libm::sqrt(dt_s);
         let lsb = cfg.encoder_resolution_rad.max(1e-15);
-        let turn_var = 2.0 * lsb * lsb / 12.0;
+        let turn_var = 4.0 * lsb * lsb / 12.0;
         let gyro = cfg.gyro_arw_rad_per_sqrt_s * root_dt;
         Self {
             dtheta_rad: libm::sqrt(gyro * gyro + turn_var / 3.0),
             dvel_m_per_s: cfg.accel_vrw_m_per_s_per_sqrt_s * root_dt,
             about_u_rad: libm::sqrt(gyro * gyro + turn_var),
+            turn_rad: lsb * libm::sqrt(2.0 / 12.0),
+            gyro_rad: gyro.max(1e-15),
         }
     }
+}
+
+/// The 1-component fit of the least expected error (bias by the change to one more term, the
+/// last extrapolated; noise `σ·gain`), and its gain on the gap's integral over [0, m].
+fn select_1(
+    cons: &[Constraint<1>],
+    centre: f64,
+    half: f64,
+    m: f64,
+    sigma: f64,
+) -> Option<(Fit<1>, f64)> {
+    let fits: heapless::Vec<(Fit<1>, f64, f64), MAX_TERMS> = (1..=cons.len())
+        .filter_map(|t| {
+            let (f, gain) = Fit::new(cons, t, centre, half, (0.0, m))?;
+            Some((f, f.integral(0.0, m).x, gain))
+        })
+        .collect();
+    let mut bias: heapless::Vec<f64, MAX_TERMS> = fits
+        .windows(2)
+        .filter_map(|w| match w {
+            [a, b] => Some(libm::fabs(a.1 - b.1)),
+            _ => None,
+        })
+        .collect();
+    let last = match bias.as_slice() {
+        [.., b1, b2] if *b1 > 0.0 => b2 * b2 / b1,
+        [.., b] => *b,
+        [] => 0.0,
+    };
+    let _ = bias.push(last);
+    fits.iter()
+        .zip(bias.iter())
+        .map(|((f, _, gain), b)| (b + sigma * gain, *f, *gain))
+        .fold(None, |acc: Option<(f64, Fit<1>, f64)>, x| match acc {
+            Some(a) if a.0 <= x.0 => Some(a),
+            _ => Some(x),
+        })
+        .map(|(_, f, gain)| (f, gain))
 }
 
 /// What is known of a gap besides the history.
@@ -135,6 +185,11 @@ struct Gap<'a> {
     turn_rad: f64,
     w_in_b: &'a Vec3,
     hold_u: bool,
+    /// σ of the encoder's turn over the gap (two readings) and of one gyro sample (rad).
+    turn_sigma_rad: f64,
+    gyro_sigma_rad: f64,
+    /// Fit the gyro's whole U component too (only for the chosen degree).
+    with_total: bool,
 }
 
 /// Metres of Schuler error per radian of tilt (R) and per m/s of velocity (1/ω_s = √(R/g)):
@@ -163,19 +218,24 @@ impl Bridge {
         noise: Noise,
     ) -> Option<Self> {
         let n = hist.newest_first().count() + if second.is_some() { 2 } else { 1 };
-        let fits_with = |hold_u: bool| -> heapless::Vec<(Self, SVector<f64, 6>, f64), MAX_TERMS> {
+        let gap = |hold_u: bool, with_total: bool| Gap {
+            missing,
+            first,
+            second,
+            turn_rad,
+            w_in_b,
+            hold_u,
+            turn_sigma_rad: noise.turn_rad,
+            gyro_sigma_rad: noise.gyro_rad,
+            with_total,
+        };
+        // (terms, the gap's integral, the noise gain) of each degree: only these are kept,
+        // the chosen fit is made again (a fit is 0.4 kB, and this is on the IMU task's stack).
+        let fits_with = |hold_u: bool| -> heapless::Vec<(usize, SVector<f64, 6>, f64), MAX_TERMS> {
             (1..=n)
                 .filter_map(|terms| {
-                    let g = Gap {
-                        missing,
-                        first,
-                        second,
-                        turn_rad,
-                        w_in_b,
-                        hold_u,
-                    };
-                    let (b, gain) = Self::fit_with(axis, hist, terms, &g)?;
-                    Some((b, b.body.integral(0.0, f64::from(missing)), gain))
+                    let (b, gain) = Self::fit_with(axis, hist, terms, &gap(hold_u, false))?;
+                    Some((terms, b.body.integral(0.0, f64::from(missing)), gain))
                 })
                 .collect()
         };
@@ -183,11 +243,15 @@ impl Bridge {
         // The body's rotation about U relative to n: where no degree shows it above 3σ of
         // its noise (a static base, the encoder's quantisation on top), it is held at zero,
         // as exact there as the hold of a lost span (docs/physics.md §4.9).
-        let quiet_u = fits.iter().all(|(_, i, gain)| {
+        // Degrees 0 and 1 decide: the higher ones' gains are large and their noise, an
+        // encoder's differenced quantisation, is far from white, so they would raise false
+        // alarms; a body turning about U shows in its mean rate or its trend.
+        let quiet_u = fits.iter().take(2).all(|(_, i, gain)| {
             let (th, _) = halves(i);
-            libm::fabs(th.dot(axis)) <= 3.0 * noise.about_u_rad * gain
+            libm::fabs(th.dot(axis)) <= 5.0 * noise.about_u_rad * gain
         });
-        if quiet_u && !fits.is_empty() {
+        let hold_u = quiet_u && !fits.is_empty();
+        if hold_u {
             fits = fits_with(true);
         }
         let split = |d: SVector<f64, 6>| {
@@ -218,7 +282,7 @@ impl Bridge {
             .map(|(i, ((b, _, gain), (_, bias_m)))| (bias_m + noise_m * gain, i, b, gain))
             .fold(
                 None,
-                |acc: Option<(f64, usize, &Self, &f64)>, x| match acc {
+                |acc: Option<(f64, usize, &usize, &f64)>, x| match acc {
                     Some(a) if a.0 <= x.0 => Some(a),
                     _ => Some(x),
                 },
@@ -226,14 +290,15 @@ impl Bridge {
         // The uncertainty reported: the change from the fit one degree lower (the embedded
         // estimate of the lower one's error, an upper bound for the chosen one's when the
         // degrees converge), and the noise through the fit's gain.
-        let (_, i, chosen, gain) = best;
+        let (_, i, terms, gain) = best;
         let change = match (i.checked_sub(1).and_then(|j| fits.get(j)), fits.get(i)) {
             (Some(lower), Some(this)) => split(this.1 - lower.1).0,
             _ => biases.get(i).map_or(0.0, |b| b.0),
         };
+        let (chosen, _) = Self::fit_with(axis, hist, *terms, &gap(hold_u, true))?;
         Some(Self {
             sigma_rad: change + root3 * noise.dtheta_rad * gain,
-            ..*chosen
+            ..chosen
         })
     }
 
@@ -247,6 +312,7 @@ impl Bridge {
             turn_rad,
             w_in_b,
             hold_u,
+            ..
         } = *g;
         let m = f64::from(missing);
         let w6 =
@@ -307,6 +373,50 @@ impl Bridge {
             });
         }
         let (body, gain) = Fit::new(&b_cons, terms, centre, half, (0.0, m))?;
+        // The whole U rotation from the gyro alone, against the encoder's turn plus the body's
+        // fitted rotation over the gap: within the encoder's reading noise (two readings,
+        // σ = LSB/√12 each, `turn_sigma_rad`) and the fits', the gyro's is taken. A table that
+        // accelerates inside the gap (a move's ramp) is no polynomial: the two disagree, and
+        // the encoder's turn stands.
+        let total_u = if !g.with_total {
+            None
+        } else {
+            let mut cons: heapless::Vec<Constraint<1>, MAX_TERMS> = heapless::Vec::new();
+            for (k, smp, _, _) in hist.newest_first() {
+                let (t0, t1) = (-f64::from(k), 1.0 - f64::from(k));
+                let _ = cons.push(Constraint {
+                    t0,
+                    t1,
+                    y: one(smp.0.dot(axis)),
+                });
+            }
+            let _ = cons.push(Constraint {
+                t0: m,
+                t1: m + 1.0,
+                y: one(first.dtheta.dot(axis)),
+            });
+            if let Some((smp, _, _)) = second {
+                let _ = cons.push(Constraint {
+                    t0: m + 1.0,
+                    t1: m + 2.0,
+                    y: one(smp.dtheta.dot(axis)),
+                });
+            }
+            select_1(&cons, centre, half, m, g.gyro_sigma_rad).and_then(|(f, g_t)| {
+                let gyro = f.integral(0.0, m).x;
+                let body_u = {
+                    let (th, _) = halves(&body.integral(0.0, m));
+                    if hold_u {
+                        w_u * m
+                    } else {
+                        th.dot(axis) + w_u * m
+                    }
+                };
+                let encoder = (theta_a1 - tau1 - theta0) + body_u;
+                let tol = 5.0 * (g.turn_sigma_rad + g.gyro_sigma_rad * g_t.max(gain));
+                (libm::fabs(gyro - encoder) <= tol).then_some(f)
+            })
+        };
         let bridge = Self {
             axis: *axis,
             missing: m,
@@ -317,6 +427,7 @@ impl Bridge {
             rate_m: tau1,
             w_in_b: *w_in_b,
             hold_u,
+            total_u,
             sigma_rad: 0.0,
         };
         Some((bridge, gain))
@@ -349,7 +460,11 @@ impl Bridge {
         if self.hold_u {
             b_th -= self.axis * b_th.dot(&self.axis);
         }
-        let th = back * (b_th + self.w_in_b) + self.axis * tau;
+        let mut th = back * (b_th + self.w_in_b) + self.axis * tau;
+        if let Some(f) = &self.total_u {
+            // Its rotation about U from the gyro's fit instead.
+            th += self.axis * (f.integral(t0, t1).x - th.dot(&self.axis));
+        }
         let dv = back * b_dv;
         (th, dv, a1)
     }

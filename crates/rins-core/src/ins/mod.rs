@@ -59,6 +59,17 @@ struct Held {
     before: Before,
 }
 
+/// A sample accepted off the hot path: after a gap, or after a held one.
+#[derive(Clone, Copy)]
+struct Arrival {
+    /// Periods to put on the clock unintegrated, and to bridge, before it.
+    lost: u32,
+    missing: u32,
+    next: After,
+    dt_s: f64,
+    before: Before,
+}
+
 /// What accepting a sample changes besides the state: kept with a held sample so that it can
 /// be withdrawn.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -253,7 +264,13 @@ impl Ins {
                 prev_sample: self.prev_sample,
                 prev_raw_dvel: self.prev_raw_dvel,
             };
-            self.recover(lost, missing, x, sample.dt_s, before)?
+            self.recover(Arrival {
+                lost,
+                missing,
+                next: x,
+                dt_s: sample.dt_s,
+                before,
+            })?
         };
         self.seq = seq_next;
         self.table_rate_rad_per_s = rate;
@@ -329,16 +346,9 @@ impl Ins {
     /// is put back as it was.
     #[cold]
     #[inline(never)]
-    fn recover(
-        &mut self,
-        lost: u32,
-        missing: u32,
-        next: After,
-        dt_s: f64,
-        before: Before,
-    ) -> Result<bool, InsError> {
+    fn recover(&mut self, a: Arrival) -> Result<bool, InsError> {
         let saved = self.clone();
-        let result = self.resume(lost, missing, next, dt_s, before);
+        let result = self.resume(a);
         if result.is_err() {
             let status = self.status;
             *self = saved;
@@ -347,14 +357,14 @@ impl Ins {
         result
     }
 
-    fn resume(
-        &mut self,
-        lost: u32,
-        missing: u32,
-        next: After,
-        dt_s: f64,
-        before: Before,
-    ) -> Result<bool, InsError> {
+    fn resume(&mut self, a: Arrival) -> Result<bool, InsError> {
+        let Arrival {
+            lost,
+            missing,
+            next,
+            dt_s,
+            before,
+        } = a;
         let mut updated = false;
         if let Some(held) = self.held.take() {
             if lost == 0 && missing == 0 {
