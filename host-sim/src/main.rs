@@ -333,6 +333,16 @@ fn main() -> ExitCode {
                     return ExitCode::from(2);
                 }
             };
+            if sum.frames == 0 {
+                let refused: u64 = sum.bad_frames.iter().map(|(_, n)| n).sum();
+                eprintln!(
+                    "error: {input}: no telemetry frame decodes ({refused} refused: {:?}); \
+                     expected the firmware's UART1 capture (COBS frames of rins-telemetry); \
+                     nothing written",
+                    sum.bad_frames
+                );
+                return ExitCode::from(3);
+            }
             if let Err(e) = telemetry::write(&out, &sc.file.name, &sum, &rows) {
                 eprintln!("error: writing {}: {e}", out.display());
                 return ExitCode::FAILURE;

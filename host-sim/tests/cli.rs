@@ -188,3 +188,29 @@ fn out_of_range_hours_exit_2() {
         assert!(err.contains("--hours"), "{err}");
     }
 }
+
+#[test]
+fn telemetry_with_no_frame_that_decodes_exits_3_and_writes_nothing() {
+    let dir = tmp("telemetry-junk");
+    for (name, bytes) in [
+        ("empty.bin", Vec::new()),
+        (
+            "junk.bin",
+            (0u8..=255).cycle().take(4096).collect::<Vec<u8>>(),
+        ),
+    ] {
+        let input = dir.join(name);
+        std::fs::write(&input, &bytes).unwrap();
+        let out = dir.join(format!("out-{name}"));
+        let (code, _, err) = rins_sim(&[
+            "--quiet",
+            "telemetry",
+            input.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 3, "{name}: {err}");
+        assert!(err.contains("no telemetry frame decodes"), "{name}: {err}");
+        assert!(!out.join("errors.csv").exists(), "{name}");
+    }
+}
