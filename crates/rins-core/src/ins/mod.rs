@@ -413,10 +413,11 @@ impl Ins {
     ) -> Result<bool, InsError> {
         let axis = Vec3::from(self.cfg.table_axis_b);
         let m = held.missing;
-        let rate = self.history.newest_first().next().map(|(_, s, ..)| s.0);
+        // The last sample before the gap: its rate along U resolves the turn's 2π.
+        let newest = self.history.newest_first().next().map(|(_, s, ..)| *s);
         let turn = turn_over(
             &axis,
-            rate.as_ref(),
+            newest.as_ref().map(|s| &s.0),
             self.history.last_angle_rad(),
             held.after.angle_rad,
             (f64::from(m) + 1.0) * held.dt_s,
@@ -444,9 +445,7 @@ impl Ins {
                 Some(b) => b.sample(j),
                 None => {
                     // Not reached for distinct periods; the zeroth-order bridge all the same.
-                    let prev = rate.map_or((held.after.dtheta, held.after.dvel), |th| {
-                        (th, hist.newest_first().next().map_or(th, |(_, s, ..)| s.1))
-                    });
+                    let prev = newest.unwrap_or((held.after.dtheta, held.after.dvel));
                     let a0 = hist.last_angle_rad();
                     let (th, dv) = bridge::bridged(&axis, &prev, a0, held.after.angle_rad, j, m);
                     (th, dv, a0 + turn * f64::from(j) / (f64::from(m) + 1.0))
