@@ -3,6 +3,7 @@
 //! `tests/fuzz_smoke.rs` with `#[path]`, so CI runs exactly what the fuzzer runs.
 
 pub mod imu;
+pub mod imu_log;
 pub mod mutate;
 pub mod scenario;
 pub mod telemetry;

@@ -52,10 +52,22 @@ pub fn navigator_config(
     t0: &BodyTruth,
     angle_rad: f64,
 ) -> NavigatorConfig {
+    navigator_config_for(&sc.errors, sc.vertical, a, ins, t0, angle_rad)
+}
+
+/// [`navigator_config`] from the sensor errors `e` (their noise and bias models set Q) and
+/// the vertical channel, without a scenario (a replayed log).
+pub fn navigator_config_for(
+    e: &crate::imu::ImuErrors,
+    vertical: Vertical,
+    a: &AlignSetup,
+    ins: rins_core::ins::InsConfig,
+    t0: &BodyTruth,
+    angle_rad: f64,
+) -> NavigatorConfig {
     let r = radii_m(t0.lat_rad.sin());
     let [de, dn] = a.position_error_m;
-    let e = &sc.errors;
-    let hold = matches!(sc.vertical, Vertical::Hold);
+    let hold = matches!(vertical, Vertical::Hold);
     let horizontal_m = (de.hypot(dn)).max(a.position_sigma_m).max(1.0);
     // The priors must cover the coarse solution's errors, or the filter splits the
     // unobservable tilt–bias pair wrongly: on a swaying base the inertial-frame method is

@@ -9,14 +9,19 @@
 #![deny(missing_docs)]
 
 pub mod alignment;
+pub mod calibration;
 pub mod campaign;
 pub mod delivery;
 pub mod design;
 pub mod errors;
+pub mod export;
 pub mod imu;
+pub mod log;
 pub mod output;
 pub mod paper;
 pub mod plot;
+pub mod replay;
+pub mod replay_output;
 pub mod rig;
 pub mod run;
 pub mod scenario;

@@ -7,8 +7,11 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use rins_core::ins::InsConfig;
+use rins_sim::calibration::Calibration;
 use rins_sim::static_run::{run_static, StaticRun};
-use rins_sim::{campaign, design, output, paper, run, scenario, telemetry};
+use rins_sim::{
+    campaign, design, export, output, paper, replay, replay_output, run, scenario, telemetry,
+};
 
 /// Host simulator of the rins rotary INS: synthetic IMU and turntable around the same
 /// navigation core the firmware runs.
@@ -90,6 +93,67 @@ enum Command {
         /// Scenario giving the static truth (site and attitude).
         #[arg(long, default_value = "zero-error-tilted")]
         scenario: String,
+    },
+    /// Replay a recorded IMU log through the same loop as `run`: rins-csv, rins-bin or a
+    /// PSINS `.imu` file (recognised by its first bytes), or - for standard input. Writes
+    /// solution.csv, solution.png and summary.json into DIR; with --truth also the errors.csv
+    /// and plots `run` writes. Refused records are named by line or byte offset and the loop
+    /// bridges or counts their gap; exit 3 when no record could be fed.
+    Replay {
+        /// The log file, or `-`.
+        log: PathBuf,
+        /// Output directory (created).
+        #[arg(long)]
+        out: PathBuf,
+        /// The truth: a scenario (file or built-in) the log followed; its start replaces the
+        /// header's initial state, as in `run`.
+        #[arg(long)]
+        truth: Option<String>,
+        /// Align first instead of starting from the header's attitude: on a static base
+        /// (zero-velocity updates) or a moored one (known-position updates).
+        #[arg(long, value_enum)]
+        align: Option<AlignBase>,
+        /// Coarse alignment (s), with --align.
+        #[arg(long, default_value_t = 120.0)]
+        coarse_s: f64,
+        /// Fine alignment (s), with --align.
+        #[arg(long, default_value_t = 600.0)]
+        fine_s: f64,
+        /// Start of the window (s, log time): earlier samples are skipped.
+        #[arg(long)]
+        from_s: Option<f64>,
+        /// End of the window (s, log time).
+        #[arg(long)]
+        to_s: Option<f64>,
+        /// Calibration file (TOML: [gyro] drift_deg_per_h, scale_factor_ppm,
+        /// misalignment_arcsec; [accel] bias_ug, ...), removed from every sample.
+        #[arg(long)]
+        calibration: Option<String>,
+        /// Sub-samples per update N (1–5), instead of the log's.
+        #[arg(long)]
+        samples_per_update: Option<u8>,
+        /// Interval of the CSV rows (s); default the truth's, else 60.
+        #[arg(long)]
+        csv_interval_s: Option<f64>,
+    },
+    /// Write a scenario's IMU stream (the samples as the loop receives them, and the encoder
+    /// angle) as a log: rins-csv, rins-bin, or PSINS text SIMU (`.imu`, integer counts,
+    /// the IMU's own increments without the table angle).
+    Export {
+        /// Scenario file, or the name of a built-in.
+        scenario: String,
+        /// The format.
+        #[arg(long, value_enum)]
+        format: rins_sim::log::LogFormat,
+        /// Output file, or `-` for standard output.
+        #[arg(long)]
+        out: PathBuf,
+        /// psins-imu: gyro count (arcsec).
+        #[arg(long, default_value_t = 0.001)]
+        gyro_lsb_arcsec: f64,
+        /// psins-imu: accelerometer count (µg·s).
+        #[arg(long, default_value_t = 0.01)]
+        accel_lsb_ug_s: f64,
     },
     /// Monte-Carlo campaigns: many runs of one scenario with random constant errors.
     Campaign {
@@ -182,6 +246,15 @@ enum CampaignAction {
         #[arg(long)]
         submit: bool,
     },
+}
+
+/// `--align`.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+enum AlignBase {
+    /// Static base.
+    Static,
+    /// Moored (swaying) base.
+    Moored,
 }
 
 fn bar(quiet: bool, msg: &str) -> Option<ProgressBar> {
@@ -306,6 +379,100 @@ fn main() -> ExitCode {
                 Err(e) => {
                     eprintln!("error: {e}");
                     ExitCode::from(2)
+                }
+            }
+        }
+        Command::Replay {
+            log,
+            out,
+            truth,
+            align,
+            coarse_s,
+            fine_s,
+            from_s,
+            to_s,
+            calibration,
+            samples_per_update,
+            csv_interval_s,
+        } => {
+            let align = align.map(|b| replay::AlignOptions {
+                moored: matches!(b, AlignBase::Moored),
+                coarse_s,
+                fine_s,
+            });
+            let truth = match truth.as_deref().map(scenario::load).transpose() {
+                Ok(t) => t,
+                Err(e) => {
+                    eprintln!("error: --truth: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let calibration = match calibration.as_deref().map(Calibration::load).transpose() {
+                Ok(c) => c,
+                Err(e) => {
+                    eprintln!("error: --calibration: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let opts = replay::ReplayOptions {
+                samples_per_update,
+                from_s,
+                to_s,
+                truth,
+                calibration,
+                align,
+                csv_interval_s,
+            };
+            cmd_replay(&log, &out, &opts, cli.quiet)
+        }
+        Command::Export {
+            scenario,
+            format,
+            out,
+            gyro_lsb_arcsec,
+            accel_lsb_ug_s,
+        } => {
+            let sc = match scenario::load(&scenario) {
+                Ok(s) => s,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            if !(gyro_lsb_arcsec > 0.0 && accel_lsb_ug_s > 0.0) {
+                eprintln!("error: --gyro-lsb-arcsec and --accel-lsb-ug-s must be > 0");
+                return ExitCode::from(2);
+            }
+            let scales = rins_sim::log::psins::PsinsScales {
+                gyro_arcsec: [gyro_lsb_arcsec; 3],
+                accel_ug_s: [accel_lsb_ug_s; 3],
+            };
+            let pb = bar(cli.quiet || out.as_os_str() == "-", &sc.file.name);
+            let mut progress = |done: u64, total: u64| {
+                if let Some(b) = &pb {
+                    b.set_length(total);
+                    b.set_position(done);
+                }
+            };
+            let r = export::export_to(&sc, format, scales, &out, &mut progress);
+            if let Some(b) = pb {
+                b.finish_and_clear();
+            }
+            match r {
+                Ok(s) => {
+                    eprintln!(
+                        "{}: {} records ({} samples simulated) as {} -> {}",
+                        sc.file.name,
+                        s.records,
+                        s.samples,
+                        format.name(),
+                        out.display()
+                    );
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {}: {e}; nothing written", out.display());
+                    ExitCode::FAILURE
                 }
             }
         }
@@ -473,4 +640,77 @@ fn main() -> ExitCode {
             }
         }
     }
+}
+
+fn cmd_replay(
+    log: &std::path::Path,
+    out: &std::path::Path,
+    opts: &replay::ReplayOptions,
+    quiet: bool,
+) -> ExitCode {
+    let size = std::fs::metadata(log).map(|m| m.len()).unwrap_or(0);
+    let pb = bar(quiet || size == 0, &log.display().to_string());
+    let mut progress = |done: u64, _: u64| {
+        if let Some(b) = &pb {
+            b.set_length(size);
+            b.set_position(done);
+        }
+    };
+    let r = replay::replay(log, opts, &mut progress);
+    if let Some(b) = pb {
+        b.finish_and_clear();
+    }
+    let o = match r {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("error: {}: {e}", log.display());
+            return ExitCode::from(2);
+        }
+    };
+    let s = &o.summary;
+    for e in &s.log.errors {
+        eprintln!("warning: {}: {e}: record refused", log.display());
+    }
+    let unlisted = s.log.refused_records - s.log.errors.len() as u64;
+    if unlisted > 0 {
+        eprintln!(
+            "warning: {}: {unlisted} more records refused",
+            log.display()
+        );
+    }
+    if s.samples == 0 {
+        eprintln!(
+            "error: {}: no record to feed ({} read, {} refused, {} outside the window); nothing written",
+            log.display(),
+            s.log.records,
+            s.log.refused_records,
+            s.log.outside_window
+        );
+        return ExitCode::from(3);
+    }
+    if let Err(e) = replay_output::write_replay(out, &o) {
+        eprintln!("error: writing {}: {e}", out.display());
+        return ExitCode::FAILURE;
+    }
+    let fin = s.final_solution;
+    let errors = s.final_.map_or(String::new(), |e| {
+        format!("; final dpos {:.3} m against the truth", e.dpos_m)
+    });
+    println!(
+        "{}: {} records, {} updates over {:.1} h in {:.2} s ({} refused by the reader, {} by the loop, {} bridged, {} lost){}; final lat {:.6} lon {:.6} deg -> {}",
+        s.name,
+        s.samples,
+        s.steps,
+        s.duration_s / 3600.0,
+        s.wall_s,
+        s.log.refused_records,
+        s.counters.refused_samples,
+        s.counters.filled_samples,
+        s.counters.lost_samples,
+        errors,
+        fin.map_or(f64::NAN, |f| f.lat_deg),
+        fin.map_or(f64::NAN, |f| f.lon_deg),
+        out.display()
+    );
+    ExitCode::SUCCESS
 }

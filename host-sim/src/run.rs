@@ -198,6 +198,130 @@ pub(crate) fn row(sol: &Solution, t: &BodyTruth, e: &PositionErrors) -> Row {
 pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutput, RunError> {
     let start = Instant::now();
     let f = &sc.file;
+    let Setup {
+        dt,
+        total,
+        truth0,
+        angle,
+        init,
+        cfg,
+        mut ctl,
+        mut rig,
+        mut delivery,
+    } = setup(sc)?;
+    let moving = !sc.trajectory.is_static();
+    let needs_height = !matches!(sc.vertical, Vertical::Free);
+    // Radii at the true latitude for the position error (re-evaluated when moving).
+    let r0 = radii_m(truth0.lat_rad.sin());
+    let (rm, rn_cos) = (r0.meridian_m, r0.prime_vertical_m * truth0.lat_rad.cos());
+    let mut counters = Counters::default();
+    let mut rows = Vec::new();
+    let mut next_row_s = 0.0;
+    let mut max_abs = PositionErrors::default();
+    // The update count and the position errors at the last update the loop saw.
+    let mut last: Option<(u64, PositionErrors)> = None;
+    next_row_s += f.csv_interval_s;
+    let mut rec = Recorder {
+        sc,
+        moving,
+        needs_height,
+        truth0,
+        time_offset_s: 0.0,
+        rm,
+        rn_cos,
+        dt,
+        csv_interval_s: f.csv_interval_s,
+        next_row_s,
+        track_max: true,
+        max_abs: &mut max_abs,
+        rows: &mut rows,
+        counters: &mut counters,
+        last: &mut last,
+    };
+    let mut parts = Parts {
+        rig: &mut rig,
+        ctl: &mut ctl,
+        delivery: &mut delivery,
+        total,
+        progress,
+    };
+    let (status, time_s, align_rows, alignment) = match &sc.align {
+        None => {
+            let mut ins = Ins::new(cfg, init).map_err(|e| RunError::Config(format!("{e:?}")))?;
+            rec.first_row(&ins);
+            parts.drive(&mut rec, |rec, s, a, _, last| {
+                rec.feed(&mut ins, s, a, last)
+            });
+            // A sample held after a gap at the very end: bridged from the history alone.
+            let _ = ins.flush();
+            (ins.solution().status, ins.time_s(), Vec::new(), None)
+        }
+        Some(a) => {
+            let ncfg = crate::alignment::navigator_config(sc, a, cfg, &truth0, angle);
+            let mut al = Aligned::new(sc, a, ncfg).map_err(RunError::Config)?;
+            rec.track_max = false;
+            parts.drive(&mut rec, |rec, s, ang, _, last| al.feed(rec, s, ang, last));
+            let (status, time_s) = (al.nav.ins().solution().status, al.nav.ins().time_s());
+            (status, time_s, al.rows, al.summary)
+        }
+    };
+    let fin = last.map_or(PositionErrors::default(), |(_, e)| e);
+    let steps = last.map_or(0, |(n, _)| n);
+    counters.filled_samples = status.filled_samples;
+    counters.lost_samples = status.lost_samples;
+    counters.withdrawn_samples = status.withdrawn_samples;
+    counters.imu_faults_injected = delivery.injected;
+    counters.final_table_mode = Some(ctl.mode());
+    counters.clock_error_s = time_s - total as f64 * dt;
+    Ok(RunOutput {
+        summary: Summary {
+            name: f.name.clone(),
+            description: f.description.clone(),
+            source: sc.source.clone(),
+            duration_s: sc.duration_s,
+            imu_rate_hz: f.imu_rate_hz,
+            samples_per_update: f.samples_per_update,
+            seed: f.seed,
+            steps,
+            steps_expected: total / u64::from(f.samples_per_update),
+            samples: total,
+            wall_s: start.elapsed().as_secs_f64(),
+            final_: fin,
+            max_abs,
+            counters,
+            alignment,
+        },
+        rows,
+        align_rows,
+    })
+}
+
+/// The plant, the loop's configuration and its initial state for `sc`: what `run` and
+/// `export` share.
+pub(crate) struct Setup {
+    /// IMU period (s).
+    pub(crate) dt: f64,
+    /// Samples to simulate.
+    pub(crate) total: u64,
+    /// The truth at t = 0.
+    pub(crate) truth0: BodyTruth,
+    /// The encoder's angle at t = 0 (rad).
+    pub(crate) angle: f64,
+    /// The loop's initial state (the truth's).
+    pub(crate) init: InitialState,
+    /// The loop's configuration.
+    pub(crate) cfg: InsConfig,
+    /// The table controller.
+    pub(crate) ctl: TableController,
+    /// Table, IMU and truth.
+    pub(crate) rig: Rig,
+    /// The delivery faults.
+    pub(crate) delivery: Delivery,
+}
+
+/// Builds the [`Setup`] of `sc`.
+pub(crate) fn setup(sc: &Scenario) -> Result<Setup, RunError> {
+    let f = &sc.file;
     let dt = 1.0 / f.imu_rate_hz;
     let total = (sc.duration_s * f.imu_rate_hz).round() as u64;
     let ts = &sc.table;
@@ -248,7 +372,7 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
         },
         ..InsConfig::default()
     };
-    let mut ctl = TableController::new(
+    let ctl = TableController::new(
         &ts.schedule,
         ControllerConfig {
             control_rate_hz: ts.control_rate_hz,
@@ -258,111 +382,53 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
     .map_err(|e| RunError::Config(format!("{e:?}")))?;
     let synth = Synth::new(axis, sc.lever_arm_s_m.into(), &sc.trajectory);
     let errors = ErrorModel::new(sc.errors, f.seed);
-    let mut rig = Rig::new(sc.trajectory, table, synth, errors, dt, ts.samples_per_tick);
-    let mut delivery = Delivery::new(&f.imu.faults, f.imu.first_sequence);
-    let moving = !sc.trajectory.is_static();
-    let needs_height = !matches!(sc.vertical, Vertical::Free);
-    // Radii at the true latitude for the position error (re-evaluated when moving).
-    let r0 = radii_m(truth0.lat_rad.sin());
-    let (rm, rn_cos) = (r0.meridian_m, r0.prime_vertical_m * truth0.lat_rad.cos());
-    let mut counters = Counters::default();
-    let mut rows = Vec::new();
-    let mut next_row_s = 0.0;
-    let mut max_abs = PositionErrors::default();
-    // The update count and the position errors at the last update the loop saw.
-    let mut last: Option<(u64, PositionErrors)> = None;
-    next_row_s += f.csv_interval_s;
-    let mut rec = Recorder {
-        sc,
-        moving,
-        needs_height,
-        truth0,
-        rm,
-        rn_cos,
+    let rig = Rig::new(sc.trajectory, table, synth, errors, dt, ts.samples_per_tick);
+    let delivery = Delivery::new(&f.imu.faults, f.imu.first_sequence);
+    Ok(Setup {
         dt,
-        csv_interval_s: f.csv_interval_s,
-        next_row_s,
-        track_max: true,
-        max_abs: &mut max_abs,
-        rows: &mut rows,
-        counters: &mut counters,
-        last: &mut last,
-    };
-    let mut parts = Parts {
-        rig: &mut rig,
-        ctl: &mut ctl,
-        delivery: &mut delivery,
         total,
-        progress,
-    };
-    let (status, time_s, align_rows, alignment) = match &sc.align {
-        None => {
-            let mut ins = Ins::new(cfg, init).map_err(|e| RunError::Config(format!("{e:?}")))?;
-            rec.first_row(&ins);
-            parts.drive(&mut rec, |rec, s, a, last| rec.feed(&mut ins, s, a, last));
-            // A sample held after a gap at the very end: bridged from the history alone.
-            let _ = ins.flush();
-            (ins.solution().status, ins.time_s(), Vec::new(), None)
-        }
-        Some(a) => {
-            let ncfg = crate::alignment::navigator_config(sc, a, cfg, &truth0, angle);
-            let mut al = Aligned::new(sc, a, ncfg).map_err(RunError::Config)?;
-            rec.track_max = false;
-            parts.drive(&mut rec, |rec, s, ang, last| al.feed(rec, s, ang, last));
-            let (status, time_s) = (al.nav.ins().solution().status, al.nav.ins().time_s());
-            (status, time_s, al.rows, al.summary)
-        }
-    };
-    let fin = last.map_or(PositionErrors::default(), |(_, e)| e);
-    let steps = last.map_or(0, |(n, _)| n);
-    counters.filled_samples = status.filled_samples;
-    counters.lost_samples = status.lost_samples;
-    counters.withdrawn_samples = status.withdrawn_samples;
-    counters.imu_faults_injected = delivery.injected;
-    counters.final_table_mode = Some(ctl.mode());
-    counters.clock_error_s = time_s - total as f64 * dt;
-    Ok(RunOutput {
-        summary: Summary {
-            name: f.name.clone(),
-            description: f.description.clone(),
-            source: sc.source.clone(),
-            duration_s: sc.duration_s,
-            imu_rate_hz: f.imu_rate_hz,
-            samples_per_update: f.samples_per_update,
-            seed: f.seed,
-            steps,
-            steps_expected: total / u64::from(f.samples_per_update),
-            samples: total,
-            wall_s: start.elapsed().as_secs_f64(),
-            final_: fin,
-            max_abs,
-            counters,
-            alignment,
-        },
-        rows,
-        align_rows,
+        truth0,
+        angle,
+        init,
+        cfg,
+        ctl,
+        rig,
+        delivery,
     })
 }
 
 /// The simulated plant and the sample stream, driven sample by sample.
-struct Parts<'a> {
-    rig: &'a mut Rig,
-    ctl: &'a mut TableController,
-    delivery: &'a mut Delivery,
-    total: u64,
-    progress: &'a mut dyn FnMut(u64, u64),
+pub(crate) struct Parts<'a> {
+    pub(crate) rig: &'a mut Rig,
+    pub(crate) ctl: &'a mut TableController,
+    pub(crate) delivery: &'a mut Delivery,
+    pub(crate) total: u64,
+    pub(crate) progress: &'a mut dyn FnMut(u64, u64),
+}
+
+/// What [`Parts::drive`] tells its consumer besides the samples.
+pub(crate) trait Sink {
+    /// The table controller latched `fault` at `t_s`.
+    fn table_fault(&mut self, t_s: f64, fault: TableFault);
+}
+
+impl Sink for Recorder<'_> {
+    fn table_fault(&mut self, t_s: f64, fault: TableFault) {
+        self.counters.table_faults.push((t_s, fault));
+    }
 }
 
 impl Parts<'_> {
-    /// Runs every sample through `feed(recorder, sample, encoder angle, is_last)`. One copy
+    /// Runs every sample through `feed(sink, sample, encoder angle, arrival time, is_last)`
+    /// (the arrival time is the plant's clock when the sample is delivered). One copy
     /// per consumer, each its own function: inlined into `run`, the two copies made it too
     /// big for the controller tick and the rig's sample to be inlined into the loop (+6 %
     /// instructions per sample, measured with callgrind).
     #[inline(never)]
-    fn drive(
+    pub(crate) fn drive<R: Sink>(
         &mut self,
-        rec: &mut Recorder<'_>,
-        mut feed: impl FnMut(&mut Recorder<'_>, &ImuSample, f64, bool),
+        rec: &mut R,
+        mut feed: impl FnMut(&mut R, &ImuSample, f64, f64, bool),
     ) {
         let transparent = self.delivery.is_transparent();
         let mut arrived = Vec::with_capacity(2);
@@ -372,7 +438,7 @@ impl Parts<'_> {
             if rig.at_tick_start() {
                 let rep = self.ctl.tick(rig.table_mut());
                 if let Some(fault) = rep.new_fault {
-                    rec.counters.table_faults.push((rig.time_s(), fault));
+                    rec.table_fault(rig.time_s(), fault);
                 }
             }
             let t0 = rig.time_s();
@@ -382,12 +448,12 @@ impl Parts<'_> {
             }
             let is_last = k + 1 == self.total;
             if transparent {
-                feed(rec, rig.sample(), angle, is_last);
+                feed(rec, rig.sample(), angle, rig.time_s(), is_last);
             } else {
                 self.delivery
                     .deliver(*rig.sample(), angle, t0, &mut arrived);
                 for (sample, sample_angle) in &arrived {
-                    feed(rec, sample, *sample_angle, is_last);
+                    feed(rec, sample, *sample_angle, rig.time_s(), is_last);
                 }
             }
             if k & 0xffff == 0 {
@@ -405,6 +471,8 @@ pub(crate) struct Recorder<'a> {
     moving: bool,
     needs_height: bool,
     truth0: BodyTruth,
+    /// The truth's time at the loop's time 0 (s): 0 for a run, a replay's window start.
+    time_offset_s: f64,
     /// Radii at the true latitude for the position error (re-evaluated when moving).
     rm: f64,
     rn_cos: f64,
@@ -420,8 +488,9 @@ pub(crate) struct Recorder<'a> {
 }
 
 impl Recorder<'_> {
+    /// Feeds `sample` to `ins` and records the update it completes.
     #[inline]
-    fn feed(&mut self, ins: &mut Ins, sample: &ImuSample, angle: f64, is_last: bool) {
+    pub(crate) fn feed(&mut self, ins: &mut Ins, sample: &ImuSample, angle: f64, is_last: bool) {
         match ins.feed_sample(sample, angle) {
             Ok(true) => {
                 if let Some(h) = self.updated(ins, is_last) {
@@ -437,7 +506,7 @@ impl Recorder<'_> {
     #[inline]
     pub(crate) fn truth_at(&mut self, time_s: f64) -> BodyTruth {
         if self.moving {
-            let t = self.sc.trajectory.at(time_s);
+            let t = self.sc.trajectory.at(time_s + self.time_offset_s);
             let r = radii_m(t.lat_rad.sin());
             self.rm = r.meridian_m;
             self.rn_cos = r.prime_vertical_m * t.lat_rad.cos();
@@ -479,15 +548,67 @@ impl Recorder<'_> {
 
     #[cold]
     pub(crate) fn refused(&mut self, e: &dyn std::fmt::Debug) {
-        let c = &mut *self.counters;
-        c.refused_samples += 1;
+        self.counters.refused(e);
+    }
+}
+
+impl Counters {
+    /// Counts a sample the loop refused, by the kind of its error.
+    #[cold]
+    pub(crate) fn refused(&mut self, e: &dyn std::fmt::Debug) {
+        self.refused_samples += 1;
         let name = format!("{e:?}");
         let kind = name.split([' ', '(', '{']).next().unwrap_or("").to_string();
-        match c.refused_by_kind.iter_mut().find(|(n, _)| *n == kind) {
+        match self.refused_by_kind.iter_mut().find(|(n, _)| *n == kind) {
             Some((_, n)) => *n += 1,
-            None => c.refused_by_kind.push((kind, 1)),
+            None => self.refused_by_kind.push((kind, 1)),
         }
-        c.last_error = Some(name);
+        self.last_error = Some(name);
+    }
+}
+
+/// What a [`Recorder`] writes into.
+pub(crate) struct RecorderOutputs<'a> {
+    pub(crate) max_abs: &'a mut PositionErrors,
+    pub(crate) rows: &'a mut Vec<Row>,
+    pub(crate) counters: &'a mut Counters,
+    pub(crate) last: &'a mut Option<(u64, PositionErrors)>,
+}
+
+impl<'a> Recorder<'a> {
+    /// A recorder against `sc`'s truth whose time 0 is the truth's `time_offset_s`, rows every
+    /// `csv_interval_s`, the loop's period `dt_s`.
+    pub(crate) fn new(
+        sc: &'a Scenario,
+        time_offset_s: f64,
+        dt_s: f64,
+        csv_interval_s: f64,
+        out: RecorderOutputs<'a>,
+    ) -> Self {
+        let truth0 = sc.trajectory.at(time_offset_s);
+        let r0 = radii_m(truth0.lat_rad.sin());
+        Self {
+            sc,
+            moving: !sc.trajectory.is_static(),
+            needs_height: !matches!(sc.vertical, Vertical::Free),
+            truth0,
+            time_offset_s,
+            rm: r0.meridian_m,
+            rn_cos: r0.prime_vertical_m * truth0.lat_rad.cos(),
+            dt: dt_s,
+            csv_interval_s,
+            next_row_s: csv_interval_s,
+            track_max: true,
+            max_abs: out.max_abs,
+            rows: out.rows,
+            counters: out.counters,
+            last: out.last,
+        }
+    }
+
+    /// The truth at the loop's time 0.
+    pub(crate) fn truth0(&self) -> BodyTruth {
+        self.truth0
     }
 }
 

@@ -5,9 +5,9 @@
 //! out-of-range values and non-unit axes from [`resolve`], which finds the key's line.
 
 pub mod builtin;
-mod error;
+pub(crate) mod error;
 pub mod file;
-mod resolve;
+pub(crate) mod resolve;
 
 pub use error::ScenarioError;
 /// Where in a TOML source a key or a byte is (shared with the campaign loader).
@@ -17,41 +17,45 @@ pub use resolve::{AlignSetup, Scenario, TableSetup};
 
 /// Parses and validates scenario text `src` read from `file` (for messages).
 pub fn parse(src: &str, file: &str) -> Result<Scenario, ScenarioError> {
-    let raw: ScenarioFile = toml::from_str(src).map_err(|e| {
-        let line = e.span().map_or(1, |s| line_of(src, s.start));
-        let msg = e.message().trim().to_string();
-        // `missing field `x``/`unknown field `x``: the key is in the message; otherwise the
-        // key assigned on that line, or the header being written there.
-        let field = msg.starts_with("missing field") || msg.starts_with("unknown field");
-        let quoted = msg.split('`').nth(1).filter(|_| field).map(str::to_string);
-        let text = src.lines().nth(line.saturating_sub(1)).unwrap_or("").trim();
-        let (key, in_header) = match (quoted, key_on_line(src, line)) {
-            (Some(q), _) => (q, false),
-            (None, Some(k)) if !text.starts_with('[') => (k, false),
-            _ => (
-                text.trim_start_matches('[')
-                    .split(']')
-                    .next()
-                    .unwrap_or("")
-                    .trim()
-                    .to_string(),
-                text.starts_with('['),
-            ),
-        };
-        let key = match table_at(src, line) {
-            _ if in_header => key,
-            Some(t) if !key.is_empty() && !key.contains('.') => format!("{t}.{key}"),
-            Some(t) if key.is_empty() => t,
-            _ => key,
-        };
-        ScenarioError {
-            file: file.to_string(),
-            line,
-            key,
-            message: msg,
-        }
-    })?;
+    let raw: ScenarioFile = toml::from_str(src).map_err(|e| toml_error(src, file, &e))?;
     resolve::resolve(raw, src, file)
+}
+
+/// A TOML parse error of `src` (read from `file`) as a [`ScenarioError`]: its line, and the
+/// key (dotted) named by the message, assigned on that line, or the header written there.
+pub(crate) fn toml_error(src: &str, file: &str, e: &toml::de::Error) -> ScenarioError {
+    let line = e.span().map_or(1, |s| line_of(src, s.start));
+    let msg = e.message().trim().to_string();
+    // `missing field `x``/`unknown field `x``: the key is in the message; otherwise the
+    // key assigned on that line, or the header being written there.
+    let field = msg.starts_with("missing field") || msg.starts_with("unknown field");
+    let quoted = msg.split('`').nth(1).filter(|_| field).map(str::to_string);
+    let text = src.lines().nth(line.saturating_sub(1)).unwrap_or("").trim();
+    let (key, in_header) = match (quoted, key_on_line(src, line)) {
+        (Some(q), _) => (q, false),
+        (None, Some(k)) if !text.starts_with('[') => (k, false),
+        _ => (
+            text.trim_start_matches('[')
+                .split(']')
+                .next()
+                .unwrap_or("")
+                .trim()
+                .to_string(),
+            text.starts_with('['),
+        ),
+    };
+    let key = match table_at(src, line) {
+        _ if in_header => key,
+        Some(t) if !key.is_empty() && !key.contains('.') => format!("{t}.{key}"),
+        Some(t) if key.is_empty() => t,
+        _ => key,
+    };
+    ScenarioError {
+        file: file.to_string(),
+        line,
+        key,
+        message: msg,
+    }
 }
 
 /// Loads a scenario: a path to a TOML file, or the name of a built-in.

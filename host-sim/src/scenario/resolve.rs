@@ -137,12 +137,12 @@ impl Ctx<'_> {
     }
 }
 
-fn diag(v: [f64; 3], scale: f64) -> Matrix3<f64> {
+pub(crate) fn diag(v: [f64; 3], scale: f64) -> Matrix3<f64> {
     Matrix3::from_diagonal(&Vector3::from(v)) * scale
 }
 
 /// Off-diagonal `[xy, xz, yx, yz, zx, zy]` into a matrix.
-fn off_diag(m: [f64; 6], scale: f64) -> Matrix3<f64> {
+pub(crate) fn off_diag(m: [f64; 6], scale: f64) -> Matrix3<f64> {
     let [xy, xz, yx, yz, zx, zy] = m.map(|x| x * scale);
     Matrix3::new(0.0, xy, xz, yx, 0.0, yz, zx, zy, 0.0)
 }
