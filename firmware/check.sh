@@ -5,8 +5,9 @@
 #   the QEMU self-check (exit 0; an uplink stream on UART0 RX; a system reset at 500.5 s
 #   resumed from the warm-restart checkpoint), the fallback run (both checkpoint copies
 #   damaged: refused, aligning again), bit-identical final solution QEMU vs host, the telemetry
-#   capture decoded and checked, the bench (instructions per update and tick), the footprint
-#   against footprint.toml (+10 % fails). Optionally (RINS_CHECK_RATES="400 1000") the QEMU
+#   capture decoded and checked, a run fed from a recorded IMU log (rins-sim export of the QEMU
+#   truth, read by semihosting) equal to its host reference, the bench (instructions per
+#   update and tick), the footprint against footprint.toml (+10 % fails). Optionally (RINS_CHECK_RATES="400 1000") the QEMU
 #   self-check at other IMU rates.
 # Needs: rustup target thumbv7em-none-eabihf, qemu-system-arm, llvm-size (all on the CI image
 # once .ci/run installed them).
@@ -71,6 +72,29 @@ if ! diff "$OUT/qemu-final.txt" "$OUT/host-final.txt"; then
   echo "QEMU and host final solutions differ"; exit 1
 fi
 echo "identical: $(cut -c1-60 "$OUT/host-final.txt")…"
+
+echo "== QEMU fed from a recorded IMU log (host-in-the-loop with recorded data) = host run"
+# The QEMU truth exported by the simulator as a rins binary log; the board built with
+# RINS_REPLAY_LOG reads it by semihosting instead of its closed-form plant (sim/log.rs), through
+# the same frames, drivers, tasks and reset; the host reference reads the same bytes.
+LOG="$(pwd)/$OUT/qemu-truth.rins-bin"
+(cd .. && cargo run -q --release -p rins-sim -- --quiet export firmware/scripts/qemu-truth.toml \
+  --format rins-bin --out "$LOG")
+RINS_REPLAY_LOG="$LOG" cargo build --release --bin rins-firmware --target-dir target/log-replay
+RINS_TELEMETRY_OUT="$OUT/telemetry-log.bin" \
+  scripts/qemu-run.sh target/log-replay/thumbv7em-none-eabihf/release/rins-firmware \
+  >/dev/null 2>"$OUT/qemu-log.log" || {
+  rc=$?; cat "$OUT/qemu-log.log"; echo "the log-fed run failed (exit $rc)"; exit 1; }
+grep -E '^RINS-(ERRORS|CHECK)' "$OUT/qemu-log.log"
+grep -qx 'RINS-CHECK pass' "$OUT/qemu-log.log"
+RINS_LOG_REPLAY_FILE="$LOG" cargo test --target "$HOST" --test same_numbers_log -- --ignored --nocapture 2>/dev/null |
+  grep -E '^RINS-(ALIGN|FINAL) ' >"$OUT/host-log-final.txt"
+grep -E '^RINS-(ALIGN|FINAL) ' "$OUT/qemu-log.log" >"$OUT/qemu-log-final.txt"
+[ "$(wc -l <"$OUT/host-log-final.txt")" -eq 2 ] || { echo "log-fed host run: no RINS-ALIGN/RINS-FINAL lines"; exit 1; }
+if ! diff "$OUT/qemu-log-final.txt" "$OUT/host-log-final.txt"; then
+  echo "log-fed QEMU and host final solutions differ"; exit 1
+fi
+echo "identical: $(cut -c1-60 "$OUT/host-log-final.txt")…"
 
 echo "== telemetry capture decoded on the host"
 # The test is #[ignore]d in the host-test step above (no capture yet); here it must run.

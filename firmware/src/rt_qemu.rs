@@ -31,6 +31,8 @@ use rins_firmware::sim::SimClock;
 
 /// The simulation's sample clock, shared by the simulated IMU and encoder.
 static CLOCK: SimClock = SimClock::new();
+/// A log-fed plant's encoder angle (the last sample served), shared the same way.
+static LOG_ANGLE: rins_firmware::sim::log::LogAngle = rins_firmware::sim::log::LogAngle::new();
 
 #[panic_handler]
 fn panic(info: &core::panic::PanicInfo) -> ! {
@@ -49,7 +51,7 @@ fn print_line<const N: usize>(f: impl FnOnce(&mut report::Line<N>) -> core::fmt:
 
 #[rtic::app(device = rins_firmware::pac, peripherals = false, dispatchers = [UART4RX, UART4TX])]
 mod app {
-    use super::{print_line, CLOCK};
+    use super::{print_line, CLOCK, LOG_ANGLE};
     use cortex_m_semihosting::{debug, heprintln};
     use rins_firmware::app::checkpoint::Refusal;
     use rins_firmware::app::checkpoint::{PlantState, CHECKPOINT_PAYLOAD_BYTES};
@@ -62,6 +64,7 @@ mod app {
     };
     use rins_firmware::board::mps2::{ApbTimer, Peripherals, Uart, UartRx, SYSCLK_HZ};
     use rins_firmware::board::noinit::{self, CheckpointSlots};
+    use rins_firmware::board::semihost::HostFile;
     use rins_firmware::drivers::encoder::Encoder;
     use rins_firmware::drivers::imu::Imu;
     use rins_firmware::drivers::motor::{Servo, ServoConfig};
@@ -72,6 +75,7 @@ mod app {
     use rins_firmware::rins_core::navigator::{Mode, NavigatorConfig};
     use rins_firmware::rins_core::turntable::{TableController, TableMode};
     use rins_firmware::rins_telemetry::{AlignmentReport, StatusReport, Uplink};
+    use rins_firmware::sim::log::{LogFeed, LogFeedError, LogFile};
     use rins_firmware::sim::{drive::SimDrive, encoder::SimEncoder, imu::SimImu};
 
     const IMU_PERIOD_TICKS: u32 = SYSCLK_HZ / scenario::IMU_RATE_HZ;
@@ -131,7 +135,23 @@ mod app {
         // The simulated plant goes on through a controller reset: its record survives in
         // `.uninit` (saved just before the self-check's reset), and it produced
         // REBOOT_SAMPLES samples meanwhile that nobody read.
-        let mut sim = SimImu::new(truth.clone(), &CLOCK, &scenario::IMU_FAULTS);
+        let mut sim = match scenario::REPLAY_LOG {
+            None => SimImu::new(truth.clone(), &CLOCK, &scenario::IMU_FAULTS),
+            Some(path) => {
+                let Some(file) = HostFile::open(path) else {
+                    fail("RINS_REPLAY_LOG: the host file does not open")
+                };
+                match LogFeed::open(LogFile::Host(file), scenario::IMU_RATE_HZ, &LOG_ANGLE) {
+                    Ok(feed) => {
+                        SimImu::from_log(truth.clone(), feed, &CLOCK, &scenario::IMU_FAULTS)
+                    }
+                    Err(LogFeedError::NotALog) => fail("RINS_REPLAY_LOG: not a rins binary log"),
+                    Err(LogFeedError::WrongRate) => {
+                        fail("RINS_REPLAY_LOG: the log's imu_rate_hz is not the board's")
+                    }
+                }
+            }
+        };
         let plant = noinit::plant_restore();
         let warm_boot = plant.is_ok();
         if let Ok(pl) = plant {
@@ -143,7 +163,11 @@ mod app {
         if imu.init(scenario::imu_config()).is_err() {
             fail("IMU init");
         }
-        let mut encoder = Encoder::new(SimEncoder::new(truth, &CLOCK), scenario::encoder_config());
+        let sim_encoder = match scenario::REPLAY_LOG {
+            None => SimEncoder::new(truth, &CLOCK),
+            Some(_) => SimEncoder::from_log(truth, &CLOCK, &LOG_ANGLE),
+        };
+        let mut encoder = Encoder::new(sim_encoder, scenario::encoder_config());
         let Some(ctl) = scenario::controller() else {
             fail("configuration refused")
         };

@@ -39,6 +39,7 @@
 pub mod cobs;
 mod codec;
 mod frame;
+pub mod imu_log;
 mod splitter;
 pub mod uplink;
 

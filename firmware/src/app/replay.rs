@@ -18,6 +18,7 @@ use crate::drivers::encoder::Encoder;
 use crate::drivers::imu::Imu;
 use crate::sim::encoder::SimEncoder;
 use crate::sim::imu::SimImu;
+use crate::sim::log::{LogAngle, LogFeed, LogFile};
 use crate::sim::SimClock;
 
 /// What the host run ends with.
@@ -54,11 +55,44 @@ pub fn run(on_sample: impl FnMut(u32, &NavLoop)) -> Option<Replay> {
 
 /// Runs every sample of the scenario. `on_sample(k, nav)` is called after sample k (the
 /// plant's count before it) with the navigation path at that point.
-pub fn run_with(reset: Reset, mut on_sample: impl FnMut(u32, &NavLoop)) -> Option<Replay> {
+pub fn run_with(reset: Reset, on_sample: impl FnMut(u32, &NavLoop)) -> Option<Replay> {
+    run_plant(reset, None, on_sample)
+}
+
+/// The host reference of a log-fed QEMU run (`RINS_REPLAY_LOG`, `crate::sim::log`): the
+/// plant's samples from the rins binary log `log` (its whole bytes), reset as the target
+/// is; `None` if the log or a configuration is refused.
+pub fn run_log(log: &'static [u8], on_sample: impl FnMut(u32, &NavLoop)) -> Option<Replay> {
+    run_plant(Reset::At(scenario::RESET_AT_SAMPLE), Some(log), on_sample)
+}
+
+/// The log-fed plant's encoder angle in a host run (one run at a time).
+static HOST_LOG_ANGLE: LogAngle = LogAngle::new();
+
+fn run_plant(
+    reset: Reset,
+    log: Option<&'static [u8]>,
+    mut on_sample: impl FnMut(u32, &NavLoop),
+) -> Option<Replay> {
     let clock = SimClock::new();
     let truth = scenario::truth();
+    let new_encoder = |clock| match log {
+        None => SimEncoder::new(truth.clone(), clock),
+        Some(_) => SimEncoder::from_log(truth.clone(), clock, &HOST_LOG_ANGLE),
+    };
     let new_imu = |rem: Option<[f64; 6]>| {
-        let mut sim = SimImu::new(truth.clone(), &clock, &scenario::IMU_FAULTS);
+        let mut sim = match log {
+            None => SimImu::new(truth.clone(), &clock, &scenario::IMU_FAULTS),
+            Some(bytes) => {
+                let feed = LogFeed::open(
+                    LogFile::Memory(bytes),
+                    scenario::IMU_RATE_HZ,
+                    &HOST_LOG_ANGLE,
+                )
+                .ok()?;
+                SimImu::from_log(truth.clone(), feed, &clock, &scenario::IMU_FAULTS)
+            }
+        };
         if let Some(r) = rem {
             sim.restore_remainders(r);
         }
@@ -66,10 +100,7 @@ pub fn run_with(reset: Reset, mut on_sample: impl FnMut(u32, &NavLoop)) -> Optio
         imu.init(scenario::imu_config()).ok().map(|()| imu)
     };
     let mut imu = new_imu(None)?;
-    let mut encoder = Encoder::new(
-        SimEncoder::new(truth.clone(), &clock),
-        scenario::encoder_config(),
-    );
+    let mut encoder = Encoder::new(new_encoder(&clock), scenario::encoder_config());
     let cfg = scenario::navigator_config();
     let fp = warm::fingerprint(&cfg);
     let (mut nav, mut stage) = NavLoop::new(cfg).ok()?;
@@ -105,10 +136,7 @@ pub fn run_with(reset: Reset, mut on_sample: impl FnMut(u32, &NavLoop)) -> Optio
             let rem = imu.release().remainders();
             clock.set(n + scenario::REBOOT_SAMPLES);
             imu = new_imu(Some(rem))?;
-            encoder = Encoder::new(
-                SimEncoder::new(truth.clone(), &clock),
-                scenario::encoder_config(),
-            );
+            encoder = Encoder::new(new_encoder(&clock), scenario::encoder_config());
             answer = None;
             let (snap, seq) = warm::resume(&slots, fp).ok()?;
             (nav, stage) = (snap.nav, snap.stage);

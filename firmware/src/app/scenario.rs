@@ -80,6 +80,10 @@ pub const REBOOT_SAMPLES: u32 = IMU_RATE_HZ / 20;
 /// is valid and navigation goes on) or `corrupt` (the reset also flips a bit in both
 /// checkpoint slots: the controller must refuse them and align again).
 pub const RESET_CORRUPTS_CHECKPOINT: bool = parse_reset_test(option_env!("RINS_RESET_TEST"));
+/// A recorded IMU log (a rins binary log at the board's rate, `rins-sim export … --format
+/// rins-bin`) to feed the plant instead of the closed form: its absolute path on the host,
+/// set at build time with `RINS_REPLAY_LOG` and read by semihosting (`sim::log`).
+pub const REPLAY_LOG: Option<&str> = option_env!("RINS_REPLAY_LOG");
 
 /// `RINS_RESET_TEST` at compile time: unset or `resume` → false, `corrupt` → true; anything
 /// else fails the build.

@@ -5,6 +5,8 @@
 #[cfg(feature = "qemu")]
 pub mod mps2;
 pub mod noinit;
+#[cfg(feature = "qemu")]
+pub mod semihost;
 #[cfg(feature = "board-h743")]
 pub mod stm32h743;
 

@@ -3,6 +3,7 @@
 use core::convert::Infallible;
 use embedded_hal::spi::{ErrorType, Operation, SpiDevice};
 
+use super::log::LogAngle;
 use super::truth::StaticSpin;
 use super::SimClock;
 use crate::drivers::encoder::{counts_for_angle, encode_reading};
@@ -12,12 +13,25 @@ use crate::drivers::encoder::{counts_for_angle, encode_reading};
 pub struct SimEncoder<'c> {
     truth: StaticSpin,
     clock: &'c SimClock,
+    log: Option<&'static LogAngle>,
 }
 
 impl<'c> SimEncoder<'c> {
     /// An encoder on `truth`'s table, read at `clock`.
     pub fn new(truth: StaticSpin, clock: &'c SimClock) -> Self {
-        Self { truth, clock }
+        Self {
+            truth,
+            clock,
+            log: None,
+        }
+    }
+
+    /// The encoder of a log-fed plant: it reads the angle of the last sample served.
+    pub fn from_log(truth: StaticSpin, clock: &'c SimClock, angle: &'static LogAngle) -> Self {
+        Self {
+            log: Some(angle),
+            ..Self::new(truth, clock)
+        }
     }
 }
 
@@ -27,8 +41,13 @@ impl ErrorType for SimEncoder<'_> {
 
 impl SpiDevice for SimEncoder<'_> {
     fn transaction(&mut self, ops: &mut [Operation<'_, u8>]) -> Result<(), Infallible> {
-        let t = self.truth.time_s(self.clock.samples());
-        let frame = encode_reading(counts_for_angle(self.truth.angle_rad(t)), 0);
+        let angle = match self.log {
+            Some(a) => a.get(),
+            None => self
+                .truth
+                .angle_rad(self.truth.time_s(self.clock.samples())),
+        };
+        let frame = encode_reading(counts_for_angle(angle), 0);
         for op in ops.iter_mut() {
             if let Operation::Read(buf) = op {
                 for (d, s) in buf.iter_mut().zip(frame.iter()) {

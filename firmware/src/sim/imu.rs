@@ -3,6 +3,7 @@
 use core::convert::Infallible;
 use embedded_hal::spi::{ErrorType, Operation, SpiDevice};
 
+use super::log::{LogFeed, LogFile};
 use super::truth::StaticSpin;
 use super::SimClock;
 use crate::drivers::imu::{encode_burst, regs};
@@ -25,6 +26,8 @@ pub struct SimImu<'c> {
     rem_dvel: [f64; 3],
     faults: &'c [(u32, ImuFault)],
     odr_div: u8,
+    /// A recorded log instead of the closed form (`super::log`).
+    log: Option<LogFeed<LogFile>>,
 }
 
 fn quantise(x: f64, lsb: f64, rem: &mut f64) -> i32 {
@@ -45,13 +48,38 @@ impl<'c> SimImu<'c> {
             rem_dvel: [0.0; 3],
             faults,
             odr_div: 0,
+            log: None,
+        }
+    }
+
+    /// The same part fed by a recorded log: sample k is the log's record k (the truth kept
+    /// for nothing but the type; faults still injected at their samples).
+    pub fn from_log(
+        truth: StaticSpin,
+        feed: LogFeed<LogFile>,
+        clock: &'c SimClock,
+        faults: &'c [(u32, ImuFault)],
+    ) -> Self {
+        Self {
+            log: Some(feed),
+            ..Self::new(truth, clock, faults)
         }
     }
 
     /// The next burst frame; advances the clock.
     pub fn next_frame(&mut self) -> [u8; regs::BURST_LEN] {
         let k = self.clock.samples();
-        let (dtheta, dvel) = self.truth.increments(k);
+        // Past the end of a log the part reports a fault with zero increments.
+        let (dtheta, dvel, flagged) = match &mut self.log {
+            Some(f) => {
+                f.sample(k)
+                    .unwrap_or((rins_core::Vec3::zeros(), rins_core::Vec3::zeros(), true))
+            }
+            None => {
+                let (t, v) = self.truth.increments(k);
+                (t, v, false)
+            }
+        };
         let exact_t = [dtheta.x, dtheta.y, dtheta.z];
         let exact_v = [dvel.x, dvel.y, dvel.z];
         let mut t = [0i32; 3];
@@ -71,6 +99,7 @@ impl<'c> SimImu<'c> {
         let fault = self.faults.iter().find(|(at, _)| *at == k).map(|(_, f)| *f);
         let status = match fault {
             Some(ImuFault::GyroFault) => regs::status::GYRO_FAULT,
+            _ if flagged => regs::status::GYRO_FAULT,
             _ => 0,
         };
         let mut frame = encode_burst(k as u16, status, t, v);

@@ -6,7 +6,8 @@
 //! - [`imu`]: the RN-IMU as an `SpiDevice` (quantised to its LSBs with carried remainders,
 //!   as an integrating IMU does), with fault injection;
 //! - [`encoder`]: the RN-ENC-24 as an `SpiDevice`, reading the truth at the sample clock;
-//! - [`drive`]: an ideal table drive that records what it is told.
+//! - [`drive`]: an ideal table drive that records what it is told;
+//! - [`log`]: a recorded IMU log in place of the closed form (`RINS_REPLAY_LOG`).
 //!
 //! The simulation clock is the IMU's sample counter ([`SimClock`]): the encoder reads the
 //! table angle at the end of the last sample read, so the navigation input is a function of
@@ -15,6 +16,7 @@
 pub mod drive;
 pub mod encoder;
 pub mod imu;
+pub mod log;
 pub mod truth;
 
 use core::sync::atomic::{AtomicU32, Ordering};

@@ -11,16 +11,11 @@
 
 use std::io::{BufRead, Read, Write};
 
-use rins_core::sensors::{ImuSample, ImuStatus};
-
 use super::error::{LogError, LogErrorKind as K, Place};
 use super::header::RecordCheck;
 use super::{LogHeader, LogReader, LogRecord, LogWriter};
 
-/// The first eight bytes.
-pub const MAGIC: &[u8; 8] = b"RINSLOG1";
-/// Bytes per record.
-pub const RECORD_BYTES: usize = 78;
+pub use rins_telemetry::imu_log::{MAGIC, RECORD_BYTES};
 /// The longest header read (1 MiB).
 const MAX_HEADER: u32 = 1 << 20;
 
@@ -96,48 +91,7 @@ impl<R: BufRead> BinReader<R> {
     }
 }
 
-/// One record from its bytes.
-pub fn decode(b: &[u8; RECORD_BYTES]) -> LogRecord {
-    let f = |i: usize| {
-        let mut a = [0u8; 8];
-        a.copy_from_slice(&b[8 * i..8 * i + 8]);
-        f64::from_le_bytes(a)
-    };
-    LogRecord {
-        t_s: f(0),
-        sample: ImuSample {
-            dt_s: f(1),
-            dtheta_rad: [f(2), f(3), f(4)],
-            dvel_m_per_s: [f(5), f(6), f(7)],
-            seq: u32::from_le_bytes([b[72], b[73], b[74], b[75]]),
-            status: ImuStatus(u16::from_le_bytes([b[76], b[77]])),
-        },
-        table_angle_rad: f(8),
-    }
-}
-
-/// The bytes of one record.
-pub fn encode(r: &LogRecord) -> [u8; RECORD_BYTES] {
-    let s = &r.sample;
-    let v = [
-        r.t_s,
-        s.dt_s,
-        s.dtheta_rad[0],
-        s.dtheta_rad[1],
-        s.dtheta_rad[2],
-        s.dvel_m_per_s[0],
-        s.dvel_m_per_s[1],
-        s.dvel_m_per_s[2],
-        r.table_angle_rad,
-    ];
-    let mut b = [0u8; RECORD_BYTES];
-    for (i, x) in v.iter().enumerate() {
-        b[8 * i..8 * i + 8].copy_from_slice(&x.to_le_bytes());
-    }
-    b[72..76].copy_from_slice(&s.seq.to_le_bytes());
-    b[76..78].copy_from_slice(&s.status.0.to_le_bytes());
-    b
-}
+pub use rins_telemetry::imu_log::{decode, encode};
 
 impl<R: BufRead> LogReader for BinReader<R> {
     fn header(&self) -> &LogHeader {

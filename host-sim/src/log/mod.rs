@@ -19,22 +19,10 @@ use std::fs::File;
 use std::io::{BufRead, BufReader, Read};
 use std::path::Path;
 
-use rins_core::sensors::ImuSample;
-
 pub use error::{LogError, LogErrorKind, Place};
 pub use header::{LogHeader, FORMAT_NAME, FORMAT_VERSION};
 
-/// One sample of a log: the increments over `(t_s − dt_s, t_s]` and the encoder angle at
-/// its end.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LogRecord {
-    /// Time at the end of the sample (s).
-    pub t_s: f64,
-    /// The sample (increments in s, its period, sequence number and status word).
-    pub sample: ImuSample,
-    /// Encoder angle θ at the end of the sample (rad); 0 for a fixed IMU.
-    pub table_angle_rad: f64,
-}
+pub use rins_telemetry::imu_log::LogRecord;
 
 /// Which of the formats.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
