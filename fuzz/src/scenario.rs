@@ -15,8 +15,9 @@ pub const FILE: &str = "fuzz.toml";
 /// A refusal names `fuzz.toml`, a line in 1 ..= (newlines + 1) (the line of a byte offset
 /// counts the newlines before it; `line_of_key` returns a line of `src.lines()` or 1; line
 /// 0 is only for unreadable files, which `parse` never sees), a non-empty message, and
-/// prints as `FILE:LINE: key `KEY`: MESSAGE`. Parsing is deterministic. An accepted
-/// scenario has every documented range and a schedule whose profile is finite.
+/// prints as `FILE:LINE: key `KEY`: MESSAGE` (`FILE:LINE: MESSAGE` when no key applies).
+/// Parsing is deterministic. An accepted scenario has every documented range and a schedule
+/// whose profile is finite.
 pub fn check(src: &str) -> bool {
     let r = parse(src, FILE);
     match &r {
@@ -29,7 +30,11 @@ pub fn check(src: &str) -> bool {
                 e.line
             );
             assert!(!e.message.is_empty(), "{e:?}");
-            let prefix = format!("{FILE}:{}: key `{}`: ", e.line, e.key);
+            let prefix = if e.key.is_empty() {
+                format!("{FILE}:{}: ", e.line)
+            } else {
+                format!("{FILE}:{}: key `{}`: ", e.line, e.key)
+            };
             assert!(e.to_string().starts_with(&prefix), "{e}");
             assert_eq!(
                 parse(src, FILE).err().as_ref(),

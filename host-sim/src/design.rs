@@ -41,7 +41,8 @@ pub struct DesignReport {
     pub family_normal: Option<[f64; 3]>,
     /// For a family: members every 30° of ψ.
     pub family_members: Vec<[f64; 3]>,
-    /// Residuals of every preset about the axis, and of continuous rotation about z.
+    /// Residuals of every preset about the optimal axis, about z, and about `--axis`;
+    /// components below [`NOISE_FRACTION`] of their input are 0.
     pub residuals: Vec<SchemeResidual>,
 }
 
@@ -49,12 +50,29 @@ fn arr(v: &Vector3<f64>) -> [f64; 3] {
     [v.x, v.y, v.z]
 }
 
-/// Computes the report; refuses non-finite input or a non-positive rate.
+/// Residual components below this fraction of their input's size are computation noise
+/// (f64 rounding of the cycle averages is ~1e-16 of it) and are reported as 0.
+pub const NOISE_FRACTION: f64 = 1e-9;
+
+fn clean(v: [f64; 3], scale: f64) -> [f64; 3] {
+    v.map(|x| {
+        if x.abs() <= NOISE_FRACTION * scale {
+            0.0
+        } else {
+            x
+        }
+    })
+}
+
+/// Computes the report; refuses non-finite input, a non-positive rate or a `user_axis`
+/// that is not a unit vector (within 1e-6; then normalised). Residuals are given for every
+/// scheme about the optimal axis, about z, and about `user_axis` when given.
 pub fn design_axis(
     drift_deg_per_h: [f64; 3],
     bias_ug: [f64; 3],
     scale_factor_ppm: [f64; 3],
     rate_deg_per_s: f64,
+    user_axis: Option<[f64; 3]>,
 ) -> Result<DesignReport, String> {
     let all = drift_deg_per_h
         .iter()
@@ -86,30 +104,60 @@ pub fn design_axis(
         bias_s: nabla,
         gyro_matrix_s: Matrix3::from_diagonal(&Vector3::from(scale_factor_ppm)) * 1e-6,
     };
+    let user = match user_axis {
+        None => None,
+        Some(v) => {
+            let v = Vector3::from(v);
+            let n = v.norm();
+            if !(n.is_finite() && (n - 1.0).abs() <= 1e-6) {
+                return Err("--axis must be a unit vector x,y,z (length 1 within 1e-6)".into());
+            }
+            Some(arr(&(v / n)))
+        }
+    };
     let w = rate_deg_per_s * DEG;
     let a = 5.0 * DEG;
     let u = arr(&axis);
     let z = [0.0, 0.0, 1.0];
-    let schemes: Vec<(&str, [f64; 3], Result<Schedule, _>)> = vec![
-        ("none", u, Schedule::none(u)),
-        ("continuous", u, Schedule::continuous(u, w, a)),
-        ("reversing", u, Schedule::reversing(u, w, a)),
-        ("four-position", u, Schedule::four_position(u, w, a, 60.0)),
-        ("eight-position", u, Schedule::eight_position(u, w, a, 60.0)),
-        ("continuous about z", z, Schedule::continuous(z, w, a)),
-    ];
+    let mut axes = vec![("", u), (" about z", z)];
+    if let Some(x) = user {
+        axes.push((" about --axis", x));
+    }
+    let size = |v: [f64; 3]| Vector3::from(v).norm();
+    let (drift_size, bias_size) = (size(drift_deg_per_h), size(bias_ug));
+    // The scale-factor drift is ε_SF ~ δK·θ̇: its input size in °/h.
+    let sf_size = size(scale_factor_ppm) * 1e-6 * rate_deg_per_s * 3600.0;
     let mut residuals = Vec::new();
-    for (name, ax, s) in schemes {
-        let s = s.map_err(|e| format!("{name}: {e:?}"))?;
-        let r = Residuals::of(&s, &errors);
-        residuals.push(SchemeResidual {
-            scheme: name.to_string(),
-            axis: ax,
-            drift_deg_per_h: arr(&(r.drift_b / DEG_PER_H)),
-            bias_ug: arr(&(r.bias_b / UG)),
-            scale_factor_drift_deg_per_h: arr(&(r.rate_drift_b / DEG_PER_H)),
-            total_drift_deg_per_h: ((r.drift_b + r.rate_drift_b) / DEG_PER_H).norm(),
-        });
+    for (label, ax) in axes {
+        let schemes: [(&str, Result<Schedule, _>); 7] = [
+            ("none", Schedule::none(ax)),
+            ("continuous", Schedule::continuous(ax, w, a)),
+            ("reversing", Schedule::reversing(ax, w, a)),
+            ("four-position", Schedule::four_position(ax, w, a, 60.0)),
+            ("eight-position", Schedule::eight_position(ax, w, a, 60.0)),
+            (
+                "four-position-reversing",
+                Schedule::four_position_reversing(ax, w, a, 60.0),
+            ),
+            (
+                "eight-position-reversing",
+                Schedule::eight_position_reversing(ax, w, a, 60.0),
+            ),
+        ];
+        for (name, s) in schemes {
+            let s = s.map_err(|e| format!("{name}: {e:?}"))?;
+            let r = Residuals::of(&s, &errors);
+            let drift = clean(arr(&(r.drift_b / DEG_PER_H)), drift_size);
+            let rate = clean(arr(&(r.rate_drift_b / DEG_PER_H)), sf_size);
+            residuals.push(SchemeResidual {
+                scheme: format!("{name}{label}"),
+                axis: ax,
+                drift_deg_per_h: drift,
+                bias_ug: clean(arr(&(r.bias_b / UG)), bias_size),
+                scale_factor_drift_deg_per_h: rate,
+                total_drift_deg_per_h: (Vector3::from(drift) + Vector3::from(rate)).norm(),
+            });
+        }
     }
     Ok(DesignReport {
         kind: kind.to_string(),
@@ -124,7 +172,14 @@ pub fn design_axis(
 pub fn table(r: &DesignReport) -> String {
     use std::fmt::Write as _;
     let v = |a: &[f64; 3]| format!("({:+.4}, {:+.4}, {:+.4})", a[0], a[1], a[2]);
-    let e = |a: &[f64; 3]| format!("({:+.2e}, {:+.2e}, {:+.2e})", a[0], a[1], a[2]);
+    let one = |x: f64| {
+        if x == 0.0 {
+            "0".to_string()
+        } else {
+            format!("{x:+.2e}")
+        }
+    };
+    let e = |a: &[f64; 3]| format!("({}, {}, {})", one(a[0]), one(a[1]), one(a[2]));
     let mut s = String::new();
     let _ = writeln!(s, "optimal axis ({}): {}", r.kind, v(&r.axis));
     if let Some(n) = &r.family_normal {
@@ -139,13 +194,13 @@ pub fn table(r: &DesignReport) -> String {
     }
     let _ = writeln!(
         s,
-        "\n{:20} {:28} {:34} {:34} {:34}",
+        "\n{:30} {:28} {:34} {:34} {:34}",
         "scheme", "axis", "drift left (deg/h)", "bias left (ug)", "scale-factor drift (deg/h)"
     );
     for x in &r.residuals {
         let _ = writeln!(
             s,
-            "{:20} {:28} {:34} {:34} {:34}",
+            "{:30} {:28} {:34} {:34} {:34}",
             x.scheme,
             v(&x.axis),
             e(&x.drift_deg_per_h),

@@ -78,6 +78,9 @@ enum Command {
         /// Table rate (deg/s).
         #[arg(long, default_value_t = 5.0)]
         rate_deg_per_s: f64,
+        /// Also every scheme about this axis x,y,z (unit, in b).
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+        axis: Option<Vec<f64>>,
         /// JSON instead of a table.
         #[arg(long)]
         json: bool,
@@ -160,11 +163,14 @@ enum Command {
         #[command(subcommand)]
         action: CampaignAction,
     },
-    /// List the built-in scenarios.
+    /// List the built-in scenarios, or print one as TOML (a template to copy and edit).
     Scenarios {
         /// JSON instead of a table.
         #[arg(long)]
         json: bool,
+        /// Print this built-in's TOML.
+        #[arg(long, value_name = "NAME")]
+        show: Option<String>,
     },
     /// Static navigation with perfect sensors (the algorithm's error floor); prints the
     /// final errors.
@@ -257,6 +263,22 @@ enum AlignBase {
     Moored,
 }
 
+/// Loads a scenario, printing its plausibility warnings; on error prints it and gives exit 2.
+fn load_scenario(name: &str) -> Result<scenario::Scenario, ExitCode> {
+    match scenario::load(name) {
+        Ok(s) => {
+            for w in &s.warnings {
+                eprintln!("warning: {w}");
+            }
+            Ok(s)
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            Err(ExitCode::from(2))
+        }
+    }
+}
+
 fn bar(quiet: bool, msg: &str) -> Option<ProgressBar> {
     if quiet {
         return None;
@@ -286,12 +308,9 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Run { scenario, out } => {
-            let sc = match scenario::load(&scenario) {
+            let sc = match load_scenario(&scenario) {
                 Ok(s) => s,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(2);
-                }
+                Err(code) => return code,
             };
             let pb = bar(cli.quiet, &sc.file.name);
             let mut progress = |done: u64, total: u64| {
@@ -357,8 +376,13 @@ fn main() -> ExitCode {
             bias_ug,
             scale_factor_ppm,
             rate_deg_per_s,
+            axis,
             json,
         } => {
+            let user_axis = match axis.as_deref().map(|a| three(a, "--axis")).transpose() {
+                Ok(a) => a,
+                Err(e) => return e,
+            };
             let (d, b, k) = match (
                 three(&drift_deg_per_h, "--drift-deg-per-h"),
                 three(&bias_ug, "--bias-ug"),
@@ -367,7 +391,7 @@ fn main() -> ExitCode {
                 (Ok(d), Ok(b), Ok(k)) => (d, b, k),
                 (Err(e), _, _) | (_, Err(e), _) | (_, _, Err(e)) => return e,
             };
-            match design::design_axis(d, b, k, rate_deg_per_s) {
+            match design::design_axis(d, b, k, rate_deg_per_s, user_axis) {
                 Ok(r) => {
                     if json {
                         println!("{}", serde_json::to_string_pretty(&r).unwrap_or_default());
@@ -400,12 +424,9 @@ fn main() -> ExitCode {
                 coarse_s,
                 fine_s,
             });
-            let truth = match truth.as_deref().map(scenario::load).transpose() {
+            let truth = match truth.as_deref().map(load_scenario).transpose() {
                 Ok(t) => t,
-                Err(e) => {
-                    eprintln!("error: --truth: {e}");
-                    return ExitCode::from(2);
-                }
+                Err(code) => return code,
             };
             let calibration = match calibration.as_deref().map(Calibration::load).transpose() {
                 Ok(c) => c,
@@ -432,12 +453,9 @@ fn main() -> ExitCode {
             gyro_lsb_arcsec,
             accel_lsb_ug_s,
         } => {
-            let sc = match scenario::load(&scenario) {
+            let sc = match load_scenario(&scenario) {
                 Ok(s) => s,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(2);
-                }
+                Err(code) => return code,
             };
             if !(gyro_lsb_arcsec > 0.0 && accel_lsb_ug_s > 0.0) {
                 eprintln!("error: --gyro-lsb-arcsec and --accel-lsb-ug-s must be > 0");
@@ -481,12 +499,9 @@ fn main() -> ExitCode {
             out,
             scenario,
         } => {
-            let sc = match scenario::load(&scenario) {
+            let sc = match load_scenario(&scenario) {
                 Ok(s) => s,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(2);
-                }
+                Err(code) => return code,
             };
             let decoded = if input == "-" {
                 telemetry::decode_stream(&mut std::io::stdin().lock(), &sc)
@@ -515,13 +530,14 @@ fn main() -> ExitCode {
                 return ExitCode::FAILURE;
             }
             println!(
-                "{input}: {} frames ({} solutions, {} status, {} alignment), {} refused, {} lost; max dpos {:.3} m -> {}",
+                "{input}: {} frames ({} solutions, {} status, {} alignment), {} refused, {} lost, {} counter restarts; max dpos {:.3} m -> {}",
                 sum.frames,
                 sum.solutions,
                 sum.status_frames,
                 sum.alignment_frames,
                 sum.bad_frames.iter().map(|(_, n)| n).sum::<u64>(),
                 sum.lost_frames,
+                sum.counter_restarts,
                 sum.max_abs.dpos_m,
                 out.display()
             );
@@ -556,7 +572,23 @@ fn main() -> ExitCode {
                 cli.quiet,
             ),
         },
-        Command::Scenarios { json } => {
+        Command::Scenarios {
+            show: Some(name), ..
+        } => match scenario::builtin::source(&name) {
+            Some(src) => {
+                print!("{src}");
+                ExitCode::SUCCESS
+            }
+            None => {
+                // The same message as `run` gives for a name it cannot find.
+                match scenario::load(&name) {
+                    Err(e) => eprintln!("error: {e}"),
+                    Ok(_) => eprintln!("error: {name}: not a built-in scenario (a file?)"),
+                }
+                ExitCode::from(2)
+            }
+        },
+        Command::Scenarios { json, .. } => {
             let list = scenario::builtin::list();
             if json {
                 println!(
@@ -634,7 +666,7 @@ fn main() -> ExitCode {
                     ExitCode::SUCCESS
                 }
                 Err(e) => {
-                    eprintln!("error: {e:?}");
+                    eprintln!("error: {e}");
                     ExitCode::from(2)
                 }
             }

@@ -104,3 +104,30 @@ pub enum RunError {
     /// The loop refused a sample.
     Ins(InsError),
 }
+
+impl std::fmt::Display for RunError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        use rins_core::ins::{ConfigField as F, ConfigProblem as P};
+        match self {
+            Self::Config(e) => {
+                let flag = match e.field {
+                    F::TableAxis => "--axis",
+                    F::ImuRateHz => "--rate-hz",
+                    F::SamplesPerUpdate => "--samples-per-update",
+                    F::Latitude => "--lat-deg",
+                    F::TableRate => "--table-rate-deg-per-s",
+                    _ => "the configuration",
+                };
+                let why = match (e.field, e.problem) {
+                    (_, P::NonFinite) => "must be finite",
+                    (_, P::NotUnit) => "must be a unit vector (length 1 within 1e-6)",
+                    (F::SamplesPerUpdate, P::OutOfRange) => "must be 1 to 5",
+                    (F::Latitude, P::OutOfRange) => "must be within ±89.9°",
+                    (_, P::OutOfRange) => "is out of range",
+                };
+                write!(f, "{flag} {why} ({:?})", e.field)
+            }
+            Self::Ins(e) => write!(f, "the loop refused a sample: {e:?}"),
+        }
+    }
+}

@@ -30,6 +30,9 @@ pub struct TelemetrySummary {
     pub bad_frames: Vec<(String, u64)>,
     /// Frames missing by the frame counter.
     pub lost_frames: u64,
+    /// Times the frame counter went back or repeated (a controller reset resumes it from
+    /// its checkpoint): not counted as lost.
+    pub counter_restarts: u64,
     /// The last status report.
     pub last_status: Option<StatusReport>,
     /// Errors at the last solution.
@@ -224,7 +227,12 @@ pub fn decode_stream(
             Some(Ok(f)) => {
                 sum.frames += 1;
                 if let Some(p) = last_seq {
-                    sum.lost_frames += u64::from(f.seq.wrapping_sub(p).saturating_sub(1));
+                    let ahead = f.seq.wrapping_sub(p);
+                    if ahead == 0 || ahead > u32::MAX / 2 {
+                        sum.counter_restarts += 1;
+                    } else {
+                        sum.lost_frames += u64::from(ahead - 1);
+                    }
                 }
                 last_seq = Some(f.seq);
                 match f.msg {

@@ -69,7 +69,21 @@ fn bad_scenarios_exit_2_naming_file_line_and_key() {
     let (code, _, err) = rins_sim(&["run", "no-such-scenario", "--out", dir.to_str().unwrap()]);
     assert_eq!(code, 2);
     assert!(
-        err.contains("built-in scenarios: paper-3.1-no-rotation"),
+        err.starts_with("error: no-such-scenario: no such file or built-in scenario (built-ins: paper-3.1-no-rotation"),
+        "{err}"
+    );
+    // A near miss: the nearest built-in suggested, no `:0: key` noise.
+    let (code, _, err) = rins_sim(&["run", "zero-error-tiltd", "--out", dir.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert_eq!(
+        err.trim(),
+        "error: zero-error-tiltd: no such file or built-in scenario; did you mean `zero-error-tilted`?"
+    );
+    // `static`: the flag named, through Display.
+    let (code, _, err) = rins_sim(&["static", "--axis", "1,1,1", "--hours", "0.01"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.starts_with("error: --axis must be a unit vector"),
         "{err}"
     );
 }
@@ -133,6 +147,13 @@ fn listing_and_design_commands() {
         .unwrap()
         .iter()
         .any(|s| s["name"] == "ship-moored"));
+    // A built-in as TOML: the file it was made from, and it parses back to itself.
+    let (code, out, _) = rins_sim(&["scenarios", "--show", "ship-moored"]);
+    assert_eq!(code, 0);
+    assert_eq!(out, include_str!("../scenarios/ship-moored.toml"));
+    let (code, _, err) = rins_sim(&["scenarios", "--show", "ship-mored"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("did you mean `ship-moored`"), "{err}");
     let (code, out, _) = rins_sim(&[
         "design-axis",
         "--drift-deg-per-h",
@@ -162,6 +183,64 @@ fn listing_and_design_commands() {
     ]);
     assert_eq!(code, 0);
     assert!(out.contains("family"), "{out}");
+    // Computation noise is not printed as values (it was `-2.37e-19`).
+    assert!(!out.contains("e-19") && !out.contains("+0.00e0"), "{out}");
+    // About a given axis: continuous rotation about x leaves exactly the x components
+    // (U·ε)U and (U·∇)U, docs/physics.md §6.4.
+    let (code, out, _) = rins_sim(&[
+        "design-axis",
+        "--drift-deg-per-h",
+        "0.005,0.005,0.005",
+        "--bias-ug",
+        "50,50,50",
+        "--axis",
+        "1,0,0",
+        "--json",
+    ]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let about_x = v["residuals"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["scheme"] == "continuous about --axis")
+        .unwrap();
+    let d: Vec<f64> = about_x["drift_deg_per_h"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert!(
+        (d[0] - 0.005).abs() < 1e-15 && d[1] == 0.0 && d[2] == 0.0,
+        "{about_x}"
+    );
+    let b: Vec<f64> = about_x["bias_ug"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert!(
+        (b[0] - 50.0).abs() < 1e-12 && b[1] == 0.0 && b[2] == 0.0,
+        "{about_x}"
+    );
+    assert!(v["residuals"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|r| r["scheme"] == "four-position about z"));
+    let (code, _, err) = rins_sim(&[
+        "design-axis",
+        "--drift-deg-per-h",
+        "0.005,0.005,0.005",
+        "--bias-ug",
+        "50,50,50",
+        "--axis",
+        "1,1,1",
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--axis must be a unit vector"), "{err}");
     let (code, _, err) = rins_sim(&[
         "design-axis",
         "--drift-deg-per-h",
@@ -213,4 +292,58 @@ fn telemetry_with_no_frame_that_decodes_exits_3_and_writes_nothing() {
         assert!(err.contains("no telemetry frame decodes"), "{name}: {err}");
         assert!(!out.join("errors.csv").exists(), "{name}");
     }
+}
+
+/// Implausible values: refused past the loop's sensor ranges (every sample would be
+/// refused), warned far beyond a navigation-grade rotary INS, with file, line and key.
+#[test]
+fn implausible_values_are_warned_or_refused() {
+    let dir = tmp("implausible");
+    let good = include_str!("../scenarios/paper-3.3-optimal-axis.toml")
+        .replace("duration_h = 72.0", "duration_h = 0.01");
+    let write = |name: &str, text: String| {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let out = dir.join("out");
+    let refused = write(
+        "refused.toml",
+        good.replace(
+            "drift_deg_per_h = [0.005, 0.005, 0.005]",
+            "drift_deg_per_h = [2e6, 0.0, 0.0]",
+        ),
+    );
+    let (code, _, err) = rins_sim(&["run", &refused, "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("key `gyro.drift_deg_per_h`") && err.contains("gyro range"),
+        "{err}"
+    );
+    let fast = write(
+        "fast.toml",
+        good.replace("rate_deg_per_s = 5.0", "rate_deg_per_s = 1000.0"),
+    );
+    let (code, _, err) = rins_sim(&["run", &fast, "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("key `table.rate_deg_per_s`"), "{err}");
+    let warned = write(
+        "warned.toml",
+        good.replace(
+            "drift_deg_per_h = [0.005, 0.005, 0.005]",
+            "drift_deg_per_h = [1000.0, 0.0, 0.0]",
+        ),
+    );
+    let (code, _, err) = rins_sim(&["--quiet", "run", &warned, "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.starts_with(&format!("warning: {warned}:"))
+            && err.contains("key `gyro.drift_deg_per_h`: 1000 °/h"),
+        "{err}"
+    );
+    // A plausible scenario says nothing.
+    let quiet = write("good.toml", good.clone());
+    let (code, _, err) = rins_sim(&["--quiet", "run", &quiet, "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0);
+    assert!(!err.contains("warning"), "{err}");
 }

@@ -21,7 +21,8 @@ fn a_stream_with_a_corrupt_and_a_lost_frame() {
     .unwrap();
     let mut stream = Vec::new();
     let mut buf = [0u8; MAX_WIRE_LEN];
-    for seq in 0..10u32 {
+    // 0 … 9, then 5 … 7 again: a controller reset resumed the counter from its checkpoint.
+    for seq in (0..10u32).chain(5..8) {
         if seq == 6 {
             continue; // lost on the link
         }
@@ -47,11 +48,13 @@ fn a_stream_with_a_corrupt_and_a_lost_frame() {
         stream.extend_from_slice(&wire);
     }
     let (sum, rows) = decode_stream(&mut stream.as_slice(), &sc).unwrap();
-    assert_eq!(sum.frames, 8);
+    assert_eq!(sum.frames, 10);
     assert_eq!(sum.solutions, 4);
     assert_eq!(sum.bad_frames.iter().map(|(_, n)| n).sum::<u64>(), 1);
-    // Frame 3 was refused and 6 never sent: the counter jumps 2 → 4 and 5 → 7.
-    assert_eq!(sum.lost_frames, 2);
+    // Frame 3 was refused and 6 never sent: the counter jumps 2 → 4, 5 → 7 and, after the
+    // restart at 9 → 5, 5 → 7 again; the restart itself loses nothing (it counted 4e9).
+    assert_eq!(sum.lost_frames, 3);
+    assert_eq!(sum.counter_restarts, 1);
     assert_eq!(rows.len(), 4);
     assert!(rows.iter().all(|r| r.dpos_m == 0.0));
 }

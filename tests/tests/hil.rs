@@ -13,6 +13,14 @@ const SCHEMES: &[(&str, &str)] = &[
     ("four-position", "scheme = \"four-position\"\nrate_deg_per_s = 10.0\ndwell_s = 120.0\n"),
     ("eight-position", "scheme = \"eight-position\"\nrate_deg_per_s = 10.0\ndwell_s = 60.0\n"),
     (
+        "four-position-reversing",
+        "scheme = \"four-position-reversing\"\nrate_deg_per_s = 10.0\ndwell_s = 60.0\n",
+    ),
+    (
+        "eight-position-reversing",
+        "scheme = \"eight-position-reversing\"\nrate_deg_per_s = 10.0\ndwell_s = 30.0\n",
+    ),
+    (
         "sequence",
         "scheme = \"sequence\"\nrate_deg_per_s = 6.0\n[[table.sequence]]\ndwell_s = 30.0\n[[table.sequence]]\nrotate_deg = 90.0\n[[table.sequence]]\ndwell_s = 30.0\n[[table.sequence]]\nrotate_deg = -90.0\naccel_deg_per_s2 = 2.0\n",
     ),

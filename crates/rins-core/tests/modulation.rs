@@ -249,3 +249,58 @@ fn a_walking_sequence_is_averaged_over_its_true_period() {
     assert!((r / n - avg.rate_mean_rad_per_s).abs() < 1e-6);
     assert!((avg.rate_mean_rad_per_s - 90.0 * DEG / one.duration_s).abs() < 1e-12);
 }
+
+/// Indexing whose moves cancel (docs/physics.md §6.6): for the two `*-reversing` presets,
+/// any axis, rate, acceleration and dwell, the residual of a constant drift and bias
+/// perpendicular to U and the rate-driven drift of a full scale-factor and misalignment
+/// matrix are below 1e-9 of their inputs (the cancellation is exact; what is left is the
+/// quadrature's rounding, measured ~1e-16), the component along U is kept whole, and
+/// `four-position` (moves +180°, −90°, +180°, −270°) leaves ~10 % across U, so the bound
+/// separates the two kinds by eight orders of magnitude.
+#[test]
+fn reversing_indexing_cancels_its_moves() {
+    let m = Mat3::new(5e-6, 2e-6, -1e-6, 3e-6, -4e-6, 2e-6, -2e-6, 1e-6, 6e-6);
+    for u in [
+        Vec3::z(),
+        Vec3::new(-1.0, 0.0, 1.0).normalize(),
+        Vec3::new(0.3, -0.5, 0.81).normalize(),
+    ] {
+        // A drift and bias across U, and one along it.
+        let across = u.cross(&Vec3::new(0.2, 0.7, -0.4)).normalize();
+        let (eps, nab) = (0.005 * DEG_PER_H, 50.0 * UG);
+        let errs = SensorErrors {
+            drift_s: across * eps + u * eps,
+            bias_s: across * nab + u * nab,
+            gyro_matrix_s: m,
+        };
+        for (rate, accel, dwell) in [(10.0, 10.0, 60.0), (5.0, 2.0, 10.0), (20.0, 50.0, 0.5)] {
+            let (w, a) = (rate * DEG, accel * DEG);
+            for (name, s) in [
+                (
+                    "four",
+                    Schedule::four_position_reversing(arr(&u), w, a, dwell).unwrap(),
+                ),
+                (
+                    "eight",
+                    Schedule::eight_position_reversing(arr(&u), w, a, dwell).unwrap(),
+                ),
+            ] {
+                let r = Residuals::of(&s, &errs);
+                let drift_left = (r.drift_b - u * eps).norm() / eps;
+                let bias_left = (r.bias_b - u * nab).norm() / nab;
+                // The rate-driven input: |M|·θ̇.
+                let rate_left = r.rate_drift_b.norm() / (m.norm() * w);
+                assert!(
+                    drift_left < 1e-9 && bias_left < 1e-9 && rate_left < 1e-9,
+                    "{name} about {u:?} at {rate} °/s, {accel} °/s², {dwell} s: drift {drift_left:e}, bias {bias_left:e}, rate {rate_left:e}"
+                );
+            }
+            let old = Residuals::of(
+                &Schedule::four_position(arr(&u), w, a, dwell).unwrap(),
+                &errs,
+            );
+            let old_left = (old.drift_b - u * eps).norm() / eps;
+            assert!(old_left > 1e-3, "four-position leaves {old_left:e}");
+        }
+    }
+}

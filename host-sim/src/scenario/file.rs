@@ -281,6 +281,10 @@ pub enum SchemeName {
     FourPosition,
     /// Eight-position indexing.
     EightPosition,
+    /// Four-position indexing in 90° steps round and back: the moves cancel too.
+    FourPositionReversing,
+    /// Eight-position indexing in 45° steps round and back: the moves cancel too.
+    EightPositionReversing,
     /// `[[table.sequence]]`.
     Sequence,
 }

@@ -65,14 +65,28 @@ pub fn load(path_or_name: &str) -> Result<Scenario, ScenarioError> {
     }
     match std::fs::read_to_string(path_or_name) {
         Ok(src) => parse(&src, path_or_name),
-        Err(e) => Err(ScenarioError {
-            file: path_or_name.to_string(),
-            line: 0,
-            key: String::new(),
-            message: format!(
-                "cannot read it ({e}); built-in scenarios: {}",
-                builtin::names().join(", ")
-            ),
-        }),
+        Err(e) => {
+            let nearest = builtin::names()
+                .into_iter()
+                .min_by_key(|n| error::edit_distance(path_or_name, n));
+            let message = match (e.kind(), nearest) {
+                (std::io::ErrorKind::NotFound, Some(n))
+                    if error::edit_distance(path_or_name, n) <= 3 =>
+                {
+                    format!("no such file or built-in scenario; did you mean `{n}`?")
+                }
+                (std::io::ErrorKind::NotFound, _) => format!(
+                    "no such file or built-in scenario (built-ins: {}; `rins-sim scenarios` lists them)",
+                    builtin::names().join(", ")
+                ),
+                _ => format!("cannot read it: {e}"),
+            };
+            Err(ScenarioError {
+                file: path_or_name.to_string(),
+                line: 0,
+                key: String::new(),
+                message,
+            })
+        }
     }
 }

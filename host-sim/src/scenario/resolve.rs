@@ -67,6 +67,9 @@ pub struct Scenario {
     pub vertical: Vertical,
     /// Initial alignment, when the INS must find its own attitude.
     pub align: Option<AlignSetup>,
+    /// Values accepted but implausible for a rotary INS (`resolve::plausibility`); the
+    /// command line prints them as warnings.
+    pub warnings: Vec<ScenarioError>,
 }
 
 /// The `[align]` section and the aiding, in SI units.
@@ -98,7 +101,7 @@ pub struct AlignSetup {
     pub fixes: Option<(f64, f64)>,
 }
 
-struct Ctx<'a> {
+pub(crate) struct Ctx<'a> {
     src: &'a str,
     file: &'a str,
 }
@@ -251,6 +254,12 @@ fn build_schedule(f: &ScenarioFile, ctx: &Ctx) -> Result<Schedule, ScenarioError
         SchemeName::Reversing => Schedule::reversing(axis, w, a),
         SchemeName::FourPosition => Schedule::four_position(axis, w, a, t.dwell_s),
         SchemeName::EightPosition => Schedule::eight_position(axis, w, a, t.dwell_s),
+        SchemeName::FourPositionReversing => {
+            Schedule::four_position_reversing(axis, w, a, t.dwell_s)
+        }
+        SchemeName::EightPositionReversing => {
+            Schedule::eight_position_reversing(axis, w, a, t.dwell_s)
+        }
         SchemeName::Sequence => {
             let mut segs = Vec::new();
             for (i, st) in t.sequence.iter().enumerate() {
@@ -549,6 +558,7 @@ pub(crate) fn resolve(f: ScenarioFile, src: &str, file: &str) -> Result<Scenario
         }
     };
     let align = align_setup(&ctx, &f)?;
+    let warnings = plausibility(&ctx, &f, schedule.max_rate_rad_per_s())?;
     let table = TableSetup {
         max_rate_rad_per_s: (2.0 * schedule.max_rate_rad_per_s()).max(10.0 * DEG),
         max_accel_rad_per_s2: (4.0 * t.accel_deg_per_s2 * DEG).max(10.0 * DEG),
@@ -576,6 +586,7 @@ pub(crate) fn resolve(f: ScenarioFile, src: &str, file: &str) -> Result<Scenario
         table,
         vertical,
         align,
+        warnings,
         file: f,
     })
 }
@@ -674,4 +685,86 @@ fn align_setup(ctx: &Ctx<'_>, f: &ScenarioFile) -> Result<Option<AlignSetup>, Sc
         yaw_guess_rad: a.yaw_guess_deg * DEG,
         fixes,
     }))
+}
+
+/// The loop's default gyro range (rad/s) and accelerometer range (m/s²): a constant error or
+/// a table rate beyond them makes every sample refused.
+const GYRO_RANGE_RAD_PER_S: f64 = 7.0;
+const ACCEL_RANGE_M_PER_S2: f64 = 160.0;
+
+/// Physical limits and plausibility. Refused: a drift, bias or table rate beyond the loop's
+/// sensor ranges (7 rad/s = 401 °/s, 160 m/s²), where every sample would be refused. Warned:
+/// values far beyond a navigation-grade rotary INS, where the first-order analysis of
+/// docs/physics.md §6–§7 (small errors) no longer describes the result: drift above
+/// 100 °/h (navigation gyros: 0.001–0.1 °/h), bias above 10 mg, scale factor or
+/// misalignment above 1 % (1e4 ppm, 2000″), a table faster than 60 °/s (rotary INS tables
+/// turn at 1–20 °/s).
+pub(crate) fn plausibility(
+    ctx: &Ctx,
+    f: &ScenarioFile,
+    max_table_rate_rad_per_s: f64,
+) -> Result<Vec<ScenarioError>, ScenarioError> {
+    let amax = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let (g, a) = (&f.gyro, &f.accel);
+    let drift = amax(&g.drift_deg_per_h);
+    let bias = amax(&a.bias_ug);
+    let range_deg_per_h = GYRO_RANGE_RAD_PER_S / DEG * 3600.0;
+    ctx.check(
+        drift * DEG / 3600.0 < GYRO_RANGE_RAD_PER_S,
+        Some("gyro"),
+        "drift_deg_per_h",
+        &format!("{drift:e} °/h is beyond the loop's gyro range ({range_deg_per_h:.3e} °/h = 7 rad/s): every sample would be refused"),
+    )?;
+    ctx.check(
+        bias * UG < ACCEL_RANGE_M_PER_S2,
+        Some("accel"),
+        "bias_ug",
+        &format!("{bias:e} µg is beyond the loop's accelerometer range (160 m/s²): every sample would be refused"),
+    )?;
+    let rate_deg_per_s = max_table_rate_rad_per_s / DEG;
+    ctx.check(
+        max_table_rate_rad_per_s < GYRO_RANGE_RAD_PER_S,
+        Some("table"),
+        "rate_deg_per_s",
+        &format!("{rate_deg_per_s} °/s is beyond the loop's gyro range (401 °/s): every sample would be refused"),
+    )?;
+    let mut w = Vec::new();
+    let mut warn = |ok: bool, table: &str, key: &str, m: String| {
+        if !ok {
+            w.push(ctx.err(Some(table), key, m));
+        }
+    };
+    warn(drift <= 100.0, "gyro", "drift_deg_per_h", format!("{drift} °/h is far beyond a navigation gyro (0.001–0.1 °/h); the first-order predictions (docs/physics.md §6–§7) assume small errors"));
+    warn(
+        bias <= 1e4,
+        "accel",
+        "bias_ug",
+        format!("{bias} µg is beyond 10 mg; the first-order predictions assume small errors"),
+    );
+    for (t, v) in [
+        ("gyro", &g.scale_factor_ppm),
+        ("accel", &a.scale_factor_ppm),
+    ] {
+        let x = amax(v);
+        warn(
+            x <= 1e4,
+            t,
+            "scale_factor_ppm",
+            format!("{x} ppm is beyond 1 %; the first-order predictions assume small errors"),
+        );
+    }
+    for (t, v) in [
+        ("gyro", &g.misalignment_arcsec),
+        ("accel", &a.misalignment_arcsec),
+    ] {
+        let x = amax(v);
+        warn(
+            x <= 2000.0,
+            t,
+            "misalignment_arcsec",
+            format!("{x}″ is beyond 1 % (2000″); the first-order predictions assume small errors"),
+        );
+    }
+    warn(rate_deg_per_s <= 60.0, "table", "rate_deg_per_s", format!("the table reaches {rate_deg_per_s} °/s; rotary INS tables turn at 1–20 °/s, and the servo model is not validated above 60 °/s"));
+    Ok(w)
 }

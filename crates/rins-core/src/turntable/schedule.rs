@@ -324,6 +324,48 @@ impl Schedule {
     }
 
     /// Dwell, move, dwell, move, …: one dwell before each move.
+    /// Four-position indexing whose moves cancel too (docs/physics.md §6.6): dwell, +90°,
+    /// four times (0° → 90° → 180° → 270° → 0°), then dwell, −90°, four times back. Every
+    /// position is held twice per cycle for `dwell_s`, every 90° arc is crossed once each
+    /// way with the same profile, and the net angle is zero, so the cycle average of `C_s^b`
+    /// vanishes across U (dwells and moves alike) and so do the rate-driven terms
+    /// `⟨θ̇·C_s^b⟩` (a closed path) and `⟨θ̇⟩` (scale factor). Period: 8 dwells + 8 moves of
+    /// 90°. Residual: the component along U, as for every single-axis scheme.
+    pub fn four_position_reversing(
+        axis_b: [f64; 3],
+        rate_rad_per_s: f64,
+        accel_rad_per_s2: f64,
+        dwell_s: f64,
+    ) -> Result<Self, ScheduleError> {
+        let q = PI / 2.0;
+        Self::indexing(
+            axis_b,
+            &[q, q, q, q, -q, -q, -q, -q],
+            rate_rad_per_s,
+            accel_rad_per_s2,
+            dwell_s,
+        )
+    }
+
+    /// Eight-position indexing whose moves cancel (as [`Self::four_position_reversing`], in
+    /// 45° steps): dwell, +45°, eight times round, then dwell, −45°, eight times back. Period:
+    /// 16 dwells + 16 moves of 45°. Residual: the component along U.
+    pub fn eight_position_reversing(
+        axis_b: [f64; 3],
+        rate_rad_per_s: f64,
+        accel_rad_per_s2: f64,
+        dwell_s: f64,
+    ) -> Result<Self, ScheduleError> {
+        let e = PI / 4.0;
+        Self::indexing(
+            axis_b,
+            &[e, e, e, e, e, e, e, e, -e, -e, -e, -e, -e, -e, -e, -e],
+            rate_rad_per_s,
+            accel_rad_per_s2,
+            dwell_s,
+        )
+    }
+
     fn indexing(
         axis_b: [f64; 3],
         moves_rad: &[f64],
