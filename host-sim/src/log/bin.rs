@@ -108,6 +108,16 @@ impl<R: BufRead> LogReader for BinReader<R> {
         }
         let at = Place::Offset(self.offset);
         let mut b = [0u8; RECORD_BYTES];
+        // The common case: a whole record in the buffer, copied once.
+        if let Ok(buf) = self.inner.fill_buf() {
+            if let Some(rec) = buf.get(..RECORD_BYTES) {
+                b.copy_from_slice(rec);
+                self.inner.consume(RECORD_BYTES);
+                self.offset += RECORD_BYTES as u64;
+                let r = decode(&b);
+                return Some(self.check.check(&r, at).map(|()| r));
+            }
+        }
         let n = match read_full(&mut self.inner, &mut b) {
             Ok(n) => n,
             Err(e) => {

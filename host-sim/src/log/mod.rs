@@ -89,7 +89,7 @@ pub fn sniff(first: &[u8]) -> Option<LogFormat> {
 
 /// Opens any of the formats from a reader (recognised by its first bytes).
 pub fn open_reader<R: Read + 'static>(inner: R) -> Result<Box<dyn LogReader>, LogError> {
-    let mut r = BufReader::with_capacity(1 << 16, inner);
+    let mut r = BufReader::with_capacity(1 << 20, inner);
     let first = r
         .fill_buf()
         .map_err(|e| LogError::io(Place::Offset(0), &e))?;
