@@ -12,6 +12,7 @@ use serde::Serialize;
 const DEG: f64 = PI / 180.0;
 const DEG_PER_H: f64 = DEG / 3600.0;
 const UG: f64 = 9.80665e-6;
+const ARCSEC: f64 = DEG / 3600.0;
 
 /// The residual of one scheme.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -28,6 +29,39 @@ pub struct SchemeResidual {
     pub scale_factor_drift_deg_per_h: [f64; 3],
     /// Its norm (deg/h): drift + scale-factor drift.
     pub total_drift_deg_per_h: f64,
+    /// The scheme's period (s): one cycle, or the cycles after which a sequence with a net
+    /// angle per cycle returns to its start; null when none up to 10 000 does.
+    pub period_s: Option<f64>,
+    /// The largest attitude excursion (arcsec) that the drift's modulated part causes within
+    /// one period: `max_t |∫(C_s^b − ⟨C_s^b⟩)·ε dτ|` (docs/physics.md §6.3).
+    pub peak_attitude_arcsec: f64,
+}
+
+/// The period of `s` and the peak excursion of `∫(C_s^b − ⟨C_s^b⟩)·ε dτ` over one period
+/// of its repeating part, by the midpoint rule with 20 000 steps (the integrand is smooth
+/// within each piece; its error is far below the excursion itself).
+fn excursion(s: &Schedule, c_mean: &Matrix3<f64>, eps_s: &Vector3<f64>, period_s: f64) -> f64 {
+    use rins_core::attitude::rodrigues;
+    use rins_core::turntable::Profile;
+    let p = Profile::new(s);
+    let t = if period_s.is_finite() {
+        period_s
+    } else {
+        p.cycle_s()
+    };
+    if !(t.is_finite() && t > 0.0) {
+        return 0.0;
+    }
+    let u = s.axis_b();
+    let n = 20_000;
+    let h = t / f64::from(n);
+    let (mut phi, mut peak) = (Vector3::zeros(), 0.0f64);
+    for k in 0..n {
+        let theta = p.at(p.prologue_s() + (f64::from(k) + 0.5) * h).angle_rad;
+        phi += (rodrigues(&u, theta) - c_mean) * eps_s * h;
+        peak = peak.max(phi.norm());
+    }
+    peak
 }
 
 /// The whole answer.
@@ -147,6 +181,9 @@ pub fn design_axis(
         for (name, s) in schemes {
             let s = s.map_err(|e| format!("{name}: {e:?}"))?;
             let r = Residuals::of(&s, &errors);
+            let period = r.average.duration_s;
+            let c_mean = r.average.c_sb_mean(&s.axis_b());
+            let peak_rad = excursion(&s, &c_mean, &eps, period);
             let drift = clean(arr(&(r.drift_b / DEG_PER_H)), drift_size);
             let rate = clean(arr(&(r.rate_drift_b / DEG_PER_H)), sf_size);
             residuals.push(SchemeResidual {
@@ -156,6 +193,9 @@ pub fn design_axis(
                 bias_ug: clean(arr(&(r.bias_b / UG)), bias_size),
                 scale_factor_drift_deg_per_h: rate,
                 total_drift_deg_per_h: (Vector3::from(drift) + Vector3::from(rate)).norm(),
+                // A table that never moves has no period.
+                period_s: (period.is_finite() && s.max_rate_rad_per_s() > 0.0).then_some(period),
+                peak_attitude_arcsec: peak_rad / ARCSEC,
             });
         }
     }
@@ -194,18 +234,27 @@ pub fn table(r: &DesignReport) -> String {
     }
     let _ = writeln!(
         s,
-        "\n{:30} {:28} {:34} {:34} {:34}",
-        "scheme", "axis", "drift left (deg/h)", "bias left (ug)", "scale-factor drift (deg/h)"
+        "\n{:30} {:28} {:34} {:34} {:34} {:>10} {:>12}",
+        "scheme",
+        "axis",
+        "drift left (deg/h)",
+        "bias left (ug)",
+        "scale-factor drift (deg/h)",
+        "period (s)",
+        "peak att (\")"
     );
     for x in &r.residuals {
+        let period = x.period_s.map_or("-".to_string(), |p| format!("{p:.1}"));
         let _ = writeln!(
             s,
-            "{:30} {:28} {:34} {:34} {:34}",
+            "{:30} {:28} {:34} {:34} {:34} {:>10} {:>12.3}",
             x.scheme,
             v(&x.axis),
             e(&x.drift_deg_per_h),
             e(&x.bias_ug),
-            e(&x.scale_factor_drift_deg_per_h)
+            e(&x.scale_factor_drift_deg_per_h),
+            period,
+            x.peak_attitude_arcsec
         );
     }
     s

@@ -230,6 +230,29 @@ fn listing_and_design_commands() {
         .unwrap()
         .iter()
         .any(|r| r["scheme"] == "four-position about z"));
+    // Continuous rotation about z at 5 °/s: the period is 72 s and the perpendicular drift
+    // |ε⊥| = 0.005·√2 °/h swings the attitude by ∫ε⊥·(cos, sin)(θ̇t) dt, at most 2|ε⊥|/θ̇
+    // (0.162″); the midpoint rule with 20 000 steps is far inside 1 %.
+    let cz = v["residuals"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["scheme"] == "continuous about z")
+        .unwrap();
+    let w = 5f64.to_radians();
+    let eps_perp = 0.005f64.to_radians() / 3600.0 * 2f64.sqrt();
+    let expect = 2.0 * eps_perp / w * 180.0 / std::f64::consts::PI * 3600.0;
+    let got = cz["peak_attitude_arcsec"].as_f64().unwrap();
+    assert!((got / expect - 1.0).abs() < 0.01, "{got}″ vs {expect}″");
+    assert!(
+        (cz["period_s"].as_f64().unwrap() - 72.0).abs() < 1e-9,
+        "{cz}"
+    );
+    let none = &v["residuals"][0];
+    assert!(
+        none["period_s"].is_null() && none["peak_attitude_arcsec"] == 0.0,
+        "{none}"
+    );
     let (code, _, err) = rins_sim(&[
         "design-axis",
         "--drift-deg-per-h",
