@@ -26,6 +26,7 @@
 //! refusal counters and the tracker's candidate.
 
 mod bridge;
+mod clock;
 mod config;
 mod error;
 pub mod guard;
@@ -100,12 +101,12 @@ pub struct Ins {
     mech: Mechanisation,
     subs: Subsamples,
     seq: SequenceTracker,
-    time_s: f64,
+    clock: clock::Clock,
     updates: u64,
     table_angle_rad: f64,
     /// Clock and table angle at the last update: the instant the state is of (a sample may
     /// be pending after it).
-    update_time_s: f64,
+    update_clock: clock::Clock,
     update_table_angle_rad: f64,
     /// Mean table rate over the last sample (rad/s), for the lever-arm compensation.
     table_rate_rad_per_s: f64,
@@ -149,10 +150,10 @@ impl Ins {
             cfg,
             subs: Subsamples::default(),
             seq: SequenceTracker::default(),
-            time_s: 0.0,
+            clock: clock::Clock::default(),
             updates: 0,
             table_angle_rad: init.table_angle_rad,
-            update_time_s: 0.0,
+            update_clock: clock::Clock::default(),
             update_table_angle_rad: init.table_angle_rad,
             table_rate_rad_per_s: init.table_rate_rad_per_s,
             prev_sample: None,
@@ -460,7 +461,7 @@ impl Ins {
         }
         self.status.filled_samples = self.status.filled_samples.saturating_add(m);
         let sigma = fit.map_or(0.0, |b| b.sigma_rad);
-        self.gap.note(m, true, self.time_s, sigma);
+        self.gap.note(m, true, self.time_s(), sigma);
         Ok(updated)
     }
 
@@ -515,9 +516,9 @@ impl Ins {
         let sigma = self.hold_sigma_rad(&axis, &next, turn, turn / periods, lost_s);
         let alpha = turn * f64::from(lost) / periods;
         self.hold_through_lost(lost, &axis, alpha)?;
-        self.time_s += f64::from(lost) * self.nominal_dt_s;
+        self.clock.skip(lost);
         // The held state is of the end of the lost span, turned by its share of the table.
-        self.update_time_s += f64::from(lost) * self.nominal_dt_s;
+        self.update_clock.skip(lost);
         self.update_table_angle_rad += alpha;
         self.history.clear();
         let mut updated = false;
@@ -539,7 +540,7 @@ impl Ins {
         updated |= self.integrate_pushed(next.dtheta, next.dvel, angle_next_rad, dt_s)?;
         self.status.lost_samples = self.status.lost_samples.saturating_add(lost);
         self.status.filled_samples = self.status.filled_samples.saturating_add(missing);
-        self.gap.note(lost + missing, false, self.time_s, sigma);
+        self.gap.note(lost + missing, false, self.time_s(), sigma);
         Ok(updated)
     }
 
@@ -617,11 +618,11 @@ impl Ins {
             }
             self.subs.clear();
             self.updates += 1;
-            self.time_s += dt_s;
-            self.update_time_s = self.time_s;
+            self.clock.tick(dt_s, self.nominal_dt_s);
+            self.update_clock = self.clock;
             return Ok(true);
         }
-        self.time_s += dt_s;
+        self.clock.tick(dt_s, self.nominal_dt_s);
         Ok(false)
     }
 
@@ -729,7 +730,7 @@ impl Ins {
 
     /// Time of the last sample integrated (s since start).
     pub fn time_s(&self) -> f64 {
-        self.time_s
+        self.clock.seconds(self.nominal_dt_s)
     }
 
     /// Navigation updates run since start.
@@ -740,7 +741,7 @@ impl Ins {
     /// The solution at the last update (or the initial state).
     pub fn solution(&self) -> Solution {
         Solution {
-            time_s: self.update_time_s,
+            time_s: self.update_clock.seconds(self.nominal_dt_s),
             updates: self.updates,
             nav: self.mech.state,
             table_angle_rad: self.update_table_angle_rad,
