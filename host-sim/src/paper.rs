@@ -21,7 +21,7 @@ use rins_core::turntable::{Profile, ProfileGenerator};
 use serde::Serialize;
 
 use crate::errors::RAD_TO_ARCMIN;
-use crate::plot::{draw, Panel, Series};
+use crate::plot::{draw_mixed, Panel, Series, PREDICTION_SUFFIX};
 use crate::run::{run, Row, Summary};
 use crate::scenario::{self, Scenario};
 
@@ -202,37 +202,62 @@ fn explain(name: &str, r: &CaseReport, sc: &Scenario) -> String {
     }
 }
 
+/// One figure of several cases: latitude and longitude errors (with each case's first-order
+/// longitude, dashed), the position error (km above 10 km), and the position error on a log
+/// scale, where the modulated cases' metres can be read beside the unmodulated kilometres.
+/// `runs`: (name, rows, first-order longitude rate in arcmin/h).
 fn group_plot(
     dir: &Path,
     file: &str,
     title: &str,
-    runs: &[(String, Vec<Row>)],
+    runs: &[(String, Vec<Row>, f64)],
 ) -> Result<(), String> {
-    let series = |f: fn(&Row) -> f64| {
+    let series = |f: fn(&Row) -> f64| -> Vec<Series> {
         runs.iter()
-            .map(|(n, rows)| Series {
+            .map(|(n, rows, _)| Series {
                 label: n.clone(),
                 points: rows.iter().map(|r| (r.t_s / 3600.0, f(r))).collect(),
             })
             .collect()
     };
-    draw(
+    let mut dlon = series(|r| r.dlon_arcmin);
+    for (n, rows, rate) in runs {
+        let end_h = rows.last().map_or(0.0, |r| r.t_s / 3600.0);
+        dlon.push(Series {
+            label: format!("{n}{PREDICTION_SUFFIX}"),
+            points: vec![(0.0, 0.0), (end_h, rate * end_h)],
+        });
+    }
+    let km = runs
+        .iter()
+        .any(|(_, rows, _)| rows.iter().any(|r| r.dpos_m > 1e4));
+    let scale = if km { 1e-3 } else { 1.0 };
+    let mut dpos = series(|r| r.dpos_m);
+    for s in &mut dpos {
+        for p in &mut s.points {
+            p.1 *= scale;
+        }
+    }
+    let lat = Panel {
+        y_label: "latitude error δL (arcmin)".into(),
+        series: series(|r| r.dlat_arcmin),
+    };
+    let lon = Panel {
+        y_label: "longitude error δλ (arcmin)".into(),
+        series: dlon,
+    };
+    let pos = Panel {
+        y_label: format!("position error δp ({})", if km { "km" } else { "m" }),
+        series: dpos,
+    };
+    let log = Panel {
+        y_label: "position error δp (m, log)".into(),
+        series: series(|r| r.dpos_m),
+    };
+    draw_mixed(
         &dir.join(file),
         title,
-        &[
-            Panel {
-                y_label: "δL (arcmin)".into(),
-                series: series(|r| r.dlat_arcmin),
-            },
-            Panel {
-                y_label: "δλ (arcmin)".into(),
-                series: series(|r| r.dlon_arcmin),
-            },
-            Panel {
-                y_label: "δp (m)".into(),
-                series: series(|r| r.dpos_m),
-            },
-        ],
+        &[(&lat, false), (&lon, false), (&pos, false), (&log, true)],
     )
 }
 
@@ -289,17 +314,23 @@ pub fn run_paper(out: &Path, hours: f64, quiet: bool) -> Result<String, String> 
         })?;
     let mut results = results.into_inner().map_err(|e| e.to_string())?;
     results.sort_by_key(|(i, _, _)| *i);
-    let pick = |names: &[&str]| -> Vec<(String, Vec<Row>)> {
+    let pick = |names: &[&str]| -> Vec<(String, Vec<Row>, f64)> {
         results
             .iter()
             .filter(|(_, r, _)| names.contains(&r.name.as_str()))
-            .map(|(_, r, rows)| (r.name.clone(), rows.clone()))
+            .map(|(_, r, rows)| {
+                (
+                    r.name.clone(),
+                    rows.clone(),
+                    r.predicted_dlon_arcmin / hours,
+                )
+            })
             .collect()
     };
     group_plot(
         out,
         "paper-figs-5-16-drift-and-bias.png",
-        "§3.1–3.3: no rotation, z axis, optimal axes (drift 0.005 deg/h, bias 50 ug)",
+        "§3.1–3.3: no rotation, z axis, optimal axes (drift 0.005 °/h on each axis, or (3, 4, 5) m°/h; bias 50 µg)",
         &pick(&[
             "paper-3.1-no-rotation",
             "paper-3.2-z-axis",
@@ -310,7 +341,7 @@ pub fn run_paper(out: &Path, hours: f64, quiet: bool) -> Result<String, String> 
     group_plot(
         out,
         "paper-figs-17-22-scale-factor.png",
-        "§3.4: gyro scale factor 5 ppm: no rotation, continuous and reversing at 1 deg/s",
+        "§3.4: gyro scale factor 5 ppm: no rotation, continuous and reversing at 1 °/s",
         &pick(&[
             "paper-3.4-sf-no-rotation",
             "paper-3.4-sf-continuous",

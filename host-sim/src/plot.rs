@@ -15,9 +15,19 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
 }
 
+impl Series {
+    /// A prediction: drawn dashed in the colour of the measured series it follows.
+    pub fn is_prediction(&self) -> bool {
+        self.label.ends_with(PREDICTION_SUFFIX)
+    }
+}
+
+/// The label ending that marks a prediction.
+pub const PREDICTION_SUFFIX: &str = " (first order)";
+
 /// One panel: a y label and its lines.
 pub struct Panel {
-    /// Y-axis label with unit.
+    /// Y-axis label: the quantity and its unit.
     pub y_label: String,
     /// Lines.
     pub series: Vec<Series>,
@@ -54,69 +64,165 @@ pub fn draw(path: &Path, title: &str, panels: &[Panel]) -> Result<(), String> {
 
 /// [`draw`] with another x label.
 pub fn draw_x(path: &Path, title: &str, x_label: &str, panels: &[Panel]) -> Result<(), String> {
+    let refs: Vec<(&Panel, bool)> = panels.iter().map(|p| (p, false)).collect();
+    draw_panels(path, title, x_label, &refs)
+}
+
+/// [`draw`] with some panels on a log axis (`true`): |value|, so that errors orders of
+/// magnitude apart are read side by side; values below 1e-6 of the largest sit at that floor.
+pub fn draw_mixed(path: &Path, title: &str, panels: &[(&Panel, bool)]) -> Result<(), String> {
+    draw_panels(path, title, "time (h)", panels)
+}
+
+/// The x and y ranges of `p`'s finite points (a default box when there are none).
+fn ranges(p: &Panel, log: bool) -> (f64, f64, f64, f64) {
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for &(x, y) in p.series.iter().flat_map(|s| s.points.iter()) {
+        let y = if log { y.abs() } else { y };
+        if x.is_finite() && y.is_finite() {
+            x0 = x0.min(x);
+            x1 = x1.max(x);
+            y0 = y0.min(y);
+            y1 = y1.max(y);
+        }
+    }
+    if x0 > x1 {
+        (x0, x1, y0, y1) = (0.0, 1.0, -1.0, 1.0);
+    }
+    if x1 <= x0 {
+        x1 = x0 + 1.0;
+    }
+    if log {
+        let top = if y1 > 0.0 { y1 * 2.0 } else { 1.0 };
+        return (x0, x1, (top * 1e-6).max(y0.max(f64::MIN_POSITIVE)), top);
+    }
+    let pad = ((y1 - y0) * 0.05)
+        .max(1e-12 * y1.abs().max(y0.abs()))
+        .max(1e-300);
+    let (y0, y1) = if y1 - y0 <= 0.0 {
+        (y0 - 1.0, y1 + 1.0)
+    } else {
+        (y0 - pad, y1 + pad)
+    };
+    (x0, x1, y0, y1)
+}
+
+/// The colour of each series: predictions take the colour of the measured series they
+/// follow (matched by label), the others the palette in order.
+fn colours(p: &Panel) -> Vec<RGBColor> {
+    let mut next = 0;
+    let mut out: Vec<RGBColor> = Vec::new();
+    for (i, s) in p.series.iter().enumerate() {
+        let base = s.label.trim_end_matches(PREDICTION_SUFFIX);
+        let matched = s
+            .is_prediction()
+            .then(|| {
+                p.series
+                    .iter()
+                    .position(|o| !o.is_prediction() && o.label == base)
+            })
+            .flatten()
+            .and_then(|j| out.get(j).copied().filter(|_| j < i));
+        out.push(matched.unwrap_or_else(|| {
+            let c = COLOURS[next % COLOURS.len()];
+            next += 1;
+            c
+        }));
+    }
+    out
+}
+
+/// Width of the legend column to the right of each panel (px).
+const LEGEND_PX: u32 = 250;
+
+fn draw_panels(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    panels: &[(&Panel, bool)],
+) -> Result<(), String> {
     let tmp = path.with_extension("tmp.png");
     {
         let h = 260 * panels.len().max(1) as u32 + 40;
-        let root = BitMapBackend::new(&tmp, (1000, h)).into_drawing_area();
+        let w = 1000 + LEGEND_PX;
+        let root = BitMapBackend::new(&tmp, (w, h)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
         let root = root
             .titled(title, ("sans-serif", 22))
             .map_err(|e| e.to_string())?;
         let areas = root.split_evenly((panels.len().max(1), 1));
-        for (area, p) in areas.iter().zip(panels) {
-            let pts = p.series.iter().flat_map(|s| s.points.iter());
-            let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-            for &(x, y) in pts {
-                if x.is_finite() && y.is_finite() {
-                    x0 = x0.min(x);
-                    x1 = x1.max(x);
-                    y0 = y0.min(y);
-                    y1 = y1.max(y);
+        for (area, &(p, log)) in areas.iter().zip(panels) {
+            // The legend beside the data, never over it.
+            let (plot_area, legend_area) = area.split_horizontally(1000);
+            let colour = colours(p);
+            let (x0, x1, y0, y1) = ranges(p, log);
+            if log {
+                let mut chart = ChartBuilder::on(&plot_area)
+                    .margin(12)
+                    .x_label_area_size(36)
+                    .y_label_area_size(90)
+                    .build_cartesian_2d(x0..x1, (y0..y1).log_scale())
+                    .map_err(|e| e.to_string())?;
+                chart
+                    .configure_mesh()
+                    .x_desc(x_label)
+                    .y_desc(p.y_label.as_str())
+                    .y_label_formatter(&|v| format!("{v:.0e}"))
+                    .draw()
+                    .map_err(|e| e.to_string())?;
+                for (s, c) in p.series.iter().zip(&colour) {
+                    let pts = s.points.iter().map(|&(x, y)| (x, y.abs().max(y0)));
+                    if s.is_prediction() {
+                        chart
+                            .draw_series(DashedLineSeries::new(pts, 8, 6, c.stroke_width(1)))
+                            .map_err(|e| e.to_string())?;
+                    } else {
+                        chart
+                            .draw_series(LineSeries::new(pts, c.stroke_width(2)))
+                            .map_err(|e| e.to_string())?;
+                    }
+                }
+            } else {
+                let mut chart = ChartBuilder::on(&plot_area)
+                    .margin(12)
+                    .x_label_area_size(36)
+                    .y_label_area_size(90)
+                    .build_cartesian_2d(x0..x1, y0..y1)
+                    .map_err(|e| e.to_string())?;
+                chart
+                    .configure_mesh()
+                    .x_desc(x_label)
+                    .y_desc(p.y_label.as_str())
+                    .y_label_formatter(&|v| tick_label(*v, y1 - y0))
+                    .draw()
+                    .map_err(|e| e.to_string())?;
+                for (s, c) in p.series.iter().zip(&colour) {
+                    let pts = s.points.iter().copied();
+                    if s.is_prediction() {
+                        chart
+                            .draw_series(DashedLineSeries::new(pts, 8, 6, c.stroke_width(1)))
+                            .map_err(|e| e.to_string())?;
+                    } else {
+                        chart
+                            .draw_series(LineSeries::new(pts, c.stroke_width(2)))
+                            .map_err(|e| e.to_string())?;
+                    }
                 }
             }
-            if x0 > x1 {
-                (x0, x1, y0, y1) = (0.0, 1.0, -1.0, 1.0);
+            for (i, (s, c)) in p.series.iter().zip(&colour).enumerate() {
+                let y = 24 + 20 * i as i32;
+                let style = c.stroke_width(if s.is_prediction() { 1 } else { 2 });
+                legend_area
+                    .draw(&PathElement::new(vec![(4, y), (26, y)], style))
+                    .map_err(|e| e.to_string())?;
+                legend_area
+                    .draw(&Text::new(
+                        s.label.clone(),
+                        (32, y - 7),
+                        ("sans-serif", 13).into_font().color(&BLACK),
+                    ))
+                    .map_err(|e| e.to_string())?;
             }
-            if x1 <= x0 {
-                x1 = x0 + 1.0;
-            }
-            let pad = ((y1 - y0) * 0.05)
-                .max(1e-12 * y1.abs().max(y0.abs()))
-                .max(1e-300);
-            let (y0, y1) = if y1 - y0 <= 0.0 {
-                (y0 - 1.0, y1 + 1.0)
-            } else {
-                (y0 - pad, y1 + pad)
-            };
-            let mut chart = ChartBuilder::on(area)
-                .margin(12)
-                .x_label_area_size(36)
-                .y_label_area_size(90)
-                .build_cartesian_2d(x0..x1, y0..y1)
-                .map_err(|e| e.to_string())?;
-            chart
-                .configure_mesh()
-                .x_desc(x_label)
-                .y_desc(p.y_label.as_str())
-                .y_label_formatter(&|v| tick_label(*v, y1 - y0))
-                .draw()
-                .map_err(|e| e.to_string())?;
-            for (i, s) in p.series.iter().enumerate() {
-                let c = COLOURS[i % COLOURS.len()];
-                chart
-                    .draw_series(LineSeries::new(s.points.iter().copied(), c.stroke_width(2)))
-                    .map_err(|e| e.to_string())?
-                    .label(s.label.as_str())
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2))
-                    });
-            }
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .draw()
-                .map_err(|e| e.to_string())?;
         }
         root.present().map_err(|e| e.to_string())?;
     }
@@ -140,16 +246,22 @@ pub fn run_plots(dir: &Path, name: &str, rows: &[Row]) -> Result<(), String> {
         &dir.join("position.png"),
         &format!("{name}: position error"),
         &[
-            one("δL (arcmin)", series(rows, "latitude", |r| r.dlat_arcmin)),
-            one("δλ (arcmin)", series(rows, "longitude", |r| r.dlon_arcmin)),
-            one("δp (m)", series(rows, "position", |r| r.dpos_m)),
+            one(
+                "latitude error δL (arcmin)",
+                series(rows, "latitude", |r| r.dlat_arcmin),
+            ),
+            one(
+                "longitude error δλ (arcmin)",
+                series(rows, "longitude", |r| r.dlon_arcmin),
+            ),
+            position_panel(rows.iter().map(|r| (r.t_s / 3600.0, r.dpos_m)), "position"),
         ],
     )?;
     draw(
         &dir.join("attitude.png"),
         &format!("{name}: body attitude error"),
         &[Panel {
-            y_label: "arcsec".to_string(),
+            y_label: "body attitude error (arcsec)".to_string(),
             series: vec![
                 series(rows, "pitch", |r| r.dpitch_arcsec),
                 series(rows, "roll", |r| r.droll_arcsec),
@@ -161,7 +273,7 @@ pub fn run_plots(dir: &Path, name: &str, rows: &[Row]) -> Result<(), String> {
         &dir.join("velocity.png"),
         &format!("{name}: velocity error"),
         &[Panel {
-            y_label: "m/s".to_string(),
+            y_label: "velocity error (m/s)".to_string(),
             series: vec![
                 series(rows, "east", |r| r.dve_m_per_s),
                 series(rows, "north", |r| r.dvn_m_per_s),
@@ -169,4 +281,20 @@ pub fn run_plots(dir: &Path, name: &str, rows: &[Row]) -> Result<(), String> {
             ],
         }],
     )
+}
+
+/// The horizontal position error panel: in km when it exceeds 10 km, else in m.
+pub fn position_panel(points: impl Iterator<Item = (f64, f64)> + Clone, label: &str) -> Panel {
+    let km = points.clone().any(|(_, m)| m > 1e4);
+    let scale = if km { 1e-3 } else { 1.0 };
+    Panel {
+        y_label: format!(
+            "horizontal position error δp ({})",
+            if km { "km" } else { "m" }
+        ),
+        series: vec![Series {
+            label: label.to_string(),
+            points: points.map(|(t, m)| (t, m * scale)).collect(),
+        }],
+    }
 }
