@@ -23,10 +23,7 @@ use crate::plot::{draw_x, Panel, Series};
 use crate::scenario::{AlignSetup, Scenario};
 use crate::truth::BodyTruth;
 
-/// µg in m/s².
-const UG: f64 = 9.80665e-6;
-/// °/h in rad/s.
-const DEG_PER_H: f64 = core::f64::consts::PI / 180.0 / 3600.0;
+use crate::units::{DEG_PER_H, UG};
 
 /// The filter's evolution model of one triad's constant error, from the scenario's spec.
 fn bias_model(t: &TriadErrors) -> BiasModel {

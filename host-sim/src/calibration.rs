@@ -20,9 +20,7 @@ use serde::Deserialize;
 use crate::scenario::resolve::{diag, off_diag};
 use crate::scenario::ScenarioError;
 
-const DEG_PER_H: f64 = core::f64::consts::PI / 180.0 / 3600.0;
-const ARCSEC: f64 = core::f64::consts::PI / 180.0 / 3600.0;
-const UG: f64 = 9.80665e-6;
+use crate::units::{ARCSEC, DEG_PER_H, UG};
 
 /// `[gyro]` of a calibration file.
 #[derive(Clone, Debug, Default, Deserialize, PartialEq)]

@@ -2,17 +2,12 @@
 //! residual of each sensor error for every preset scheme about it, from the core's
 //! modulation analysis.
 
-use core::f64::consts::PI;
-
 use nalgebra::{Matrix3, Vector3};
 use rins_core::modulation::{optimal_axis, OptimalAxis, Residuals, SensorErrors};
 use rins_core::turntable::Schedule;
 use serde::Serialize;
 
-const DEG: f64 = PI / 180.0;
-const DEG_PER_H: f64 = DEG / 3600.0;
-const UG: f64 = 9.80665e-6;
-const ARCSEC: f64 = DEG / 3600.0;
+use crate::units::{ARCSEC, DEG, DEG_PER_H, UG};
 
 /// The residual of one scheme.
 #[derive(Clone, Debug, PartialEq, Serialize)]

@@ -29,3 +29,4 @@ pub mod static_run;
 pub mod table;
 pub mod telemetry;
 pub mod truth;
+pub mod units;

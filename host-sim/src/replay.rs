@@ -25,10 +25,7 @@ use crate::log::{self, LogError, LogFormat, LogHeader, LogReader, LogRecord};
 use crate::run::{Counters, PositionErrors, Recorder, RecorderOutputs, Row};
 use crate::scenario::Scenario;
 
-/// µg in m/s².
-const UG: f64 = 9.80665e-6;
-/// °/h in rad/s.
-const DEG_PER_H: f64 = core::f64::consts::PI / 180.0 / 3600.0;
+use crate::units::{DEG_PER_H, UG};
 /// At most this many refused records are listed in the summary (all are counted).
 const ERRORS_LISTED: usize = 20;
 

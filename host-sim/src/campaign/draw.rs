@@ -2,8 +2,6 @@
 //! from a ChaCha8 stream keyed by the campaign seed and numbered by i. Nothing else enters:
 //! the same (seed, i) gives the same run whatever the thread, shard or order.
 
-use core::f64::consts::PI;
-
 use nalgebra::Vector3;
 use rand::{Rng, RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -45,8 +43,7 @@ pub fn draw(c: &Campaign, index: u64) -> Draw {
 /// loader converts `[gyro] drift_deg_per_h` and `[accel] bias_ug` (so a draw equal to the
 /// base's values gives the base's run, bit for bit).
 pub fn scenario(c: &Campaign, d: &Draw) -> Scenario {
-    let deg_per_h = (PI / 180.0) / 3600.0;
-    let ug = 9.80665e-6;
+    let (deg_per_h, ug) = (crate::units::DEG_PER_H, crate::units::UG);
     let mut sc = c.base.clone();
     sc.file.gyro.drift_deg_per_h = d.drift_deg_per_h;
     sc.file.accel.bias_ug = d.bias_ug;

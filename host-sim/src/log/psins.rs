@@ -32,8 +32,7 @@ use super::error::{excerpt, LogError, LogErrorKind as K, Place};
 use super::header::RecordCheck;
 use super::{LogHeader, LogReader, LogRecord, LogWriter};
 
-/// One arcsecond (rad).
-pub const ARCSEC: f64 = core::f64::consts::PI / 180.0 / 3600.0;
+pub use crate::units::ARCSEC;
 /// The toolbox's standard gravity g0 (m/s²), the `g` the writer states.
 pub const G0: f64 = 9.780_326_771_4;
 

@@ -1,7 +1,5 @@
 //! Validation and resolution of a parsed file into the simulation's inputs (SI units).
 
-use core::f64::consts::PI;
-
 use nalgebra::{Matrix3, Vector3};
 use rins_core::attitude::Euler;
 use rins_core::strapdown::Vertical;
@@ -13,9 +11,7 @@ use crate::imu::{ImuErrors, TriadErrors};
 use crate::table::ScriptedFault;
 use crate::truth::{Motion, ShipMotion, Trajectory};
 
-const DEG: f64 = PI / 180.0;
-const ARCSEC: f64 = DEG / 3600.0;
-const UG: f64 = 9.80665e-6;
+use crate::units::{ARCSEC, DEG, UG};
 
 /// The turntable part of a scenario.
 #[derive(Clone, Debug, PartialEq)]
@@ -191,7 +187,7 @@ fn gyro_errors(g: &Gyro, ctx: &Ctx) -> Result<TriadErrors, ScenarioError> {
         "quantisation_arcsec",
         "must be finite and ≥ 0",
     )?;
-    let deg_per_h = DEG / 3600.0;
+    let deg_per_h = crate::units::DEG_PER_H;
     Ok(TriadErrors {
         bias: Vector3::from(g.drift_deg_per_h) * deg_per_h,
         matrix: diag(g.scale_factor_ppm, 1e-6) + off_diag(g.misalignment_arcsec, ARCSEC),
