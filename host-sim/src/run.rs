@@ -226,6 +226,7 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
         moving,
         needs_height,
         truth0,
+        truth_now: truth0,
         time_offset_s: 0.0,
         rm,
         rn_cos,
@@ -471,6 +472,8 @@ pub(crate) struct Recorder<'a> {
     moving: bool,
     needs_height: bool,
     truth0: BodyTruth,
+    /// The truth at the last update (a static body's: `truth0`).
+    truth_now: BodyTruth,
     /// The truth's time at the loop's time 0 (s): 0 for a run, a replay's window start.
     time_offset_s: f64,
     /// Radii at the true latitude for the position error (re-evaluated when moving).
@@ -505,14 +508,19 @@ impl Recorder<'_> {
     /// The truth at `time_s` (the radii follow a moving body).
     #[inline]
     pub(crate) fn truth_at(&mut self, time_s: f64) -> BodyTruth {
+        self.move_truth_to(time_s);
+        self.truth_now
+    }
+
+    /// Brings `truth_now` (and the radii) to `time_s`: a static body's stays the truth at 0.
+    #[inline]
+    fn move_truth_to(&mut self, time_s: f64) {
         if self.moving {
             let t = self.sc.trajectory.at(time_s + self.time_offset_s);
             let r = radii_m(t.lat_rad.sin());
             self.rm = r.meridian_m;
             self.rn_cos = r.prime_vertical_m * t.lat_rad.cos();
-            t
-        } else {
-            self.truth0
+            self.truth_now = t;
         }
     }
 
@@ -521,8 +529,10 @@ impl Recorder<'_> {
     #[inline]
     pub(crate) fn updated(&mut self, ins: &Ins, is_last: bool) -> Option<f64> {
         let time_s = ins.time_s();
-        let truth = self.truth_at(time_s);
-        let e = position_errors(ins.nav(), &truth, self.rm, self.rn_cos);
+        // Read in place, not copied out: a static body's truth is the same every update.
+        self.move_truth_to(time_s);
+        let truth = &self.truth_now;
+        let e = position_errors(ins.nav(), truth, self.rm, self.rn_cos);
         if self.track_max {
             let m = &mut *self.max_abs;
             m.dlat_arcmin = m.dlat_arcmin.max(e.dlat_arcmin.abs());
@@ -530,7 +540,7 @@ impl Recorder<'_> {
             m.dpos_m = m.dpos_m.max(e.dpos_m);
         }
         if time_s >= self.next_row_s - 0.5 * self.dt || is_last {
-            self.rows.push(row(&ins.solution(), &truth, &e));
+            self.rows.push(row(&ins.solution(), truth, &e));
             self.next_row_s += self.csv_interval_s;
         }
         *self.last = Some((ins.updates(), e));
@@ -592,6 +602,7 @@ impl<'a> Recorder<'a> {
             moving: !sc.trajectory.is_static(),
             needs_height: !matches!(sc.vertical, Vertical::Free),
             truth0,
+            truth_now: truth0,
             time_offset_s,
             rm: r0.meridian_m,
             rn_cos: r0.prime_vertical_m * truth0.lat_rad.cos(),

@@ -109,6 +109,10 @@ pub struct SimTable {
     tau_s: f64,
     faults: Vec<ScriptedFault>,
     driver_fault: bool,
+    /// What [`MotorDriver::encoder_angle_rad`] last answered, while the table has not moved
+    /// since: the controller's read at a tick's start is at the instant of the loop's read at
+    /// the previous sample's end. Cleared by everything that moves the table or its clock.
+    last_read: Option<Result<f64, BusError>>,
 }
 
 /// Error of a simulated bus call (the dead encoder).
@@ -136,6 +140,7 @@ impl SimTable {
             tau_s: 0.0,
             faults,
             driver_fault: false,
+            last_read: None,
             p,
         }
     }
@@ -176,12 +181,14 @@ impl SimTable {
     /// there); [`Self::advance`] ends the tick.
     #[inline]
     pub fn set_time_in_tick(&mut self, tau_s: f64) {
+        self.last_read = None;
         self.tau_s = tau_s;
     }
 
     /// Ends the tick: the table moves along [`Self::motion`] for `dt_s`.
     #[inline]
     pub fn advance(&mut self) {
+        self.last_read = None;
         self.tau_s = 0.0;
         let (a, h) = (self.motion.accel_rad_per_s2, self.p.dt_s);
         // Kept in [0, 2π): an unbounded angle would lose the low bits of each step (at 72 h
@@ -227,6 +234,22 @@ impl SimTable {
         a
     }
 
+    /// The encoder as the bus answers it now: the reading with the scripted faults.
+    #[inline]
+    fn read_encoder(&self) -> Result<f64, BusError> {
+        if self
+            .active(|f| matches!(f, ScriptedFault::DeadEncoder { .. }))
+            .is_some()
+        {
+            return Err(BusError);
+        }
+        let jump = match self.active(|f| matches!(f, ScriptedFault::EncoderJump { .. })) {
+            Some(ScriptedFault::EncoderJump { by_deg, .. }) => by_deg.to_radians(),
+            _ => 0.0,
+        };
+        Ok(wrap_two_pi(self.encoder_reading_rad() + jump))
+    }
+
     fn servo_accel(&self, target: f64, target_rate: f64) -> f64 {
         let ff = match self.last_cmd_rate {
             Some(prev) => (target_rate - prev) * self.inv_dt,
@@ -251,6 +274,7 @@ impl MotorDriver for SimTable {
 
     #[inline]
     fn command(&mut self, cmd: TableCommand) -> Result<(), BusError> {
+        self.last_read = None;
         if let Some(ScriptedFault::Runaway { rate_deg_per_s, .. }) =
             self.active(|f| matches!(f, ScriptedFault::Runaway { .. }))
         {
@@ -303,17 +327,12 @@ impl MotorDriver for SimTable {
 
     #[inline]
     fn encoder_angle_rad(&mut self) -> Result<f64, BusError> {
-        if self
-            .active(|f| matches!(f, ScriptedFault::DeadEncoder { .. }))
-            .is_some()
-        {
-            return Err(BusError);
+        if let Some(read) = self.last_read {
+            return read;
         }
-        let jump = match self.active(|f| matches!(f, ScriptedFault::EncoderJump { .. })) {
-            Some(ScriptedFault::EncoderJump { by_deg, .. }) => by_deg.to_radians(),
-            _ => 0.0,
-        };
-        Ok(wrap_two_pi(self.encoder_reading_rad() + jump))
+        let read = self.read_encoder();
+        self.last_read = Some(read);
+        read
     }
 
     #[inline]
@@ -331,5 +350,76 @@ impl MotorDriver for SimTable {
             },
             enabled: !self.driver_fault,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn table(faults: Vec<ScriptedFault>) -> SimTable {
+        SimTable::new(
+            TableParams {
+                dt_s: 0.02,
+                max_rate_rad_per_s: 1.0,
+                max_accel_rad_per_s2: 10.0,
+                bandwidth_hz: 5.0,
+                encoder_bits: 20,
+                encoder_error_rad: 0.0,
+                start_angle_rad: 0.3,
+            },
+            faults,
+        )
+    }
+
+    #[test]
+    fn a_kept_reading_is_what_the_encoder_reads_now() {
+        // The encoder's answer is kept between reads while the table and its clock stand
+        // still. Every read must equal the uncached one at that instant, through commands,
+        // readings inside a tick, tick ends and a fault that starts at a tick end: a cache
+        // not cleared by any of them would hand back the angle of a table that has moved.
+        let faults = vec![ScriptedFault::EncoderJump {
+            at_s: 0.1,
+            by_deg: 2.0,
+        }];
+        let mut t = table(faults);
+        let mut distinct = 0;
+        let mut last = None;
+        for k in 0..10 {
+            let cmd = TableCommand::Rate {
+                rate_rad_per_s: 0.5,
+                accel_rad_per_s2: 0.0,
+            };
+            for stage in 0..4 {
+                match stage {
+                    0 => {}
+                    1 => t.command(cmd).unwrap(),
+                    2 => t.set_time_in_tick(0.01),
+                    _ => t.advance(),
+                }
+                let got = t.encoder_angle_rad();
+                assert_eq!(got, t.read_encoder(), "tick {k}, stage {stage}");
+                assert_eq!(got, t.encoder_angle_rad(), "a second read, tick {k}");
+                if last != Some(got) {
+                    distinct += 1;
+                }
+                last = Some(got);
+            }
+        }
+        // The table turned: the readings changed at the tick's middle and end (not at the
+        // command, which does not move it).
+        assert!(distinct >= 19, "{distinct} distinct readings");
+        let jumped = t.encoder_angle_rad().unwrap() - t.encoder_reading_rad();
+        assert!((jumped - 2f64.to_radians()).abs() < 1e-9, "jump {jumped}");
+    }
+
+    #[test]
+    fn a_dead_encoder_is_read_dead_from_its_tick_on() {
+        let mut t = table(vec![ScriptedFault::DeadEncoder { at_s: 0.04 }]);
+        assert!(t.encoder_angle_rad().is_ok());
+        t.advance();
+        assert!(t.encoder_angle_rad().is_ok());
+        t.advance();
+        assert_eq!(t.encoder_angle_rad(), Err(BusError));
     }
 }

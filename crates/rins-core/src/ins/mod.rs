@@ -330,8 +330,12 @@ impl Ins {
         let same = self
             .prev_sample
             .is_some_and(|(th, _)| th == *dtheta && self.prev_raw_dvel == sample.dvel_m_per_s);
+        if !same {
+            // The common case: the table's turn is needed only for a repeated sample.
+            return Ok(());
+        }
         let turn = crate::turntable::angle::wrap_pi(table_angle_rad - self.table_angle_rad);
-        if same && libm::fabs(turn) > 1e-7 {
+        if libm::fabs(turn) > 1e-7 {
             return Err(InsError::FrozenData {
                 table_turn_rad: turn,
             });
