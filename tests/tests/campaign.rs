@@ -276,10 +276,16 @@ fn bad_campaign_input_is_refused_naming_file_line_and_key() {
     };
     let cases = [
         (
+            good.replace("seed = 1\n", "seed = 1\ngrids = 3\n"),
+            5,
+            "grids",
+            "unknown field",
+        ),
+        (
             good.replace("seed = 1\n", "seed = 1\ngrid = 3\n"),
             5,
             "grid",
-            "unknown field",
+            "invalid type",
         ),
         (
             good.replace("bias_ug", "scale_ppm = [1.0, 1.0, 1.0]\nbias_ug"),

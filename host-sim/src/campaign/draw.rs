@@ -1,6 +1,7 @@
 //! Run i's constants: the base's drift and bias + N(0, σ²) per axis, and its noise seed, all
 //! from a ChaCha8 stream keyed by the campaign seed and numbered by i. Nothing else enters:
-//! the same (seed, i) gives the same run whatever the thread, shard or order.
+//! the same (seed, i) gives the same run whatever the thread, shard or order, and run i
+//! draws the same at every grid point.
 
 use nalgebra::Vector3;
 use rand::{Rng, RngCore, SeedableRng};
@@ -43,8 +44,13 @@ pub fn draw(c: &Campaign, index: u64) -> Draw {
 /// loader converts `[gyro] drift_deg_per_h` and `[accel] bias_ug` (so a draw equal to the
 /// base's values gives the base's run, bit for bit).
 pub fn scenario(c: &Campaign, d: &Draw) -> Scenario {
+    scenario_at(c, 0, d)
+}
+
+/// [`scenario`] at grid point `point` (its table; the sensors are the base's at every point).
+pub fn scenario_at(c: &Campaign, point: usize, d: &Draw) -> Scenario {
     let (deg_per_h, ug) = (crate::units::DEG_PER_H, crate::units::UG);
-    let mut sc = c.base.clone();
+    let mut sc = c.points.get(point).map_or(&c.base, |p| &p.scenario).clone();
     sc.file.gyro.drift_deg_per_h = d.drift_deg_per_h;
     sc.file.accel.bias_ug = d.bias_ug;
     sc.file.seed = d.noise_seed;

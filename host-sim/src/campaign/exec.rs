@@ -8,7 +8,7 @@ use std::time::Instant;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
-use super::draw::{draw, scenario};
+use super::draw::{draw, scenario_at};
 use super::error::CampaignError;
 use super::manifest;
 use super::merge::{merge, CampaignJson, Invocation};
@@ -16,7 +16,8 @@ use super::record::{self, Record};
 use super::spec::Campaign;
 use crate::output::write_atomic;
 
-/// Shard `index` of `count`: the runs i with i mod count = index.
+/// Shard `index` of `count`: the jobs j (run i of grid point p is j = p·runs + i) with
+/// j mod count = index.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Shard {
     /// I, 0 … count − 1.
@@ -89,9 +90,7 @@ pub fn run(
     let runs_dir = dir.join("runs");
     fs::create_dir_all(&runs_dir).map_err(|e| CampaignError::io(&runs_dir, &e))?;
     manifest::write(dir, c)?;
-    let mine: Vec<u64> = (0..c.file.runs)
-        .filter(|i| i % s.count == s.index)
-        .collect();
+    let mine: Vec<u64> = (0..c.jobs()).filter(|i| i % s.count == s.index).collect();
     let mut todo = Vec::with_capacity(mine.len());
     for &i in &mine {
         if !done(dir, c, i)? {
@@ -100,12 +99,14 @@ pub fn run(
     }
     let pb = bar(quiet, todo.len() as u64, &c.label);
     todo.par_iter().try_for_each(|&i| {
-        let d = draw(c, i);
-        let out =
-            crate::run::run(&scenario(c, &d), &mut |_, _| {}).map_err(|e| CampaignError::Run {
+        let (point, run) = c.job(i);
+        let d = draw(c, run);
+        let out = crate::run::run(&scenario_at(c, point, &d), &mut |_, _| {}).map_err(|e| {
+            CampaignError::Run {
                 index: i,
                 message: e.to_string(),
-            })?;
+            }
+        })?;
         let f = &out.summary.final_;
         let rec = Record {
             fingerprint: c.fingerprint,

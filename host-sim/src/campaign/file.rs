@@ -1,7 +1,9 @@
-//! The campaign file as written (TOML, serde): exactly the keys of the campaign's fixed
-//! interface (README, "Campaigns"). Unknown keys are refused.
+//! The campaign file as written (TOML, serde): the keys of the campaign's fixed interface
+//! (README, "Campaigns") and the optional `[grid]`. Unknown keys are refused.
 
 use serde::{Deserialize, Serialize};
+
+use crate::scenario::file::SchemeName;
 
 /// The whole file.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
@@ -18,7 +20,37 @@ pub struct CampaignFile {
     pub seed: u64,
     /// σ of the constant errors drawn per run.
     pub sigma: Sigma,
+    /// Optional grid over the table's scheme, rate, dwell and axis: the Monte-Carlo block is
+    /// run at every point of it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub grid: Option<Grid>,
 }
+
+/// `[grid]`: the points are every combination of the lists given (a list not given keeps the
+/// base's value), in the order scheme, rate, dwell, axis, the last varying fastest. Run i
+/// draws the same constants and noise seed at every point, so points differ by the table
+/// alone (common random numbers: the differences between schemes are not buried under the
+/// spread between draws).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Grid {
+    /// Rotation schemes (the scenario's `table.scheme` names).
+    pub scheme: Option<Vec<SchemeName>>,
+    /// Table rates (deg/s).
+    pub rate_deg_per_s: Option<Vec<f64>>,
+    /// Dwells at each indexed position (s).
+    pub dwell_s: Option<Vec<f64>>,
+    /// Table axes in b (each normalised, as `table.axis`).
+    pub axis: Option<Vec<[f64; 3]>>,
+    /// Instead of `axis`: this many axes spread near-uniformly over the upper hemisphere
+    /// (z ≥ 0; an axis and its opposite modulate alike), see [`super::grid::hemisphere`].
+    pub axis_count: Option<u32>,
+    /// Most points the grid may expand to (default [`DEFAULT_MAX_POINTS`]).
+    pub max_points: Option<u64>,
+}
+
+/// The grid's default limit on points.
+pub const DEFAULT_MAX_POINTS: u64 = 1000;
 
 /// `[sigma]`: each run's constants are the base's values + N(0, σ²), per axis (sensor frame s).
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
@@ -30,5 +62,5 @@ pub struct Sigma {
     pub bias_ug: [f64; 3],
 }
 
-/// Most runs in one campaign: record names have six digits.
+/// Most runs in one campaign, over all its grid points: record names have six digits.
 pub const MAX_RUNS: u64 = 1_000_000;

@@ -27,6 +27,41 @@ pub struct Manifest {
     pub fingerprint: u64,
     /// Size of a record.
     pub record_bytes: usize,
+    /// The grid's points, in job order (run i of point p is record p·runs + i); empty in a
+    /// manifest written before grids, which has the one point `label`.
+    #[serde(default)]
+    pub points: Vec<PointInfo>,
+}
+
+/// What a grid point sets (the table), as `merge` reports it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PointInfo {
+    /// `base [key=value …]`.
+    pub label: String,
+    /// Rotation scheme (the scenario's `table.scheme` name).
+    pub scheme: String,
+    /// Table rate (deg/s).
+    pub rate_deg_per_s: f64,
+    /// Dwell (s).
+    pub dwell_s: f64,
+    /// Table axis in b (unit).
+    pub axis_b: [f64; 3],
+}
+
+impl Manifest {
+    /// The points (one named `label` for a manifest without them).
+    pub fn point_labels(&self) -> Vec<String> {
+        if self.points.is_empty() {
+            vec![self.label.clone()]
+        } else {
+            self.points.iter().map(|p| p.label.clone()).collect()
+        }
+    }
+
+    /// Every record the campaign has: points × runs.
+    pub fn jobs(&self) -> u64 {
+        self.points.len().max(1) as u64 * self.campaign.runs
+    }
 }
 
 impl Manifest {
@@ -39,6 +74,20 @@ impl Manifest {
             duration_h: c.base.duration_s / 3600.0,
             fingerprint: c.fingerprint,
             record_bytes: RECORD_BYTES,
+            points: c
+                .points
+                .iter()
+                .map(|p| PointInfo {
+                    label: p.label.clone(),
+                    scheme: serde_json::to_string(&p.scheme)
+                        .unwrap_or_default()
+                        .trim_matches('"')
+                        .to_string(),
+                    rate_deg_per_s: p.rate_deg_per_s,
+                    dwell_s: p.dwell_s,
+                    axis_b: p.axis_b,
+                })
+                .collect(),
         }
     }
 }

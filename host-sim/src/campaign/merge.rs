@@ -11,11 +11,12 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use super::axis_map;
 use super::error::{ranges, CampaignError, MissingShards};
 use super::manifest::{self, Manifest};
 use super::record::{self, Record};
 use super::slurm;
-use super::stats::{final_stats, Point};
+use super::stats::{final_stats, Point, PointTable};
 use crate::output::write_atomic;
 
 /// Wall-clock data: the only part of `campaign.json` that differs between equal campaigns.
@@ -45,7 +46,7 @@ pub struct Invocation {
 /// `campaign.json`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CampaignJson {
-    /// One point (no grid yet).
+    /// One point per grid point, in the grid's order (one without a grid).
     pub points: Vec<Point>,
     /// Wall-clock data.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -54,9 +55,9 @@ pub struct CampaignJson {
 
 /// Reads every record of the campaign in `dir`; `Ok(Err(missing))` when some have none.
 fn records(dir: &Path, m: &Manifest) -> Result<Result<Vec<Record>, Vec<u64>>, CampaignError> {
-    let mut found = Vec::with_capacity(m.campaign.runs as usize);
+    let mut found = Vec::with_capacity(m.jobs() as usize);
     let mut missing = Vec::new();
-    for i in 0..m.campaign.runs {
+    for i in 0..m.jobs() {
         let p = record::path(dir, i);
         match fs::read(&p) {
             Ok(bytes) => match Record::decode(&bytes) {
@@ -81,9 +82,13 @@ fn records(dir: &Path, m: &Manifest) -> Result<Result<Vec<Record>, Vec<u64>>, Ca
 
 fn header(m: &Manifest) -> String {
     let c = &m.campaign;
+    let points = match m.points.len() {
+        0 | 1 => String::new(),
+        n => format!(" at each of {n} grid points"),
+    };
     format!(
-        "# Campaign: {}\n\n{} runs of `{}` over {} h, seed {}; σ drift {:?} °/h, σ bias {:?} µg \
-         per axis (from {}).\n\n",
+        "# Campaign: {}\n\n{} runs{points} of `{}` over {} h, seed {}; σ drift {:?} °/h, σ bias \
+         {:?} µg per axis (from {}).\n\n",
         m.label,
         c.runs,
         c.base,
@@ -97,13 +102,52 @@ fn header(m: &Manifest) -> String {
 
 fn markdown(m: &Manifest, j: &CampaignJson) -> String {
     let mut s = header(m);
-    s.push_str("| final error | mean | σ | CEP50 | CEP95 |\n|---|---|---|---|---|\n");
-    for p in &j.points {
+    match j.points.as_slice() {
+        [p] => {
+            let f = &p.final_;
+            let _ = writeln!(
+                s,
+                "| final error | mean | σ | CEP50 | CEP95 |\n|---|---|---|---|---|\n\
+                 | δL (arcmin) | {:.5} | {:.5} | | |\n| δλ (arcmin) | {:.5} | {:.5} | | |\n\
+                 | δp (m) | {:.1} | {:.1} | {:.1} | {:.1} |",
+                f.dlat_arcmin.mean,
+                f.dlat_arcmin.sigma,
+                f.dlon_arcmin.mean,
+                f.dlon_arcmin.sigma,
+                f.dpos_m.mean,
+                f.dpos_m.sigma,
+                f.dpos_m.cep50,
+                f.dpos_m.cep95
+            );
+        }
+        _ => grid_table(&mut s, j),
+    }
+    if let Some(t) = &j.timing {
+        let _ = writeln!(
+            s,
+            "\nRun time (wall, one thread each): {:.3} s per run, {:.1} s in all.",
+            t.run_wall_s_mean, t.run_wall_s_sum
+        );
+    }
+    s
+}
+
+/// A grid's points, one row each, ranked by CEP95 (the order of the grid kept on ties).
+fn grid_table(s: &mut String, j: &CampaignJson) {
+    let mut rank: Vec<&Point> = j.points.iter().collect();
+    rank.sort_by(|a, b| a.final_.dpos_m.cep95.total_cmp(&b.final_.dpos_m.cep95));
+    s.push_str(
+        "Points ranked by the CEP95 of the final horizontal position error.\n\n\
+         | rank | point | δL mean ± σ (′) | δλ mean ± σ (′) | δp mean ± σ (m) | CEP50 (m) | \
+         CEP95 (m) |\n|---|---|---|---|---|---|---|\n",
+    );
+    for (k, p) in rank.iter().enumerate() {
         let f = &p.final_;
         let _ = writeln!(
             s,
-            "| δL (arcmin) | {:.5} | {:.5} | | |\n| δλ (arcmin) | {:.5} | {:.5} | | |\n\
-             | δp (m) | {:.1} | {:.1} | {:.1} | {:.1} |",
+            "| {} | {} | {:.5} ± {:.5} | {:.5} ± {:.5} | {:.1} ± {:.1} | {:.1} | {:.1} |",
+            k + 1,
+            p.label,
             f.dlat_arcmin.mean,
             f.dlat_arcmin.sigma,
             f.dlon_arcmin.mean,
@@ -114,14 +158,6 @@ fn markdown(m: &Manifest, j: &CampaignJson) -> String {
             f.dpos_m.cep95
         );
     }
-    if let Some(t) = &j.timing {
-        let _ = writeln!(
-            s,
-            "\nRun time (wall, one thread each): {:.3} s per run, {:.1} s in all.",
-            t.run_wall_s_mean, t.run_wall_s_sum
-        );
-    }
-    s
 }
 
 fn write(dir: &Path, name: &str, text: &str) -> Result<(), CampaignError> {
@@ -175,7 +211,7 @@ pub fn merge_sharded(
                 md,
                 "Incomplete: {} of {} runs have no record: {}.",
                 missing.len(),
-                m.campaign.runs,
+                m.jobs(),
                 ranges(&missing, usize::MAX)
             );
             let shards = missing_shards(dir, &m, &missing, of);
@@ -198,25 +234,41 @@ pub fn merge_sharded(
             }
             return Err(CampaignError::Missing {
                 dir: dir.to_path_buf(),
-                runs: m.campaign.runs,
+                runs: m.jobs(),
                 indices: missing,
                 shards,
             });
         }
     };
-    let col = |f: fn(&Record) -> f64| recs.iter().map(f).collect::<Vec<f64>>();
-    let final_ = final_stats(
-        &col(|r| r.dlat_arcmin),
-        &col(|r| r.dlon_arcmin),
-        &col(|r| r.dpos_m),
-    );
+    // Records in job order: point p's runs are the p-th block of `runs`.
+    let runs = m.campaign.runs.max(1) as usize;
+    let labels = m.point_labels();
+    let points = recs
+        .chunks(runs)
+        .zip(&labels)
+        .enumerate()
+        .map(|(p, (block, label))| {
+            let col = |f: fn(&Record) -> f64| block.iter().map(f).collect::<Vec<f64>>();
+            Point {
+                label: label.clone(),
+                runs: block.len() as u64,
+                final_: final_stats(
+                    &col(|r| r.dlat_arcmin),
+                    &col(|r| r.dlon_arcmin),
+                    &col(|r| r.dpos_m),
+                ),
+                table: m.points.get(p).map(|t| PointTable {
+                    scheme: t.scheme.clone(),
+                    rate_deg_per_s: t.rate_deg_per_s,
+                    dwell_s: t.dwell_s,
+                    axis_b: t.axis_b,
+                }),
+            }
+        })
+        .collect();
     let run_wall_s_sum = recs.iter().fold(0.0, |s, r| s + r.wall_s);
     let j = CampaignJson {
-        points: vec![Point {
-            label: m.label.clone(),
-            runs: m.campaign.runs,
-            final_,
-        }],
+        points,
         timing: Some(Timing {
             run_wall_s_sum,
             run_wall_s_mean: run_wall_s_sum / recs.len() as f64,
@@ -227,6 +279,17 @@ pub fn merge_sharded(
         path: dir.join("campaign.json"),
         message: e.to_string(),
     })?;
+    if axis_map::is_axis_sweep(&j.points) {
+        let p = dir.join("axis_map.png");
+        let title = format!(
+            "{}: CEP95 of the final position error against the table axis",
+            m.label
+        );
+        axis_map::draw(&p, &title, &j.points).map_err(|e| CampaignError::Io {
+            path: p.clone(),
+            message: e,
+        })?;
+    }
     write(dir, "campaign.md", &markdown(&m, &j))?;
     write(dir, "campaign.json", &json)?;
     Ok(j)

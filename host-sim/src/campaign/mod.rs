@@ -1,6 +1,7 @@
 //! Monte-Carlo campaigns: one base scenario run many times, each run with its own constant
-//! drift and bias drawn from the campaign's σ's and its own noise seed (no grids or
-//! covariance prediction yet).
+//! drift and bias drawn from the campaign's σ's and its own noise seed, at every point of an
+//! optional grid over the table's scheme, rate, dwell and axis ([`grid`]; no covariance
+//! prediction yet).
 //!
 //! - [`load`] reads and checks a campaign file ([`CampaignFile`]: exactly the fixed
 //!   keys; refusals name file, line and key like the scenario loader's);
@@ -16,11 +17,13 @@
 //! statistics are summed in index order, so the same campaign gives the same bits whatever
 //! the threads, the shards or the order in which the runs finished.
 
+pub mod axis_map;
 mod cli;
 mod draw;
 mod error;
 mod exec;
 mod file;
+pub mod grid;
 mod locate;
 mod manifest;
 mod merge;
@@ -30,12 +33,14 @@ mod spec;
 mod stats;
 
 pub use cli::{merge_command, run_command, slurm_command};
-pub use draw::{draw, scenario, Draw};
+pub use draw::{draw, scenario, scenario_at, Draw};
 pub use error::{CampaignError, MissingShards};
 pub use exec::{run, RunReport, Shard};
-pub use file::{CampaignFile, Sigma, MAX_RUNS};
-pub use manifest::Manifest;
+pub use file::{CampaignFile, Grid, Sigma, DEFAULT_MAX_POINTS, MAX_RUNS};
+pub use manifest::{Manifest, PointInfo};
 pub use merge::{merge, merge_sharded, CampaignJson, Invocation, Timing};
 pub use record::{Record, RECORD_BYTES};
 pub use spec::{load, parse, Campaign};
-pub use stats::{final_stats, mean_sigma, quantile, FinalStats, MeanSigma, Point, PositionStats};
+pub use stats::{
+    final_stats, mean_sigma, quantile, FinalStats, MeanSigma, Point, PointTable, PositionStats,
+};

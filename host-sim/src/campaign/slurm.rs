@@ -132,7 +132,7 @@ pub fn prepare(
     opts: &SlurmOptions,
 ) -> Result<SlurmJob, CampaignError> {
     let c = load(campaign)?;
-    let runs = c.file.runs;
+    let runs = c.jobs();
     let shards = opts.shards.unwrap_or(DEFAULT_SHARDS.min(runs));
     if shards == 0 || shards > runs {
         return Err(refuse(format!(

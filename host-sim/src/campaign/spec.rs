@@ -4,8 +4,9 @@
 use std::path::Path;
 
 use super::file::{CampaignFile, MAX_RUNS};
+use super::grid::{self, GridPoint};
 use super::locate::{at_key, toml_error};
-use crate::scenario::{self, builtin, Scenario, ScenarioError};
+use crate::scenario::{self, builtin, Scenario, ScenarioError, ScenarioFile};
 
 /// A checked campaign, ready to run.
 #[derive(Clone, Debug)]
@@ -16,11 +17,27 @@ pub struct Campaign {
     pub source: String,
     /// The base scenario, its duration overridden when the file says so.
     pub base: Scenario,
-    /// The point's label: the base scenario's name.
+    /// The campaign's label: the base scenario's name.
     pub label: String,
+    /// The grid's points (one, the base itself, without a grid), in the order of
+    /// [`super::file::Grid`]. Run i of point p is job `p·runs + i`.
+    pub points: Vec<GridPoint>,
     /// FNV-1a hash of everything that decides a run's result: the base scenario's text, the
-    /// effective duration, the seed and the σ's (not `runs`: a campaign can be extended).
+    /// effective duration, the seed, the σ's and the grid (not `runs`: a campaign without a
+    /// grid can be extended).
     pub fingerprint: u64,
+}
+
+impl Campaign {
+    /// Every run of every point: `points × runs`.
+    pub fn jobs(&self) -> u64 {
+        self.points.len() as u64 * self.file.runs
+    }
+
+    /// Job `j`'s point and run index within it.
+    pub fn job(&self, j: u64) -> (usize, u64) {
+        ((j / self.file.runs) as usize, j % self.file.runs)
+    }
 }
 
 /// FNV-1a, 64 bits: stable across Rust releases (std's hasher is not).
@@ -85,21 +102,54 @@ pub fn parse(src: &str, file: &str, dir: &Path) -> Result<Campaign, ScenarioErro
             (text, p.display().to_string())
         }
     };
-    let mut base = scenario::parse(&text, &scenario_file)?;
-    if let Some(h) = f.duration_h {
-        if !(h.is_finite() && h > 0.0 && h <= 1000.0) {
-            return Err(refuse(None, "duration_h", "must be in (0, 1000]".into()));
+    let finish = |mut sc: Scenario| {
+        if let Some(h) = f.duration_h {
+            if !(h.is_finite() && h > 0.0 && h <= 1000.0) {
+                return Err(refuse(None, "duration_h", "must be in (0, 1000]".into()));
+            }
+            let aligning_s = sc.align.map_or(0.0, |a| a.coarse_s + a.fine_s);
+            if aligning_s > h * 3600.0 {
+                return Err(refuse(
+                    None,
+                    "duration_h",
+                    format!("the base's alignment ({aligning_s} s) does not fit in it"),
+                ));
+            }
+            sc.duration_s = h * 3600.0;
+            sc.file.duration_h = h;
         }
-        let aligning_s = base.align.map_or(0.0, |a| a.coarse_s + a.fine_s);
-        if aligning_s > h * 3600.0 {
-            return Err(refuse(
-                None,
-                "duration_h",
-                format!("the base's alignment ({aligning_s} s) does not fit in it"),
-            ));
+        Ok(sc)
+    };
+    let base = finish(scenario::parse(&text, &scenario_file)?)?;
+    let label = base.file.name.clone();
+    let points = match &f.grid {
+        None => vec![GridPoint {
+            label: label.clone(),
+            axis_b: base.table.schedule.axis_b().into(),
+            scheme: base.file.table.scheme,
+            rate_deg_per_s: base.file.table.rate_deg_per_s,
+            dwell_s: base.file.table.dwell_s,
+            scenario: base.clone(),
+        }],
+        Some(g) => {
+            // The base parsed once more as written: each point is it with the table changed.
+            let raw: ScenarioFile = toml::from_str(&text)
+                .map_err(|e| refuse(None, "base", format!("cannot be read again ({e})")))?;
+            let at_grid = |key: &str, why: String| refuse(Some("grid"), key, why);
+            grid::expand(g, &raw, &text, &scenario_file, &label, &at_grid, &finish)?
         }
-        base.duration_s = h * 3600.0;
-        base.file.duration_h = h;
+    };
+    let jobs = (points.len() as u64).saturating_mul(f.runs);
+    if jobs > MAX_RUNS {
+        return Err(refuse(
+            None,
+            "runs",
+            format!(
+                "{} runs at each of {} grid points make {jobs} runs, more than {MAX_RUNS}",
+                f.runs,
+                points.len()
+            ),
+        ));
     }
     let mut fp = fnv1a(b"rins-campaign-1\0", FNV_OFFSET);
     fp = fnv1a(text.as_bytes(), fp);
@@ -108,10 +158,17 @@ pub fn parse(src: &str, file: &str, dir: &Path) -> Result<Campaign, ScenarioErro
     for x in f.sigma.drift_deg_per_h.iter().chain(&f.sigma.bias_ug) {
         fp = fnv1a(&x.to_bits().to_le_bytes(), fp);
     }
+    if let Some(g) = &f.grid {
+        // Only with a grid, so that a campaign without one keeps its records.
+        let text = serde_json::to_string(g).unwrap_or_default();
+        fp = fnv1a(b"grid\0", fp);
+        fp = fnv1a(text.as_bytes(), fp);
+    }
     Ok(Campaign {
-        label: base.file.name.clone(),
+        label,
         source: file.to_string(),
         base,
+        points,
         file: f,
         fingerprint: fp,
     })

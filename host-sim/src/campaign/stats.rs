@@ -39,13 +39,29 @@ pub struct FinalStats {
 /// One point of `campaign.json` (one per grid point; a campaign without a grid has one).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Point {
-    /// The base scenario's name.
+    /// The base scenario's name, and with a grid the point's keys: `base [scheme=… axis=(…)]`.
     pub label: String,
     /// Runs in the statistics.
     pub runs: u64,
     /// Final errors.
     #[serde(rename = "final")]
     pub final_: FinalStats,
+    /// The point's table: scheme, rate (deg/s), dwell (s) and axis in b.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub table: Option<PointTable>,
+}
+
+/// The table a point runs (from the manifest).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PointTable {
+    /// Scheme name.
+    pub scheme: String,
+    /// Rate (deg/s).
+    pub rate_deg_per_s: f64,
+    /// Dwell (s).
+    pub dwell_s: f64,
+    /// Axis in b (unit).
+    pub axis_b: [f64; 3],
 }
 
 /// Mean and σ of `x`, summed in the order given.

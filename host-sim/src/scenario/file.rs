@@ -268,7 +268,7 @@ pub struct Mount {
 }
 
 /// Rotation schemes.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Deserialize, serde::Serialize, PartialEq, Eq)]
 #[serde(rename_all = "kebab-case")]
 pub enum SchemeName {
     /// No rotation.
