@@ -1,5 +1,5 @@
-//! Monte-Carlo campaigns (issue 14, first slice): the σ of the final longitude error against
-//! the first-order prediction of docs/physics.md §7, resume, shards, bad input.
+//! Monte-Carlo campaigns (issue 14): the σ of the longitude error, at the end and over time,
+//! against the first-order prediction of docs/physics.md §7, resume, shards, bad input.
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use std::path::{Path, PathBuf};
@@ -184,6 +184,32 @@ fn sigma_of_final_longitude_matches_first_order_prediction() {
         f.dlon_arcmin.mean
     );
     assert!(f.dpos_m.cep50 <= f.dpos_m.cep95);
+
+    // Over time (issue 14 item 2): the σ of δλ at every half hour against (7.3) at that time,
+    // within the same three standard errors. The eight times are strongly correlated (the
+    // same 200 draws), so this is not eight chances to fail; measured deviations are printed.
+    let o = j.points[0].over_time.as_ref().unwrap();
+    assert_eq!(o.t_s.len(), 241, "0, 60, ..., 14400 s");
+    assert_eq!(o.t_s.last(), Some(&(HOURS * 3600.0)));
+    assert_eq!(o.dlon_arcmin.sigma.last(), Some(&f.dlon_arcmin.sigma));
+    assert_eq!(o.dpos_m.cep95.last(), Some(&f.dpos_m.cep95));
+    assert_eq!((o.dlon_arcmin.sigma[0], o.dpos_m.cep95[0]), (0.0, 0.0));
+    for k in (30..=240).step_by(30) {
+        let t = o.t_s[k];
+        let rt = dlon_per_drift_arcmin(lat_deg, t);
+        let pred = SIGMA_DEG_PER_H * rt.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let se = pred / (2.0 * (RUNS - 1.0)).sqrt();
+        let s = o.dlon_arcmin.sigma[k];
+        eprintln!(
+            "t = {:.1} h: sigma(dlon) {s:.4}′ vs (7.3) {pred:.4}′ ± {se:.4}′ ({:+.2} SE)",
+            t / 3600.0,
+            (s - pred) / se
+        );
+        assert!(
+            (s - pred).abs() <= 3.0 * se,
+            "t = {t} s: {s} vs {pred} ± {se}"
+        );
+    }
     clean(&[&dir]);
 }
 
@@ -306,6 +332,24 @@ fn bad_campaign_input_is_refused_naming_file_line_and_key() {
             "≥ 0",
         ),
         (good.replace("runs = 2", "runs = 0"), 3, "runs", "must be 1"),
+        (
+            good.replace("seed = 1\n", "seed = 1\ncsv_interval_s = 0.0\n"),
+            5,
+            "csv_interval_s",
+            "> 0",
+        ),
+        (
+            good.replace("seed = 1\n", "seed = 1\ncsv_interval_s = 0.0001\n"),
+            5,
+            "csv_interval_s",
+            "statistics rows per run",
+        ),
+        (
+            good.replace("seed = 1\n", "seed = 1\nbound_m = -1.0\n"),
+            5,
+            "bound_m",
+            "> 0",
+        ),
         (
             good.replace("duration_h = 0.02", "duration_h = -1.0"),
             2,

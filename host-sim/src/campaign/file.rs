@@ -18,6 +18,14 @@ pub struct CampaignFile {
     pub runs: u64,
     /// Campaign seed: run i's constants and noise seed come from (seed, i) only.
     pub seed: u64,
+    /// Interval of the statistics over time (s): each run records its errors this often.
+    /// Default: the base scenario's `csv_interval_s`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub csv_interval_s: Option<f64>,
+    /// A bound on the horizontal position error (m): the statistics give the fraction of
+    /// runs within it at each time.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bound_m: Option<f64>,
     /// σ of the constant errors drawn per run.
     pub sigma: Sigma,
     /// Optional grid over the table's scheme, rate, dwell and axis: the Monte-Carlo block is

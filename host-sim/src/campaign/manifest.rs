@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use super::error::CampaignError;
 use super::file::CampaignFile;
-use super::record::RECORD_BYTES;
+use super::record::{RECORD_BYTES, ROW_BYTES};
 use super::spec::Campaign;
 
 /// The manifest.
@@ -25,8 +25,11 @@ pub struct Manifest {
     pub duration_h: f64,
     /// The campaign's fingerprint; every record carries it.
     pub fingerprint: u64,
-    /// Size of a record.
+    /// Size of a record before its rows.
     pub record_bytes: usize,
+    /// Size of each of its rows (one per statistics interval).
+    #[serde(default)]
+    pub row_bytes: usize,
     /// The grid's points, in job order (run i of point p is record p·runs + i); empty in a
     /// manifest written before grids, which has the one point `label`.
     #[serde(default)]
@@ -74,6 +77,7 @@ impl Manifest {
             duration_h: c.base.duration_s / 3600.0,
             fingerprint: c.fingerprint,
             record_bytes: RECORD_BYTES,
+            row_bytes: ROW_BYTES,
             points: c
                 .points
                 .iter()

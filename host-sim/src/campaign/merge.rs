@@ -14,6 +14,8 @@ use serde::{Deserialize, Serialize};
 use super::axis_map;
 use super::error::{ranges, CampaignError, MissingShards};
 use super::manifest::{self, Manifest};
+use super::over_time::over_time;
+use super::plots;
 use super::record::{self, Record};
 use super::slurm;
 use super::stats::{final_stats, Point, PointTable};
@@ -243,29 +245,38 @@ pub fn merge_sharded(
     // Records in job order: point p's runs are the p-th block of `runs`.
     let runs = m.campaign.runs.max(1) as usize;
     let labels = m.point_labels();
-    let points = recs
-        .chunks(runs)
-        .zip(&labels)
-        .enumerate()
-        .map(|(p, (block, label))| {
-            let col = |f: fn(&Record) -> f64| block.iter().map(f).collect::<Vec<f64>>();
-            Point {
-                label: label.clone(),
-                runs: block.len() as u64,
-                final_: final_stats(
-                    &col(|r| r.dlat_arcmin),
-                    &col(|r| r.dlon_arcmin),
-                    &col(|r| r.dpos_m),
-                ),
-                table: m.points.get(p).map(|t| PointTable {
-                    scheme: t.scheme.clone(),
-                    rate_deg_per_s: t.rate_deg_per_s,
-                    dwell_s: t.dwell_s,
-                    axis_b: t.axis_b,
-                }),
-            }
-        })
-        .collect();
+    let bound = m.campaign.bound_m;
+    let mut points = Vec::with_capacity(labels.len());
+    let mut final_dpos = Vec::with_capacity(labels.len());
+    for (p, (block, label)) in recs.chunks(runs).zip(&labels).enumerate() {
+        let col = |f: fn(&Record) -> f64| block.iter().map(f).collect::<Vec<f64>>();
+        final_dpos.push(col(|r| r.dpos_m));
+        let mut final_ = final_stats(
+            &col(|r| r.dlat_arcmin),
+            &col(|r| r.dlon_arcmin),
+            &col(|r| r.dpos_m),
+        );
+        final_.dpos_m.inside_bound = bound.map(|b| {
+            block.iter().filter(|r| r.dpos_m <= b).count() as f64 / block.len().max(1) as f64
+        });
+        let over_time = over_time(block, bound).map_err(|i| CampaignError::Foreign {
+            path: record::path(dir, i),
+            why: "its rows are not at the times of the point's other runs (delete it and rerun)"
+                .into(),
+        })?;
+        points.push(Point {
+            label: label.clone(),
+            runs: block.len() as u64,
+            final_,
+            table: m.points.get(p).map(|t| PointTable {
+                scheme: t.scheme.clone(),
+                rate_deg_per_s: t.rate_deg_per_s,
+                dwell_s: t.dwell_s,
+                axis_b: t.axis_b,
+            }),
+            over_time: Some(over_time),
+        });
+    }
     let run_wall_s_sum = recs.iter().fold(0.0, |s, r| s + r.wall_s);
     let j = CampaignJson {
         points,
@@ -279,6 +290,18 @@ pub fn merge_sharded(
         path: dir.join("campaign.json"),
         message: e.to_string(),
     })?;
+    let plot_error = |p: std::path::PathBuf| {
+        move |e: String| CampaignError::Io {
+            path: p,
+            message: e,
+        }
+    };
+    let p = dir.join("over_time.png");
+    let title = format!("{}: statistics over time across the runs", m.label);
+    plots::over_time(&p, &title, &j.points).map_err(plot_error(p.clone()))?;
+    let p = dir.join("final_histogram.png");
+    let title = format!("{}: final horizontal position errors", m.label);
+    plots::final_histogram(&p, &title, &j.points, &final_dpos).map_err(plot_error(p.clone()))?;
     if axis_map::is_axis_sweep(&j.points) {
         let p = dir.join("axis_map.png");
         let title = format!(

@@ -27,6 +27,8 @@ pub mod grid;
 mod locate;
 mod manifest;
 mod merge;
+pub mod over_time;
+mod plots;
 mod record;
 pub mod slurm;
 mod spec;
@@ -39,7 +41,7 @@ pub use exec::{run, RunReport, Shard};
 pub use file::{CampaignFile, Grid, Sigma, DEFAULT_MAX_POINTS, MAX_RUNS};
 pub use manifest::{Manifest, PointInfo};
 pub use merge::{merge, merge_sharded, CampaignJson, Invocation, Timing};
-pub use record::{Record, RECORD_BYTES};
+pub use record::{ErrorRow, Record, RECORD_BYTES, ROW_BYTES};
 pub use spec::{load, parse, Campaign};
 pub use stats::{
     final_stats, mean_sigma, quantile, FinalStats, MeanSigma, Point, PointTable, PositionStats,

@@ -1,10 +1,11 @@
-//! One run's result on disk: `DIR/runs/NNNNNN.rec`, a fixed-size little-endian record of
-//! [`RECORD_BYTES`] bytes, written under a temporary name and renamed (a killed run leaves
-//! no record, only a `.tmp` that nothing reads).
+//! One run's result on disk: `DIR/runs/NNNNNN.rec`, a little-endian record of
+//! [`RECORD_BYTES`] bytes and the run's error rows, [`ROW_BYTES`] each (the same count for every
+//! run of a campaign: one per statistics interval), written under a temporary name and
+//! renamed (a killed run leaves no record, only a `.tmp` that nothing reads).
 //!
 //! | bytes | field |
 //! |---|---|
-//! | 0–7 | magic `RINSMC01` |
+//! | 0–7 | magic `RINSMC02` |
 //! | 8–15 | campaign fingerprint (u64) |
 //! | 16–23 | run index (u64) |
 //! | 24–31 | the run's noise seed (u64) |
@@ -12,17 +13,28 @@
 //! | 56–79 | drawn drift x, y, z (°/h) |
 //! | 80–103 | drawn bias x, y, z (µg) |
 //! | 104–111 | wall time of the run (s): the only field that differs between reruns |
+//! | 112–119 | number of rows n (u64) |
+//! | 120 + 80k … | row k: t (s), δL (′), δλ (′), δp (m), δv E, N, U (m/s), δpitch, δroll, δyaw (″) (f64) |
 
 use std::path::{Path, PathBuf};
 
 use super::draw::Draw;
 
-/// Size of one record.
-pub const RECORD_BYTES: usize = 112;
-const MAGIC: &[u8; 8] = b"RINSMC01";
+/// Size of a record before its rows.
+pub const RECORD_BYTES: usize = 120;
+/// Size of one row.
+pub const ROW_BYTES: usize = 8 * ROW_FIELDS;
+/// Fields of a row: time and the nine errors of `errors.csv`.
+pub const ROW_FIELDS: usize = 10;
+/// Most rows a record may hold (100 000: 1.2 days at 1 s, 69 days at 60 s).
+pub const MAX_ROWS: usize = 100_000;
+const MAGIC: &[u8; 8] = b"RINSMC02";
+
+/// One row: t (s), δL (′), δλ (′), δp (m), δv E, N, U (m/s), δpitch, δroll, δyaw (″).
+pub type ErrorRow = [f64; ROW_FIELDS];
 
 /// One run's result.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Record {
     /// The campaign it belongs to.
     pub fingerprint: u64,
@@ -38,6 +50,8 @@ pub struct Record {
     pub dpos_m: f64,
     /// Wall time of the run (s), on one thread.
     pub wall_s: f64,
+    /// The errors every statistics interval (the first at t = 0, the last at the end).
+    pub rows: Vec<ErrorRow>,
 }
 
 /// `DIR/runs/NNNNNN.rec`.
@@ -47,9 +61,9 @@ pub fn path(dir: &Path, index: u64) -> PathBuf {
 
 impl Record {
     /// The bytes on disk.
-    pub fn encode(&self) -> [u8; RECORD_BYTES] {
+    pub fn encode(&self) -> Vec<u8> {
         let d = &self.draw;
-        let words: [u64; 13] = [
+        let words: [u64; 14] = [
             self.fingerprint,
             self.index,
             d.noise_seed,
@@ -63,24 +77,47 @@ impl Record {
             d.bias_ug[1].to_bits(),
             d.bias_ug[2].to_bits(),
             self.wall_s.to_bits(),
+            self.rows.len() as u64,
         ];
-        let mut out = [0u8; RECORD_BYTES];
-        out[..8].copy_from_slice(MAGIC);
-        for (chunk, w) in out[8..].chunks_exact_mut(8).zip(words) {
-            chunk.copy_from_slice(&w.to_le_bytes());
+        let mut out = Vec::with_capacity(RECORD_BYTES + ROW_BYTES * self.rows.len());
+        out.extend_from_slice(MAGIC);
+        for w in words {
+            out.extend_from_slice(&w.to_le_bytes());
+        }
+        for x in self.rows.iter().flatten() {
+            out.extend_from_slice(&x.to_bits().to_le_bytes());
         }
         out
     }
 
-    /// Reads a record back; `None` when the bytes are not one (wrong size or magic).
+    /// Reads a record back; `None` when the bytes are not one (wrong magic, or a length
+    /// that is not its row count's).
     pub fn decode(bytes: &[u8]) -> Option<Self> {
-        if bytes.len() != RECORD_BYTES || &bytes[..8] != MAGIC {
+        if bytes.len() < RECORD_BYTES || &bytes[..8] != MAGIC {
             return None;
         }
-        let mut w = [0u64; 13];
-        for (slot, chunk) in w.iter_mut().zip(bytes[8..].chunks_exact(8)) {
-            *slot = u64::from_le_bytes(chunk.try_into().ok()?);
+        let word = |i: usize| -> Option<u64> {
+            let b = bytes.get(8 + 8 * i..16 + 8 * i)?;
+            Some(u64::from_le_bytes(b.try_into().ok()?))
+        };
+        let mut w = [0u64; 14];
+        for (i, slot) in w.iter_mut().enumerate() {
+            *slot = word(i)?;
         }
+        let n = usize::try_from(w[13]).ok().filter(|n| *n <= MAX_ROWS)?;
+        if bytes.len() != RECORD_BYTES + ROW_BYTES * n {
+            return None;
+        }
+        let rows = bytes[RECORD_BYTES..]
+            .chunks_exact(ROW_BYTES)
+            .map(|row| {
+                let mut r = [0.0; ROW_FIELDS];
+                for (x, b) in r.iter_mut().zip(row.chunks_exact(8)) {
+                    *x = f64::from_bits(u64::from_le_bytes(b.try_into().unwrap_or([0; 8])));
+                }
+                r
+            })
+            .collect();
         let f = |i: usize| f64::from_bits(w[i]);
         Some(Self {
             fingerprint: w[0],
@@ -94,6 +131,42 @@ impl Record {
             dlon_arcmin: f(4),
             dpos_m: f(5),
             wall_s: f(12),
+            rows,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_record_reads_back_as_written_and_a_cut_one_is_refused() {
+        let r = Record {
+            fingerprint: 0x0123_4567_89ab_cdef,
+            index: 42,
+            draw: Draw {
+                drift_deg_per_h: [0.1, -0.2, 0.3],
+                bias_ug: [4.0, 5.0, -6.0],
+                noise_seed: 7,
+            },
+            dlat_arcmin: 1.5,
+            dlon_arcmin: -2.5,
+            dpos_m: 3.5,
+            wall_s: 0.25,
+            rows: (0..3)
+                .map(|k| core::array::from_fn(|i| (k * 10 + i) as f64 + 0.5))
+                .collect(),
+        };
+        let bytes = r.encode();
+        assert_eq!(bytes.len(), RECORD_BYTES + 3 * ROW_BYTES);
+        assert_eq!(Record::decode(&bytes), Some(r.clone()));
+        assert_eq!(Record::decode(&bytes[..bytes.len() - 1]), None);
+        let mut more = bytes.clone();
+        more.extend_from_slice(&[0; ROW_BYTES]);
+        assert_eq!(Record::decode(&more), None);
+        let mut old = bytes;
+        old[7] = b'1';
+        assert_eq!(Record::decode(&old), None);
     }
 }

@@ -6,6 +6,7 @@ use std::path::Path;
 use super::file::{CampaignFile, MAX_RUNS};
 use super::grid::{self, GridPoint};
 use super::locate::{at_key, toml_error};
+use super::record::MAX_ROWS;
 use crate::scenario::{self, builtin, Scenario, ScenarioError, ScenarioFile};
 
 /// A checked campaign, ready to run.
@@ -102,7 +103,40 @@ pub fn parse(src: &str, file: &str, dir: &Path) -> Result<Campaign, ScenarioErro
             (text, p.display().to_string())
         }
     };
+    if let Some(b) = f.bound_m {
+        if !(b.is_finite() && b > 0.0) {
+            return Err(refuse(None, "bound_m", "must be finite and > 0".into()));
+        }
+    }
+    if let Some(c) = f.csv_interval_s {
+        if !(c.is_finite() && c > 0.0) {
+            return Err(refuse(
+                None,
+                "csv_interval_s",
+                "must be finite and > 0".into(),
+            ));
+        }
+    }
     let finish = |mut sc: Scenario| {
+        if let Some(c) = f.csv_interval_s {
+            sc.file.csv_interval_s = c;
+        }
+        let rows = sc.duration_s / sc.file.csv_interval_s;
+        if rows > MAX_ROWS as f64 - 2.0 {
+            let key = if f.csv_interval_s.is_some() {
+                "csv_interval_s"
+            } else {
+                "base"
+            };
+            return Err(refuse(
+                None,
+                key,
+                format!(
+                    "{rows:.0} statistics rows per run (duration / csv_interval_s), more than \
+                     {MAX_ROWS}; set a longer csv_interval_s"
+                ),
+            ));
+        }
         if let Some(h) = f.duration_h {
             if !(h.is_finite() && h > 0.0 && h <= 1000.0) {
                 return Err(refuse(None, "duration_h", "must be in (0, 1000]".into()));
@@ -151,10 +185,14 @@ pub fn parse(src: &str, file: &str, dir: &Path) -> Result<Campaign, ScenarioErro
             ),
         ));
     }
-    let mut fp = fnv1a(b"rins-campaign-1\0", FNV_OFFSET);
+    let mut fp = fnv1a(b"rins-campaign-2\0", FNV_OFFSET);
     fp = fnv1a(text.as_bytes(), fp);
     fp = fnv1a(&base.duration_s.to_bits().to_le_bytes(), fp);
     fp = fnv1a(&f.seed.to_le_bytes(), fp);
+    if let Some(c) = f.csv_interval_s {
+        fp = fnv1a(b"csv\0", fp);
+        fp = fnv1a(&c.to_bits().to_le_bytes(), fp);
+    }
     for x in f.sigma.drift_deg_per_h.iter().chain(&f.sigma.bias_ug) {
         fp = fnv1a(&x.to_bits().to_le_bytes(), fp);
     }

@@ -3,6 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::over_time::OverTime;
+
 /// Mean and sample σ of one error.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MeanSigma {
@@ -23,6 +25,9 @@ pub struct PositionStats {
     pub cep50: f64,
     /// Empirical 95 % quantile of δp (m).
     pub cep95: f64,
+    /// The fraction of runs with δp ≤ the campaign's `bound_m`, when it has one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inside_bound: Option<f64>,
 }
 
 /// `final` of a point: statistics of the errors at the end of the runs.
@@ -49,6 +54,9 @@ pub struct Point {
     /// The point's table: scheme, rate (deg/s), dwell (s) and axis in b.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub table: Option<PointTable>,
+    /// The statistics at every row time.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub over_time: Option<OverTime>,
 }
 
 /// The table a point runs (from the manifest).
@@ -100,6 +108,7 @@ pub fn final_stats(dlat_arcmin: &[f64], dlon_arcmin: &[f64], dpos_m: &[f64]) -> 
             sigma: p.sigma,
             cep50: quantile(dpos_m, 0.5),
             cep95: quantile(dpos_m, 0.95),
+            inside_bound: None,
         },
     }
 }
