@@ -29,6 +29,7 @@ mod manifest;
 mod merge;
 pub mod over_time;
 mod plots;
+pub mod predict;
 mod record;
 pub mod slurm;
 mod spec;

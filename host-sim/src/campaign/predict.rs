@@ -1,0 +1,160 @@
+//! Covariance prediction (docs/physics.md §11, (11.4)): the σ envelopes a campaign should
+//! show, without running it. P is propagated with the core's own error model (§10,
+//! `rins_core::filter`) along the nominal trajectory: the truth's attitude, specific force,
+//! velocity and position, and the table's scheduled angle, so `C̄_s^n` turns with the
+//! table. No measurement (free inertial navigation from the true state): P₀ holds only the
+//! σ² of the drawn constants (the campaign's `[sigma]`, per axis of s), and Q the scenario's
+//! white noise (random walk and quantisation, per axis) and bias walk or Gauss–Markov
+//! instability.
+//!
+//! What it leaves out: the base's own constants, scale factors and misalignments are the
+//! same in every run, so they move the mean, not the spread; the prediction is about the
+//! mean. A Gauss–Markov bias is taken with its largest axis' σ and the gyro's τ for all
+//! three axes (the core's model has one of each).
+
+use nalgebra::Matrix3;
+use rins_core::attitude::rodrigues;
+use rins_core::earth::radii_m;
+use rins_core::filter::{BiasModel, Eskf, FilterConfig, Mat15, Propagation, BIAS, DRIFT};
+use rins_core::strapdown::Vertical;
+use rins_core::turntable::profile::Profile;
+use serde::{Deserialize, Serialize};
+
+use super::file::Sigma;
+use crate::imu::errors::TriadErrors;
+use crate::scenario::Scenario;
+use crate::units::{DEG_PER_H, UG};
+
+/// The predicted σ at each row time.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Predicted {
+    /// Times (s).
+    pub t_s: Vec<f64>,
+    /// σ of δL (arcmin).
+    pub sigma_dlat_arcmin: Vec<f64>,
+    /// σ of δλ (arcmin).
+    pub sigma_dlon_arcmin: Vec<f64>,
+    /// σ of the heading error φ_U (arcsec).
+    pub sigma_heading_arcsec: Vec<f64>,
+    /// The horizontal position covariance (m²): east–east, east–north, north–north.
+    pub p_en_m2: Vec<[f64; 3]>,
+}
+
+/// The filter configuration whose Q is the scenario's noise (P₀ is set apart).
+fn model(sc: &Scenario) -> FilterConfig {
+    let dt = 1.0 / sc.file.imu_rate_hz;
+    let white = |t: &TriadErrors| {
+        core::array::from_fn(|k| (t.random_walk[k].powi(2) + t.lsb * t.lsb / (12.0 * dt)).sqrt())
+    };
+    let evolution = |t: &TriadErrors, tau_s: f64| {
+        if t.gm_sigma.amax() > 0.0 && tau_s > 0.0 {
+            BiasModel::GaussMarkov {
+                sigma: t.gm_sigma.amax(),
+                tau_s,
+            }
+        } else {
+            BiasModel::Constant {
+                random_walk_per_sqrt_s: t.bias_walk.amax(),
+            }
+        }
+    };
+    let (g, a) = (&sc.errors.gyro, &sc.errors.accel);
+    FilterConfig {
+        arw_rad_per_sqrt_s: white(g),
+        vrw_m_per_s_per_sqrt_s: white(a),
+        drift_model: evolution(g, g.gm_tau_s),
+        bias_model: evolution(a, a.gm_tau_s),
+        vertical_hold: matches!(sc.vertical, Vertical::Hold),
+        ..FilterConfig::default()
+    }
+}
+
+/// The nominal `C_s^n` at `t_s`: the truth's `C_b^n` times `C_s^b = R(U, θ)` with θ the
+/// table's start angle plus its schedule's angle (the servo's lag of a few ms is left out).
+fn c_sn(sc: &Scenario, profile: &Profile, u: &rins_core::Vec3, t_s: f64) -> Matrix3<f64> {
+    let b = sc.trajectory.at(t_s);
+    let theta = sc.table.start_angle_rad + profile.at(t_s).angle_rad;
+    b.c_bn * rodrigues(u, theta)
+}
+
+/// Predicts the σ's of `sc` with constants drawn from `sigma` at `row_times` (s, ascending,
+/// from 0), in steps of at most `step_s` (≤ 10 s). `C̄_s^n` and f̄ⁿ are averaged over each
+/// step at 20 points (the midpoint rule: exact to (θ̇T)²/(24·20²) of the table's swing).
+pub fn predict(
+    sc: &Scenario,
+    sigma: &Sigma,
+    row_times: &[f64],
+    step_s: f64,
+) -> Result<Predicted, String> {
+    let cfg = model(sc);
+    let t0 = sc.trajectory.at(0.0);
+    let mut eskf = Eskf::new(&cfg, t0.lat_rad, t0.height_m).map_err(|e| format!("{e:?}"))?;
+    let mut p0 = Mat15::zeros();
+    for k in 0..3 {
+        p0[(DRIFT + k, DRIFT + k)] = (sigma.drift_deg_per_h[k] * DEG_PER_H).powi(2);
+        p0[(BIAS + k, BIAS + k)] = (sigma.bias_ug[k] * UG).powi(2);
+        if let BiasModel::GaussMarkov { sigma: s, .. } = cfg.drift_model {
+            p0[(DRIFT + k, DRIFT + k)] += s * s;
+        }
+        if let BiasModel::GaussMarkov { sigma: s, .. } = cfg.bias_model {
+            p0[(BIAS + k, BIAS + k)] += s * s;
+        }
+    }
+    eskf.set_covariance(&p0).map_err(|e| format!("{e:?}"))?;
+    let profile = Profile::new(&sc.table.schedule);
+    let u = sc.table.schedule.axis_b();
+    let mut out = Predicted {
+        t_s: Vec::with_capacity(row_times.len()),
+        sigma_dlat_arcmin: Vec::with_capacity(row_times.len()),
+        sigma_dlon_arcmin: Vec::with_capacity(row_times.len()),
+        sigma_heading_arcsec: Vec::with_capacity(row_times.len()),
+        p_en_m2: Vec::with_capacity(row_times.len()),
+    };
+    let step_s = step_s.clamp(1e-3, 10.0);
+    let mut t = 0.0;
+    for &row in row_times {
+        while t < row - 1e-9 {
+            let h = (row - t).min(step_s);
+            const NODES: u32 = 20;
+            let (mut c, mut f) = (Matrix3::zeros(), rins_core::Vec3::zeros());
+            for j in 0..NODES {
+                let tj = t + h * (f64::from(j) + 0.5) / f64::from(NODES);
+                c += c_sn(sc, &profile, &u, tj);
+                let b = sc.trajectory.at(tj);
+                f += b.c_bn * b.f_b;
+            }
+            let end = sc.trajectory.at(t + h);
+            let step = Propagation {
+                dt_s: h,
+                c_sn_mean: c / f64::from(NODES),
+                f_n_mean_m_per_s2: f / f64::from(NODES),
+                v_n_m_per_s: end.v_enu_m_per_s,
+                lat_rad: end.lat_rad,
+                height_m: end.height_m,
+            };
+            eskf.propagate(&step).map_err(|e| format!("{e:?}"))?;
+            t += h;
+        }
+        let p = eskf.covariance();
+        let b = sc.trajectory.at(t);
+        let r = radii_m(b.lat_rad.sin());
+        let (rm, rn_cos) = (
+            r.meridian_m + b.height_m,
+            (r.prime_vertical_m + b.height_m) * b.lat_rad.cos(),
+        );
+        let arcmin = 60.0 * 180.0 / core::f64::consts::PI;
+        out.t_s.push(t);
+        out.sigma_dlat_arcmin
+            .push(p[(6, 6)].max(0.0).sqrt() * arcmin);
+        out.sigma_dlon_arcmin
+            .push(p[(7, 7)].max(0.0).sqrt() * arcmin);
+        out.sigma_heading_arcsec
+            .push(p[(2, 2)].max(0.0).sqrt() * arcmin * 60.0);
+        out.p_en_m2.push([
+            p[(7, 7)] * rn_cos * rn_cos,
+            p[(6, 7)] * rm * rn_cos,
+            p[(6, 6)] * rm * rm,
+        ]);
+    }
+    Ok(out)
+}
