@@ -56,7 +56,7 @@ enum Command {
             long,
             value_delimiter = ',',
             allow_hyphen_values = true,
-            required = true
+            required_unless_present = "budget"
         )]
         drift_deg_per_h: Vec<f64>,
         /// Accelerometer bias x,y,z (µg).
@@ -64,9 +64,17 @@ enum Command {
             long,
             value_delimiter = ',',
             allow_hyphen_values = true,
-            required = true
+            required_unless_present = "budget"
         )]
         bias_ug: Vec<f64>,
+        /// Instead: rank every grid point of this campaign file by its predicted CEP95 at the
+        /// end (the covariance of docs/physics.md (11.4): its base's constants, `[sigma]` and
+        /// noise; no Monte Carlo).
+        #[arg(long, conflicts_with_all = ["drift_deg_per_h", "bias_ug", "axis"])]
+        budget: Option<PathBuf>,
+        /// With --budget: the propagation step (s, ≤ 10).
+        #[arg(long, default_value_t = 1.0, requires = "budget")]
+        step_s: f64,
         /// Gyro scale-factor error x,y,z (ppm).
         #[arg(
             long,
@@ -304,6 +312,35 @@ fn three(v: &[f64], what: &str) -> Result<[f64; 3], ExitCode> {
     }
 }
 
+/// `design-axis --budget CAMPAIGN`: the grid ranked by predicted CEP95.
+fn design_budget(path: &std::path::Path, step_s: f64, json: bool) -> ExitCode {
+    let c = match rins_sim::campaign::load(path) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    if !(step_s.is_finite() && step_s > 0.0 && step_s <= 10.0) {
+        eprintln!("error: --step-s {step_s}: need 0 < S ≤ 10");
+        return ExitCode::from(2);
+    }
+    match rins_sim::campaign::budget::budget(&c, step_s) {
+        Ok(b) if json => {
+            println!("{}", serde_json::to_string_pretty(&b).unwrap_or_default());
+            ExitCode::SUCCESS
+        }
+        Ok(b) => {
+            print!("{}", rins_sim::campaign::budget::table(&b));
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
@@ -372,12 +409,19 @@ fn main() -> ExitCode {
             }
         },
         Command::DesignAxis {
+            budget: Some(path),
+            step_s,
+            json,
+            ..
+        } => design_budget(&path, step_s, json),
+        Command::DesignAxis {
             drift_deg_per_h,
             bias_ug,
             scale_factor_ppm,
             rate_deg_per_s,
             axis,
             json,
+            ..
         } => {
             let user_axis = match axis.as_deref().map(|a| three(a, "--axis")).transpose() {
                 Ok(a) => a,

@@ -54,6 +54,25 @@ fn compare(base: &str, seed: u64) {
         }
     }
     eprintln!("{base}: worst {worst:.2} standard errors");
+    // CEP95 at the end: the Monte Carlo's (about the base's own mean error, which the
+    // prediction propagates as x) against the Gaussian of the predicted mean and P. A 95 %
+    // quantile from 200 samples has a standard error √(p(1 − p)/n)/f(q): 5.1 % of q for a
+    // circular error (Rayleigh, q = 2.45σ), 6.7 % for one along a line (|N(0, σ²)|,
+    // q = 1.96σ, the elongated ellipse of these cases); three of them: 20 %. Measured:
+    // −2.3 %, −12.7 % and +6.7 % (Monte Carlo against the prediction; printed).
+    let (mc, p) = (
+        *o.dpos_m.cep95.last().unwrap(),
+        *pred.cep95_m.last().unwrap(),
+    );
+    eprintln!(
+        "{base}: final CEP95 Monte Carlo {mc:.1} m, predicted {p:.1} m; mean dlat {:.4}′ dlon \
+         {:.4}′, predicted mean E {:.1} m N {:.1} m",
+        o.dlat_arcmin.mean.last().unwrap(),
+        o.dlon_arcmin.mean.last().unwrap(),
+        pred.mean_en_m.last().unwrap()[0],
+        pred.mean_en_m.last().unwrap()[1]
+    );
+    assert!((mc - p).abs() <= 0.2 * p, "{base}: CEP95 {mc} vs {p}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -70,4 +89,59 @@ fn z_axis_rotation_sigmas_match_the_prediction() {
 #[test]
 fn optimal_axis_sigmas_match_the_prediction() {
     compare("paper-3.3-optimal-axis", 7);
+}
+
+#[test]
+fn the_budget_ranks_axes_as_a_monte_carlo_sweep_does() {
+    // `design-axis --budget`: random drifts of σ 0.005 °/h on each axis leave (U·ε)U
+    // unmodulated whatever U, so the paper's axis (perpendicular to the base's ε) is no longer
+    // best. The covariance ranking of three axes over 6 h must be the ranking of a 60-run
+    // Monte Carlo sweep, and each Monte-Carlo CEP95 within 35 % of its prediction (a 95 %
+    // quantile from 60 runs has a standard error of 9–12 %, (11.2)'s analogue; three of
+    // them). The predictions are 25 % and 8.5 % apart; the runs draw the same sensors at
+    // every point (common random numbers), so the Monte Carlo's differences between points
+    // are paired and far less noisy than each point's CEP95.
+    // Measured: z 4,590 / 4,637 m, tilted 5,723 / 6,153 m, x 6,212 / 7,189 m (predicted /
+    // Monte Carlo). Over 72 h the order turns: x first (README, `design-axis --budget`).
+    let text = "base = \"paper-3.3-optimal-axis\"\nduration_h = 6.0\nruns = 60\nseed = 21\n\
+                csv_interval_s = 3600.0\n[sigma]\ndrift_deg_per_h = [0.005, 0.005, 0.005]\n\
+                bias_ug = [0.0, 0.0, 0.0]\n[grid]\naxis = [[0.0, 0.0, 1.0], \
+                [-0.7071067811865476, 0.0, 0.7071067811865476], [1.0, 0.0, 0.0]]\n";
+    let c = campaign::parse(text, "budget.toml", Path::new(".")).unwrap();
+    let b = campaign::budget::budget(&c, 1.0).unwrap();
+    let dir = std::env::temp_dir().join(format!("rins-budget-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let j = campaign::run(&c, &dir, None, true).unwrap().merged.unwrap();
+    let mut mc: Vec<(&str, f64)> = j
+        .points
+        .iter()
+        .map(|p| (p.label.as_str(), p.final_.dpos_m.cep95))
+        .collect();
+    mc.sort_by(|a, b| a.1.total_cmp(&b.1));
+    for (k, p) in b.points.iter().enumerate() {
+        let m = j
+            .points
+            .iter()
+            .find(|q| q.label == p.label)
+            .unwrap()
+            .final_
+            .dpos_m
+            .cep95;
+        eprintln!(
+            "rank {}: {} predicted CEP95 {:.1} m, Monte Carlo {:.1} m (Monte Carlo rank {})",
+            p.rank,
+            p.label,
+            p.cep95_m,
+            m,
+            mc.iter().position(|(l, _)| *l == p.label).unwrap() + 1
+        );
+        assert_eq!(mc[k].0, p.label, "rank {}", k + 1);
+        assert!(
+            (m - p.cep95_m).abs() <= 0.35 * p.cep95_m,
+            "{}: {m} vs {}",
+            p.label,
+            p.cep95_m
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -18,6 +18,7 @@
 //! the threads, the shards or the order in which the runs finished.
 
 pub mod axis_map;
+pub mod budget;
 mod cli;
 mod draw;
 mod error;

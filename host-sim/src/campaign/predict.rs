@@ -7,9 +7,10 @@
 //! white noise (random walk and quantisation, per axis) and bias walk or Gauss–Markov
 //! instability.
 //!
-//! What it leaves out: the base's own constants, scale factors and misalignments are the
-//! same in every run, so they move the mean, not the spread; the prediction is about the
-//! mean. A Gauss–Markov bias is taken with its largest axis' σ and the gyro's τ for all
+//! The base's own drift and bias are the same in every run: they move the mean, which is
+//! propagated as the filter's x (its response is linear too). What it leaves out: the base's
+//! scale factors and misalignments (not states of §10's model; their response is in the
+//! Monte Carlo, not here). A Gauss–Markov bias is taken with its largest axis' σ and the gyro's τ for all
 //! three axes (the core's model has one of each).
 
 use nalgebra::Matrix3;
@@ -38,6 +39,43 @@ pub struct Predicted {
     pub sigma_heading_arcsec: Vec<f64>,
     /// The horizontal position covariance (m²): east–east, east–north, north–north.
     pub p_en_m2: Vec<[f64; 3]>,
+    /// The mean horizontal position error (m, east and north): the response to the base's
+    /// own drift and bias, propagated as the filter's x.
+    pub mean_en_m: Vec<[f64; 2]>,
+    /// CEP95 (m) of the Gaussian horizontal error of that mean and covariance ([`cep`]).
+    pub cep95_m: Vec<f64>,
+}
+
+/// The p-quantile (0 < p < 1) of |x| for x ~ N(mean, P) in the plane (P as east–east,
+/// east–north, north–north): the type-1 quantile of |mean + L·z| over 4096 fixed normal
+/// pairs z (Box–Muller on the Halton points of bases 2 and 3; L the Cholesky factor of P).
+/// Deterministic; the points' own sampling error of a 95 % quantile is about 1 %.
+pub fn cep(mean: [f64; 2], p: [f64; 3], prob: f64) -> f64 {
+    const N: u32 = 4096;
+    let halton = |mut i: u32, b: u32| {
+        let (mut f, mut r) = (1.0, 0.0);
+        while i > 0 {
+            f /= f64::from(b);
+            r += f * f64::from(i % b);
+            i /= b;
+        }
+        r
+    };
+    let l11 = p[0].max(0.0).sqrt();
+    let l21 = if l11 > 0.0 { p[1] / l11 } else { 0.0 };
+    let l22 = (p[2] - l21 * l21).max(0.0).sqrt();
+    let radii: Vec<f64> = (1..=N)
+        .map(|i| {
+            let (u1, u2) = (halton(i, 2), halton(i, 3));
+            let r = (-2.0 * (1.0 - u1).ln()).sqrt();
+            let (s, c) = (core::f64::consts::TAU * u2).sin_cos();
+            let (z1, z2) = (r * c, r * s);
+            let e = mean[0] + l11 * z1;
+            let n = mean[1] + l21 * z1 + l22 * z2;
+            (e * e + n * n).sqrt()
+        })
+        .collect();
+    super::stats::quantile(&radii, prob)
 }
 
 /// The filter configuration whose Q is the scenario's noise (P₀ is set apart).
@@ -101,6 +139,12 @@ pub fn predict(
         }
     }
     eskf.set_covariance(&p0).map_err(|e| format!("{e:?}"))?;
+    let mut x0 = rins_core::filter::Vec15::zeros();
+    for k in 0..3 {
+        x0[DRIFT + k] = sc.errors.gyro.bias[k];
+        x0[BIAS + k] = sc.errors.accel.bias[k];
+    }
+    eskf.set_state(&x0).map_err(|e| format!("{e:?}"))?;
     let profile = Profile::new(&sc.table.schedule);
     let u = sc.table.schedule.axis_b();
     let mut out = Predicted {
@@ -109,6 +153,8 @@ pub fn predict(
         sigma_dlon_arcmin: Vec::with_capacity(row_times.len()),
         sigma_heading_arcsec: Vec::with_capacity(row_times.len()),
         p_en_m2: Vec::with_capacity(row_times.len()),
+        mean_en_m: Vec::with_capacity(row_times.len()),
+        cep95_m: Vec::with_capacity(row_times.len()),
     };
     let step_s = step_s.clamp(1e-3, 10.0);
     let mut t = 0.0;
@@ -150,11 +196,37 @@ pub fn predict(
             .push(p[(7, 7)].max(0.0).sqrt() * arcmin);
         out.sigma_heading_arcsec
             .push(p[(2, 2)].max(0.0).sqrt() * arcmin * 60.0);
-        out.p_en_m2.push([
+        let p_en = [
             p[(7, 7)] * rn_cos * rn_cos,
             p[(6, 7)] * rm * rn_cos,
             p[(6, 6)] * rm * rm,
-        ]);
+        ];
+        let x = eskf.state();
+        let mean = [x[7] * rn_cos, x[6] * rm];
+        out.p_en_m2.push(p_en);
+        out.mean_en_m.push(mean);
+        out.cep95_m.push(cep(mean, p_en, 0.95));
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cep_of_a_circular_gaussian_is_the_rayleigh_quantile() {
+        // σ per axis 1: CEP50 = √(2 ln 2) = 1.1774, CEP95 = √(−2 ln 0.05) = 2.4477; the 4096
+        // fixed points resolve them to about 1 % (a wrong Cholesky factor or a lost axis
+        // would be off by tens of %). A far offset with little spread is the offset.
+        let c50 = cep([0.0, 0.0], [1.0, 0.0, 1.0], 0.5);
+        let c95 = cep([0.0, 0.0], [1.0, 0.0, 1.0], 0.95);
+        assert!((c50 - 1.1774).abs() < 0.012, "{c50}");
+        assert!((c95 - 2.4477).abs() < 0.025, "{c95}");
+        let far = cep([30.0, 40.0], [1e-4, 0.0, 1e-4], 0.95);
+        assert!((far - 50.0).abs() < 0.05, "{far}");
+        // All the variance on one axis: the 95 % quantile of |N(0, 1)| is 1.96.
+        let line = cep([0.0, 0.0], [0.0, 0.0, 1.0], 0.95);
+        assert!((line - 1.96).abs() < 0.03, "{line}");
+    }
 }
