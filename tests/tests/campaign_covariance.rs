@@ -23,6 +23,8 @@ fn compare(base: &str, seed: u64) {
     let o = j.points[0].over_time.as_ref().unwrap();
     let pred = predict(&c.points[0].scenario, &c.file.sigma, &o.t_s, 1.0).unwrap();
     assert_eq!(pred.t_s, o.t_s);
+    // `campaign run` wrote the same prediction (predicted.json) and merge attached it.
+    assert_eq!(j.points[0].predicted.as_ref(), Some(&pred));
     // (11.2): a σ from n Gaussian samples has a standard error σ/√(2(n − 1)), 5.0 % here.
     // Three of them at every time. The times share the same 200 draws, so they are not
     // independent chances to fail; the measured deviations are printed. A prediction that

@@ -106,6 +106,10 @@ pub fn run(
     let runs_dir = dir.join("runs");
     fs::create_dir_all(&runs_dir).map_err(|e| CampaignError::io(&runs_dir, &e))?;
     manifest::write(dir, c)?;
+    if s.index == 0 {
+        // The covariance prediction beside the runs (one shard makes it).
+        super::predict::ensure(dir, c)?;
+    }
     let mine: Vec<u64> = (0..c.jobs()).filter(|i| i % s.count == s.index).collect();
     let mut todo = Vec::with_capacity(mine.len());
     for &i in &mine {

@@ -246,6 +246,7 @@ pub fn merge_sharded(
     let runs = m.campaign.runs.max(1) as usize;
     let labels = m.point_labels();
     let bound = m.campaign.bound_m;
+    let predicted = super::predict::read(dir, m.fingerprint);
     let mut points = Vec::with_capacity(labels.len());
     let mut final_dpos = Vec::with_capacity(labels.len());
     for (p, (block, label)) in recs.chunks(runs).zip(&labels).enumerate() {
@@ -274,6 +275,11 @@ pub fn merge_sharded(
                 dwell_s: t.dwell_s,
                 axis_b: t.axis_b,
             }),
+            predicted: predicted
+                .as_ref()
+                .and_then(|f| f.points.get(p))
+                .filter(|pr| pr.t_s.len() == over_time.t_s.len())
+                .cloned(),
             over_time: Some(over_time),
         });
     }

@@ -1,11 +1,14 @@
 //! The campaign's plots beside `campaign.json`: `over_time.png` (σ envelopes and CEP against
-//! time) and `final_histogram.png` (the final horizontal position errors). With a grid, the
-//! six points of lowest final CEP95 are drawn.
+//! time, the covariance prediction dashed when there is one) and `final_histogram.png` (the
+//! final horizontal position errors). With a grid, the six points of lowest final CEP95 are
+//! drawn.
 
 use std::path::Path;
 
+use super::over_time::OverTime;
+use super::predict::Predicted;
 use super::stats::Point;
-use crate::plot::{self, Panel, Series};
+use crate::plot::{self, Panel, Series, PREDICTION_SUFFIX};
 
 /// Points drawn at most.
 const MOST: usize = 6;
@@ -41,46 +44,88 @@ pub fn over_time(path: &Path, title: &str, points: &[Point]) -> Result<(), Strin
         let Some(o) = &p.over_time else {
             return Ok(());
         };
-        let envelope = |name: &str, s: &super::over_time::Series| {
+        let pr = p.predicted.as_ref();
+        // The prediction's σ about the Monte Carlo's mean, dashed in the colour of mean ± σ.
+        let envelope = |name: &str, s: &super::over_time::Series, ps: Option<&Vec<f64>>| {
             let at = |k: f64| s.mean.iter().zip(&s.sigma).map(move |(m, sd)| m + k * sd);
+            let mut series = vec![
+                line("mean".into(), &o.t_s, at(0.0)),
+                line("mean + σ".into(), &o.t_s, at(1.0)),
+                line("mean − σ".into(), &o.t_s, at(-1.0)),
+            ];
+            if let Some(ps) = ps {
+                for (k, name) in [(1.0, "mean + σ"), (-1.0, "mean − σ")] {
+                    let y = s.mean.iter().zip(ps).map(move |(m, sd)| m + k * sd);
+                    series.push(line(format!("{name}{PREDICTION_SUFFIX}"), &o.t_s, y));
+                }
+            }
             Panel {
                 y_label: name.to_string(),
-                series: vec![
-                    line("mean".into(), &o.t_s, at(0.0)),
-                    line("mean + σ".into(), &o.t_s, at(1.0)),
-                    line("mean − σ".into(), &o.t_s, at(-1.0)),
-                ],
+                series,
             }
         };
+        let mut dp = vec![
+            line("CEP50".into(), &o.t_s, o.dpos_m.cep50.iter().copied()),
+            line("CEP95".into(), &o.t_s, o.dpos_m.cep95.iter().copied()),
+            line("mean".into(), &o.t_s, o.dpos_m.mean.iter().copied()),
+        ];
+        if let Some(pr) = pr {
+            let name = format!("CEP95{PREDICTION_SUFFIX}");
+            dp.push(line(name, &o.t_s, pr.cep95_m.iter().copied()));
+        }
         vec![
-            envelope("δL (arcmin)", &o.dlat_arcmin),
-            envelope("δλ (arcmin)", &o.dlon_arcmin),
-            envelope("yaw error (arcsec)", &o.dyaw_arcsec),
+            envelope(
+                "δL (arcmin)",
+                &o.dlat_arcmin,
+                pr.map(|p| &p.sigma_dlat_arcmin),
+            ),
+            envelope(
+                "δλ (arcmin)",
+                &o.dlon_arcmin,
+                pr.map(|p| &p.sigma_dlon_arcmin),
+            ),
+            envelope(
+                "yaw error (arcsec)",
+                &o.dyaw_arcsec,
+                pr.map(|p| &p.sigma_heading_arcsec),
+            ),
             Panel {
                 y_label: "δp (m)".into(),
-                series: vec![
-                    line("CEP50".into(), &o.t_s, o.dpos_m.cep50.iter().copied()),
-                    line("CEP95".into(), &o.t_s, o.dpos_m.cep95.iter().copied()),
-                    line("mean".into(), &o.t_s, o.dpos_m.mean.iter().copied()),
-                ],
+                series: dp,
             },
         ]
     } else {
-        let per_point = |name: &str, f: &dyn Fn(&super::over_time::OverTime) -> Vec<f64>| Panel {
-            y_label: name.to_string(),
-            series: chosen
-                .iter()
-                .filter_map(|p| {
-                    let o = p.over_time.as_ref()?;
-                    Some(line(short(p), &o.t_s, f(o).into_iter()))
-                })
-                .collect(),
+        type Pick<'a, T> = &'a dyn Fn(&T) -> &Vec<f64>;
+        let per_point = |name: &str, f: Pick<'_, OverTime>, g: Pick<'_, Predicted>| {
+            let mut series = Vec::new();
+            for p in &chosen {
+                let Some(o) = p.over_time.as_ref() else {
+                    continue;
+                };
+                series.push(line(short(p), &o.t_s, f(o).iter().copied()));
+                if let Some(pr) = &p.predicted {
+                    let name = format!("{}{PREDICTION_SUFFIX}", short(p));
+                    series.push(line(name, &o.t_s, g(pr).iter().copied()));
+                }
+            }
+            Panel {
+                y_label: name.to_string(),
+                series,
+            }
         };
         vec![
-            per_point("σ of δL (arcmin)", &|o| o.dlat_arcmin.sigma.clone()),
-            per_point("σ of δλ (arcmin)", &|o| o.dlon_arcmin.sigma.clone()),
-            per_point("σ of yaw error (arcsec)", &|o| o.dyaw_arcsec.sigma.clone()),
-            per_point("CEP95 of δp (m)", &|o| o.dpos_m.cep95.clone()),
+            per_point("σ of δL (arcmin)", &|o| &o.dlat_arcmin.sigma, &|p| {
+                &p.sigma_dlat_arcmin
+            }),
+            per_point("σ of δλ (arcmin)", &|o| &o.dlon_arcmin.sigma, &|p| {
+                &p.sigma_dlon_arcmin
+            }),
+            per_point(
+                "σ of yaw error (arcsec)",
+                &|o| &o.dyaw_arcsec.sigma,
+                &|p| &p.sigma_heading_arcsec,
+            ),
+            per_point("CEP95 of δp (m)", &|o| &o.dpos_m.cep95, &|p| &p.cep95_m),
         ]
     };
     plot::draw(path, title, &panels)

@@ -230,3 +230,75 @@ mod tests {
         assert!((line - 1.96).abs() < 0.03, "{line}");
     }
 }
+
+/// `DIR/predicted.json`: the prediction of every point at the campaign's row times.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PredictedFile {
+    /// The campaign's fingerprint.
+    pub fingerprint: u64,
+    /// One per grid point, in the grid's order.
+    pub points: Vec<Predicted>,
+}
+
+/// Most grid points predicted with every campaign run (about 0.5 s each per 72 h).
+pub const MOST_POINTS: usize = 200;
+
+/// The row times of a run of `sc`: 0, every `csv_interval_s` before the end, and the end.
+pub fn row_times(sc: &Scenario) -> Vec<f64> {
+    let (c, end) = (sc.file.csv_interval_s, sc.duration_s);
+    let update_s = f64::from(sc.file.samples_per_update) / sc.file.imu_rate_hz;
+    let mut t = vec![0.0];
+    let mut k = 1.0;
+    while k * c < end - 0.5 * update_s {
+        t.push(k * c);
+        k += 1.0;
+    }
+    t.push(end);
+    t
+}
+
+/// Writes `DIR/predicted.json` for `c` unless one of this campaign is there (or the grid has
+/// more than [`MOST_POINTS`] points: `design-axis --budget` predicts those).
+pub fn ensure(dir: &std::path::Path, c: &super::Campaign) -> Result<(), super::CampaignError> {
+    let p = dir.join("predicted.json");
+    if let Ok(text) = std::fs::read_to_string(&p) {
+        if serde_json::from_str::<PredictedFile>(&text)
+            .is_ok_and(|f| f.fingerprint == c.fingerprint)
+        {
+            return Ok(());
+        }
+    }
+    if c.points.len() > MOST_POINTS {
+        return Ok(());
+    }
+    use rayon::prelude::*;
+    let points = c
+        .points
+        .par_iter()
+        .map(|pt| {
+            predict(&pt.scenario, &c.file.sigma, &row_times(&pt.scenario), 1.0)
+                .map_err(|e| format!("{}: {e}", pt.label))
+        })
+        .collect::<Result<Vec<_>, String>>()
+        .map_err(|e| super::CampaignError::Io {
+            path: p.clone(),
+            message: format!("the covariance prediction failed: {e}"),
+        })?;
+    let f = PredictedFile {
+        fingerprint: c.fingerprint,
+        points,
+    };
+    let json = serde_json::to_string(&f).map_err(|e| super::CampaignError::Io {
+        path: p.clone(),
+        message: e.to_string(),
+    })?;
+    crate::output::write_atomic(&p, json.as_bytes()).map_err(|e| super::CampaignError::io(&p, &e))
+}
+
+/// Reads `DIR/predicted.json` when it is of the campaign with `fingerprint`.
+pub fn read(dir: &std::path::Path, fingerprint: u64) -> Option<PredictedFile> {
+    let text = std::fs::read_to_string(dir.join("predicted.json")).ok()?;
+    serde_json::from_str::<PredictedFile>(&text)
+        .ok()
+        .filter(|f| f.fingerprint == fingerprint)
+}

@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::over_time::OverTime;
+use super::predict::Predicted;
 
 /// Mean and sample σ of one error.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -57,6 +58,10 @@ pub struct Point {
     /// The statistics at every row time.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub over_time: Option<OverTime>,
+    /// The covariance prediction at the same times (docs/physics.md (11.4)), when
+    /// `predicted.json` holds one for this campaign.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub predicted: Option<Predicted>,
 }
 
 /// The table a point runs (from the manifest).
