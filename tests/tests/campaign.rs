@@ -333,6 +333,12 @@ fn bad_campaign_input_is_refused_naming_file_line_and_key() {
         ),
         (good.replace("runs = 2", "runs = 0"), 3, "runs", "must be 1"),
         (
+            format!("{good}gyro_misalignment_arcsec = [1.0, 1.0, -1.0, 1.0, 1.0, 1.0]\n"),
+            8,
+            "sigma.gyro_misalignment_arcsec",
+            "≥ 0",
+        ),
+        (
             good.replace("seed = 1\n", "seed = 1\ncsv_interval_s = 0.0\n"),
             5,
             "csv_interval_s",
@@ -414,4 +420,48 @@ fn cep_quantiles_are_the_empirical_type_1_quantiles() {
     assert_eq!(s.dpos_m.mean, 100.5);
     assert_eq!(campaign::quantile(&[3.0], 0.95), 3.0);
     assert_eq!(campaign::mean_sigma(&[2.0]).sigma, 0.0);
+}
+
+#[test]
+fn a_drawn_scale_factor_turns_the_table_rate_into_a_heading_drift() {
+    // σ of the z gyro's scale factor only, the table turning about z at 5 °/s: run j's gyro
+    // reads (1 + K_j)·θ̇ about U, so its heading error grows as K_j·θ̇·t and the σ of the yaw
+    // error across runs is σ_K·θ̇·t (first order; over 30 min the Earth-rate coupling of the
+    // heading into the level errors and back is below 1 % of it). 100 runs: the σ has a
+    // standard error of 7.1 % ((11.2)); three of them and 3 % for the neglected terms: 25 %.
+    const SIGMA_K_PPM: f64 = 10.0;
+    let text = "base = \"paper-3.2-z-axis\"\nduration_h = 0.5\nruns = 100\nseed = 4\n\
+                csv_interval_s = 300.0\n[sigma]\ndrift_deg_per_h = [0.0, 0.0, 0.0]\n\
+                bias_ug = [0.0, 0.0, 0.0]\ngyro_scale_factor_ppm = [0.0, 0.0, 10.0]\n";
+    let c = parse(text);
+    let dir = fresh_dir("scale-factor");
+    let j = campaign::run(&c, &dir, None, true).unwrap().merged.unwrap();
+    let o = j.points[0].over_time.as_ref().unwrap();
+    let rate = c.base.file.table.rate_deg_per_s.to_radians();
+    for (k, t) in o.t_s.iter().enumerate().skip(1) {
+        let pred = SIGMA_K_PPM * 1e-6 * rate * t * 180.0 / core::f64::consts::PI * 3600.0;
+        let s = o.dyaw_arcsec.sigma[k];
+        eprintln!("t = {t} s: sigma(yaw) {s:.2}″, sigma_K·rate·t {pred:.2}″");
+        assert!((s / pred - 1.0).abs() <= 0.25, "t = {t}: {s} vs {pred}");
+    }
+    // The records carry each run's draw; the x and y scale factors and every misalignment
+    // stay the base's (σ 0).
+    let r = results(&dir, 100);
+    assert!(r[0].draw.gyro_scale_factor_ppm[2] != r[1].draw.gyro_scale_factor_ppm[2]);
+    assert!(r
+        .iter()
+        .all(|x| x.draw.gyro_scale_factor_ppm[..2] == [0.0, 0.0]
+            && x.draw.gyro_misalignment_arcsec == [0.0; 6]));
+    // σ = 0 everywhere draws what a campaign without the keys draws, bit for bit.
+    let plain = parse(&text.replace("gyro_scale_factor_ppm = [0.0, 0.0, 10.0]\n", ""));
+    let zero = parse(&text.replace("[0.0, 0.0, 10.0]", "[0.0, 0.0, 0.0]"));
+    for i in [0, 7] {
+        let (a, b) = (campaign::draw(&plain, i), campaign::draw(&zero, i));
+        assert_eq!(a, b);
+        assert_eq!(
+            campaign::scenario(&plain, &a).errors.gyro.matrix,
+            campaign::scenario(&zero, &b).errors.gyro.matrix
+        );
+    }
+    clean(&[&dir]);
 }

@@ -9,6 +9,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 
 use super::spec::Campaign;
+use crate::scenario::resolve::triad_matrix;
 use crate::scenario::Scenario;
 
 /// What run i draws.
@@ -20,9 +21,20 @@ pub struct Draw {
     pub bias_ug: [f64; 3],
     /// The run's own seed (its noise, and anything else the scenario draws).
     pub noise_seed: u64,
+    /// Gyro scale factors (ppm) and misalignments `[xy, xz, yx, yz, zx, zy]` (arcsec).
+    pub gyro_scale_factor_ppm: [f64; 3],
+    /// Gyro misalignments (arcsec).
+    pub gyro_misalignment_arcsec: [f64; 6],
+    /// Accelerometer scale factors (ppm).
+    pub accel_scale_factor_ppm: [f64; 3],
+    /// Accelerometer misalignments (arcsec).
+    pub accel_misalignment_arcsec: [f64; 6],
 }
 
-/// Run `index`'s draw: six standard normals (drift x, y, z, bias x, y, z), then the seed.
+/// Run `index`'s draw: six standard normals (drift x, y, z, bias x, y, z), then the seed, then
+/// (only when `[sigma]` has scale-factor or misalignment σ's) eighteen more: gyro scale
+/// factors, gyro misalignments, accelerometer scale factors, accelerometer misalignments.
+/// Drawn after the seed, so a campaign without them draws what it always did.
 pub fn draw(c: &Campaign, index: u64) -> Draw {
     let mut rng = ChaCha8Rng::seed_from_u64(c.file.seed);
     rng.set_stream(index);
@@ -33,11 +45,32 @@ pub fn draw(c: &Campaign, index: u64) -> Draw {
     let (g, a, s) = (&c.base.file.gyro, &c.base.file.accel, &c.file.sigma);
     let drift_deg_per_h = [0, 1, 2].map(|k| axis(g.drift_deg_per_h[k], s.drift_deg_per_h[k]));
     let bias_ug = [0, 1, 2].map(|k| axis(a.bias_ug[k], s.bias_ug[k]));
-    Draw {
+    let noise_seed = rng.next_u64();
+    let mut d = Draw {
         drift_deg_per_h,
         bias_ug,
-        noise_seed: rng.next_u64(),
+        noise_seed,
+        gyro_scale_factor_ppm: g.scale_factor_ppm,
+        gyro_misalignment_arcsec: g.misalignment_arcsec,
+        accel_scale_factor_ppm: a.scale_factor_ppm,
+        accel_misalignment_arcsec: a.misalignment_arcsec,
+    };
+    if s.draws_matrices() {
+        let mut more = |base: f64, sigma: f64| {
+            let z: f64 = rng.sample(StandardNormal);
+            base + sigma * z
+        };
+        d.gyro_scale_factor_ppm =
+            [0, 1, 2].map(|k| more(g.scale_factor_ppm[k], s.gyro_scale_factor_ppm[k]));
+        d.gyro_misalignment_arcsec =
+            core::array::from_fn(|k| more(g.misalignment_arcsec[k], s.gyro_misalignment_arcsec[k]));
+        d.accel_scale_factor_ppm =
+            [0, 1, 2].map(|k| more(a.scale_factor_ppm[k], s.accel_scale_factor_ppm[k]));
+        d.accel_misalignment_arcsec = core::array::from_fn(|k| {
+            more(a.misalignment_arcsec[k], s.accel_misalignment_arcsec[k])
+        });
     }
+    d
 }
 
 /// The base scenario with `d`'s constants and seed, converted to SI exactly as the scenario
@@ -56,5 +89,15 @@ pub fn scenario_at(c: &Campaign, point: usize, d: &Draw) -> Scenario {
     sc.file.seed = d.noise_seed;
     sc.errors.gyro.bias = Vector3::from(d.drift_deg_per_h) * deg_per_h;
     sc.errors.accel.bias = Vector3::from(d.bias_ug) * ug;
+    if c.file.sigma.draws_matrices() {
+        let (g, a) = (&mut sc.file.gyro, &mut sc.file.accel);
+        g.scale_factor_ppm = d.gyro_scale_factor_ppm;
+        g.misalignment_arcsec = d.gyro_misalignment_arcsec;
+        a.scale_factor_ppm = d.accel_scale_factor_ppm;
+        a.misalignment_arcsec = d.accel_misalignment_arcsec;
+        sc.errors.gyro.matrix = triad_matrix(d.gyro_scale_factor_ppm, d.gyro_misalignment_arcsec);
+        sc.errors.accel.matrix =
+            triad_matrix(d.accel_scale_factor_ppm, d.accel_misalignment_arcsec);
+    }
     sc
 }

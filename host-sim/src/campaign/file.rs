@@ -68,6 +68,37 @@ pub struct Sigma {
     pub drift_deg_per_h: [f64; 3],
     /// σ of each accelerometer's constant bias (µg).
     pub bias_ug: [f64; 3],
+    /// σ of each gyro's scale-factor error (ppm).
+    #[serde(default, skip_serializing_if = "is_zero3")]
+    pub gyro_scale_factor_ppm: [f64; 3],
+    /// σ of the gyro triad's misalignments `[xy, xz, yx, yz, zx, zy]` (arcsec), as the
+    /// scenario's `[gyro] misalignment_arcsec`.
+    #[serde(default, skip_serializing_if = "is_zero6")]
+    pub gyro_misalignment_arcsec: [f64; 6],
+    /// σ of each accelerometer's scale-factor error (ppm).
+    #[serde(default, skip_serializing_if = "is_zero3")]
+    pub accel_scale_factor_ppm: [f64; 3],
+    /// σ of the accelerometer triad's misalignments (arcsec).
+    #[serde(default, skip_serializing_if = "is_zero6")]
+    pub accel_misalignment_arcsec: [f64; 6],
+}
+
+impl Sigma {
+    /// Whether any scale-factor or misalignment σ is given.
+    pub fn draws_matrices(&self) -> bool {
+        !(is_zero3(&self.gyro_scale_factor_ppm)
+            && is_zero6(&self.gyro_misalignment_arcsec)
+            && is_zero3(&self.accel_scale_factor_ppm)
+            && is_zero6(&self.accel_misalignment_arcsec))
+    }
+}
+
+fn is_zero3(v: &[f64; 3]) -> bool {
+    v.iter().all(|x| *x == 0.0)
+}
+
+fn is_zero6(v: &[f64; 6]) -> bool {
+    v.iter().all(|x| *x == 0.0)
 }
 
 /// Most runs in one campaign, over all its grid points: record names have six digits.

@@ -14,14 +14,15 @@
 //! | 80–103 | drawn bias x, y, z (µg) |
 //! | 104–111 | wall time of the run (s): the only field that differs between reruns |
 //! | 112–119 | number of rows n (u64) |
-//! | 120 + 80k … | row k: t (s), δL (′), δλ (′), δp (m), δv E, N, U (m/s), δpitch, δroll, δyaw (″) (f64) |
+//! | 120–263 | drawn gyro scale factors (ppm, 3), misalignments (″, 6), accelerometer scale factors (3), misalignments (6) (f64) |
+//! | 264 + 80k … | row k: t (s), δL (′), δλ (′), δp (m), δv E, N, U (m/s), δpitch, δroll, δyaw (″) (f64) |
 
 use std::path::{Path, PathBuf};
 
 use super::draw::Draw;
 
 /// Size of a record before its rows.
-pub const RECORD_BYTES: usize = 120;
+pub const RECORD_BYTES: usize = 264;
 /// Size of one row.
 pub const ROW_BYTES: usize = 8 * ROW_FIELDS;
 /// Fields of a row: time and the nine errors of `errors.csv`.
@@ -84,6 +85,15 @@ impl Record {
         for w in words {
             out.extend_from_slice(&w.to_le_bytes());
         }
+        let matrices = d
+            .gyro_scale_factor_ppm
+            .iter()
+            .chain(&d.gyro_misalignment_arcsec)
+            .chain(&d.accel_scale_factor_ppm)
+            .chain(&d.accel_misalignment_arcsec);
+        for x in matrices {
+            out.extend_from_slice(&x.to_bits().to_le_bytes());
+        }
         for x in self.rows.iter().flatten() {
             out.extend_from_slice(&x.to_bits().to_le_bytes());
         }
@@ -119,6 +129,8 @@ impl Record {
             })
             .collect();
         let f = |i: usize| f64::from_bits(w[i]);
+        // The matrices' 18 words follow the 14 of the header.
+        let m = |i: usize| word(14 + i).map_or(f64::NAN, f64::from_bits);
         Some(Self {
             fingerprint: w[0],
             index: w[1],
@@ -126,6 +138,10 @@ impl Record {
                 drift_deg_per_h: [f(6), f(7), f(8)],
                 bias_ug: [f(9), f(10), f(11)],
                 noise_seed: w[2],
+                gyro_scale_factor_ppm: core::array::from_fn(m),
+                gyro_misalignment_arcsec: core::array::from_fn(|k| m(3 + k)),
+                accel_scale_factor_ppm: core::array::from_fn(|k| m(9 + k)),
+                accel_misalignment_arcsec: core::array::from_fn(|k| m(12 + k)),
             },
             dlat_arcmin: f(3),
             dlon_arcmin: f(4),
@@ -149,6 +165,10 @@ mod tests {
                 drift_deg_per_h: [0.1, -0.2, 0.3],
                 bias_ug: [4.0, 5.0, -6.0],
                 noise_seed: 7,
+                gyro_scale_factor_ppm: [1.0, 2.0, 3.0],
+                gyro_misalignment_arcsec: [4.0, 5.0, 6.0, 7.0, 8.0, 9.0],
+                accel_scale_factor_ppm: [10.0, 11.0, 12.0],
+                accel_misalignment_arcsec: [13.0, 14.0, 15.0, 16.0, 17.0, 18.0],
             },
             dlat_arcmin: 1.5,
             dlon_arcmin: -2.5,

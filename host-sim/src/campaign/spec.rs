@@ -73,10 +73,23 @@ pub fn parse(src: &str, file: &str, dir: &Path) -> Result<Campaign, ScenarioErro
     if !(1..=MAX_RUNS).contains(&f.runs) {
         return Err(refuse(None, "runs", format!("must be 1 … {MAX_RUNS}")));
     }
+    let sg = &f.sigma;
+    let sixes = [
+        ("gyro_misalignment_arcsec", &sg.gyro_misalignment_arcsec[..]),
+        (
+            "accel_misalignment_arcsec",
+            &sg.accel_misalignment_arcsec[..],
+        ),
+    ];
     for (key, v) in [
-        ("drift_deg_per_h", f.sigma.drift_deg_per_h),
-        ("bias_ug", f.sigma.bias_ug),
-    ] {
+        ("drift_deg_per_h", &sg.drift_deg_per_h[..]),
+        ("bias_ug", &sg.bias_ug[..]),
+        ("gyro_scale_factor_ppm", &sg.gyro_scale_factor_ppm[..]),
+        ("accel_scale_factor_ppm", &sg.accel_scale_factor_ppm[..]),
+    ]
+    .into_iter()
+    .chain(sixes)
+    {
         if !v.iter().all(|x| x.is_finite() && *x >= 0.0) {
             return Err(refuse(
                 Some("sigma"),
@@ -195,6 +208,19 @@ pub fn parse(src: &str, file: &str, dir: &Path) -> Result<Campaign, ScenarioErro
     }
     for x in f.sigma.drift_deg_per_h.iter().chain(&f.sigma.bias_ug) {
         fp = fnv1a(&x.to_bits().to_le_bytes(), fp);
+    }
+    if f.sigma.draws_matrices() {
+        let s = &f.sigma;
+        fp = fnv1a(b"matrices\0", fp);
+        let all = s
+            .gyro_scale_factor_ppm
+            .iter()
+            .chain(&s.gyro_misalignment_arcsec)
+            .chain(&s.accel_scale_factor_ppm)
+            .chain(&s.accel_misalignment_arcsec);
+        for x in all {
+            fp = fnv1a(&x.to_bits().to_le_bytes(), fp);
+        }
     }
     if let Some(g) = &f.grid {
         // Only with a grid, so that a campaign without one keeps its records.

@@ -140,6 +140,15 @@ pub(crate) fn diag(v: [f64; 3], scale: f64) -> Matrix3<f64> {
     Matrix3::from_diagonal(&Vector3::from(v)) * scale
 }
 
+/// The triad matrix `diag(scale factor)·1e-6 + off-diagonal misalignments` (arcsec), as the
+/// loader builds `[gyro]` and `[accel]`'s.
+pub(crate) fn triad_matrix(
+    scale_factor_ppm: [f64; 3],
+    misalignment_arcsec: [f64; 6],
+) -> Matrix3<f64> {
+    diag(scale_factor_ppm, 1e-6) + off_diag(misalignment_arcsec, ARCSEC)
+}
+
 /// Off-diagonal `[xy, xz, yx, yz, zx, zy]` into a matrix.
 pub(crate) fn off_diag(m: [f64; 6], scale: f64) -> Matrix3<f64> {
     let [xy, xz, yx, yz, zx, zy] = m.map(|x| x * scale);
@@ -190,7 +199,7 @@ fn gyro_errors(g: &Gyro, ctx: &Ctx) -> Result<TriadErrors, ScenarioError> {
     let deg_per_h = crate::units::DEG_PER_H;
     Ok(TriadErrors {
         bias: Vector3::from(g.drift_deg_per_h) * deg_per_h,
-        matrix: diag(g.scale_factor_ppm, 1e-6) + off_diag(g.misalignment_arcsec, ARCSEC),
+        matrix: triad_matrix(g.scale_factor_ppm, g.misalignment_arcsec),
         random_walk: Vector3::from(g.arw_deg_per_sqrt_h) * (DEG / 60.0),
         gm_sigma: Vector3::from(g.bias_instability_deg_per_h) * deg_per_h,
         gm_tau_s: g.bias_correlation_s,
@@ -454,7 +463,7 @@ pub(crate) fn resolve(f: ScenarioFile, src: &str, file: &str) -> Result<Scenario
     )?;
     let accel = TriadErrors {
         bias: Vector3::from(a.bias_ug) * UG,
-        matrix: diag(a.scale_factor_ppm, 1e-6) + off_diag(a.misalignment_arcsec, ARCSEC),
+        matrix: triad_matrix(a.scale_factor_ppm, a.misalignment_arcsec),
         random_walk: Vector3::from(a.vrw_ug_per_sqrt_hz) * UG,
         gm_sigma: Vector3::from(a.bias_instability_ug) * UG,
         gm_tau_s: a.bias_correlation_s,
