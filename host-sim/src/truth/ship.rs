@@ -13,7 +13,7 @@
 use core::f64::consts::TAU;
 
 use nalgebra::{Matrix3, Vector3};
-use rins_core::attitude::{dcm_from_euler, Euler};
+use rins_core::attitude::Euler;
 use rins_core::earth::{normal_gravity_m_per_s2, omega_ie_n, radii_m, WGS84_A_M, WGS84_E2};
 
 use super::BodyTruth;
@@ -70,6 +70,9 @@ pub struct Trajectory {
     ship: Option<ShipMotion>,
     rm0_m: f64,
     rn0_cos_m: f64,
+    /// sin and cos of the mean heading (the track's direction).
+    sin_psi0: f64,
+    cos_psi0: f64,
     fixed: BodyTruth,
 }
 
@@ -106,6 +109,8 @@ impl Trajectory {
             ship,
             rm0_m: r.meridian_m + h0_m,
             rn0_cos_m: (r.prime_vertical_m + h0_m) * lat_rad.cos(),
+            sin_psi0: attitude0.yaw_rad.sin(),
+            cos_psi0: attitude0.yaw_rad.cos(),
             fixed: BodyTruth {
                 lat_rad,
                 lon_rad,
@@ -147,8 +152,7 @@ impl Trajectory {
             yaw_rad: self.attitude0.yaw_rad + y,
         };
         // Displacement in the level heading frame, then E/N.
-        let psi0 = self.attitude0.yaw_rad;
-        let (sp, cp) = psi0.sin_cos();
+        let (sp, cp) = (self.sin_psi0, self.cos_psi0);
         let (su, sud, sudd) = m.surge.eval(t, 1.0);
         let (sw, swd, swdd) = m.sway.eval(t, 1.0);
         let (hv, hvd, hvdd) = m.heave.eval(t, 1.0);
@@ -197,7 +201,19 @@ impl Trajectory {
         let omega_nb_b = ry_t(rx_t(Vec3::new(0.0, 0.0, yd)))
             + ry_t(Vec3::new(pd, 0.0, 0.0))
             + Vec3::new(0.0, rd, 0.0);
-        let c_bn = dcm_from_euler(&att);
+        // C_b^n of `dcm_from_euler`, from the sines and cosines above (one more for yaw).
+        let (sy, cy) = att.yaw_rad.sin_cos();
+        let c_bn = Matrix3::new(
+            cy * cg - sy * st * sg,
+            -sy * ct,
+            cy * sg + sy * st * cg,
+            sy * cg + cy * st * sg,
+            cy * ct,
+            sy * sg - cy * st * cg,
+            -ct * sg,
+            st,
+            ct * cg,
+        );
         let c_nb = c_bn.transpose();
         BodyTruth {
             lat_rad: lat,
@@ -282,6 +298,18 @@ mod tests {
             "{:?}",
             want - b.omega_ib_b
         );
+    }
+
+    #[test]
+    fn the_attitude_matrix_is_the_cores() {
+        // C_b^n built from the sines the body rate needs must be the core's dcm_from_euler of
+        // the same angles, to rounding (a swapped sine or sign would be off by ~1e-2).
+        let tr = ship();
+        for t in [0.0, 3.3, 77.7, 1234.5] {
+            let b = tr.at(t);
+            let d = rins_core::attitude::dcm_from_euler(&b.attitude) - b.c_bn;
+            assert!(d.amax() < 1e-15, "t = {t}: {d:?}");
+        }
     }
 
     #[test]
