@@ -15,6 +15,7 @@
 use nalgebra::Vector3;
 
 use crate::table::TickMotion;
+use crate::truth::ship::Phases;
 use crate::truth::Trajectory;
 
 type Vec3 = Vector3<f64>;
@@ -73,6 +74,59 @@ pub struct Synth {
     memo_out: (Vec3, Vec3),
     /// sin and cos of the last mid-sample angle, carried to the next one.
     trig: TrigCarry,
+    /// A ship's motion phases at the last sample's start, carried to the next one.
+    phases: PhaseCarry,
+}
+
+/// A ship's six motion phases `(sin ωt, cos ωt)` at the start of the last sample, carried to
+/// the next sample's start and to the quadrature nodes by angle addition with the constant
+/// rotations `ω·h` and `ω·τ_i` (kept for one sample length h), re-anchored on libm every
+/// [`TRIG_REANCHOR`] samples and whenever a sample does not start where the last one ended
+/// (within 1e-9 of h). Each addition rounds a few times at 1e-16; sixteen of them add at most
+/// 5e-15 (the bound of [`TRIG_REANCHOR`]) to the anchor's own error, which is libm's: its
+/// argument ω·t is rounded to ulp(ω·t), 6e-13 rad at 72 h, so the carried phases are as good
+/// as libm's.
+#[derive(Clone, Debug, Default)]
+struct PhaseCarry {
+    valid: bool,
+    h_bits: u64,
+    t0_s: f64,
+    at: Phases,
+    step: Phases,
+    nodes: [Phases; 4],
+    left: u8,
+}
+
+fn rotate(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
+    (a.0 * b.1 + a.1 * b.0, a.1 * b.1 - a.0 * b.0)
+}
+
+impl PhaseCarry {
+    /// The phases at `t0_s` (and the node rotations for `h_s`).
+    fn start(&mut self, traj: &Trajectory, t0_s: f64, h_s: f64) -> Phases {
+        let follows = self.valid
+            && self.h_bits == h_s.to_bits()
+            && self.left > 0
+            && (t0_s - (self.t0_s + h_s)).abs() <= 1e-9 * h_s;
+        if follows {
+            self.at = core::array::from_fn(|m| rotate(self.at[m], self.step[m]));
+            self.left -= 1;
+        } else {
+            if !(self.valid && self.h_bits == h_s.to_bits()) {
+                let w = traj.omegas();
+                let half = 0.5 * h_s;
+                self.step = w.map(|w| (w * h_s).sin_cos());
+                self.nodes =
+                    core::array::from_fn(|i| w.map(|w| (w * half * (1.0 + GL4[i].0)).sin_cos()));
+                self.h_bits = h_s.to_bits();
+            }
+            self.at = traj.phases(t0_s);
+            self.left = TRIG_REANCHOR - 1;
+            self.valid = true;
+        }
+        self.t0_s = t0_s;
+        self.at
+    }
 }
 
 /// sin θ and cos θ of the last mid-sample angle, and how many more samples may carry them by
@@ -118,6 +172,7 @@ impl Synth {
             memo_valid: false,
             memo_out: (Vec3::zeros(), Vec3::zeros()),
             trig: TrigCarry::default(),
+            phases: PhaseCarry::default(),
         }
     }
 
@@ -223,9 +278,12 @@ impl Synth {
         } else {
             dth = Vec3::zeros();
             dv = Vec3::zeros();
-            for (x, w) in GL4 {
+            let at0 = self.phases.start(traj, t0_s, h_s);
+            for (i, (x, w)) in GL4.into_iter().enumerate() {
                 let (c, s) = node(x);
-                let b = traj.at(t0_s + half * (1.0 + x));
+                let nodes = &self.phases.nodes[i];
+                let ph: Phases = core::array::from_fn(|m| rotate(at0[m], nodes[m]));
+                let b = traj.at_phases(t0_s + half * (1.0 + x), &ph);
                 dth += c_bs_times(u, c, s, &b.omega_ib_b) * w;
                 dv += c_bs_times(u, c, s, &b.f_b) * w;
             }
@@ -327,6 +385,58 @@ mod tests {
         // The bound of TRIG_REANCHOR's doc (5e-15); measured 6.7e-16 (three ulps of 1).
         assert!(worst < 5e-15, "worst {worst:e}");
         assert!(carried > 18_000, "carried only {carried} of 20000");
+    }
+
+    #[test]
+    fn carried_ship_phases_stay_on_libm() {
+        // A ship's six phases carried over 3000 samples at 100 Hz (re-anchored every 16),
+        // at the sample starts and the four nodes, against libm at the same times: within
+        // PhaseCarry's bound, 5e-15 plus the rounding of libm's own argument ω·t (its ulp,
+        // 1e-14 at ω·t = 46 rad here: libm is not exact either). A rotation in the wrong sense
+        // or a node offset off by one would be off by ~1e-2. A sample that does not follow
+        // re-anchors.
+        use crate::truth::{Motion, ShipMotion};
+        let m = |amplitude, period_s| Motion {
+            amplitude,
+            period_s,
+        };
+        let ship = ShipMotion {
+            roll: m(5.0, 9.0),
+            pitch: m(2.0, 7.0),
+            yaw: m(1.5, 13.0),
+            heave: m(0.8, 8.0),
+            sway: m(0.6, 11.0),
+            surge: m(0.4, 15.0),
+            speed_m_per_s: 0.0,
+        };
+        let traj = Trajectory::ship(0.7, 0.0, 0.0, Euler::default(), ship);
+        let mut c = PhaseCarry::default();
+        let h = 0.01;
+        let mut worst = 0.0f64;
+        let mut carried = 0;
+        for k in (0..3000).chain(5000..5100) {
+            let t0 = f64::from(k) * h;
+            let left = c.left;
+            let at = c.start(&traj, t0, h);
+            if c.valid && c.left + 1 == left {
+                carried += 1;
+            }
+            for i in 0..5 {
+                let (t, ph) = if i == 4 {
+                    (t0, at)
+                } else {
+                    let ph: Phases = core::array::from_fn(|j| rotate(at[j], c.nodes[i][j]));
+                    (t0 + 0.5 * h * (1.0 + GL4[i].0), ph)
+                };
+                for (a, b) in ph.iter().zip(traj.phases(t)) {
+                    worst = worst.max((a.0 - b.0).abs()).max((a.1 - b.1).abs());
+                }
+            }
+        }
+        let arg = traj.omegas().iter().fold(0.0f64, |a, w| a.max(*w)) * 51.0;
+        let bound = 5e-15 + arg * f64::EPSILON;
+        assert!(worst < bound, "worst {worst:e}, bound {bound:e}");
+        assert!(carried > 2700, "carried {carried}");
     }
 
     /// `∫₀^h R(U, −θ(t))·f dt` by Simpson's rule on 2000 panels (error ~ (h/2000)⁴·θ̇⁴:

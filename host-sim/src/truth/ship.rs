@@ -30,16 +30,30 @@ pub struct Motion {
 }
 
 impl Motion {
-    fn eval(&self, t: f64, scale: f64) -> (f64, f64, f64) {
+    /// ω (rad/s); 0 for no motion.
+    fn omega(&self) -> f64 {
         if self.amplitude == 0.0 || self.period_s <= 0.0 {
+            0.0
+        } else {
+            TAU / self.period_s
+        }
+    }
+
+    /// Value, rate and acceleration, given `(sin ωt, cos ωt)`.
+    fn eval_sc(&self, (s, c): (f64, f64), scale: f64) -> (f64, f64, f64) {
+        let w = self.omega();
+        if w == 0.0 {
             return (0.0, 0.0, 0.0);
         }
-        let w = TAU / self.period_s;
-        let (s, c) = (w * t).sin_cos();
         let a = self.amplitude * scale;
         (a * s, a * w * c, -a * w * w * s)
     }
 }
+
+/// `(sin ωt, cos ωt)` of each motion at one time, in the order roll, pitch, yaw, heave,
+/// sway, surge (what [`Trajectory::at_phases`] takes, so that a caller evaluating many
+/// nearby times can carry them by angle addition instead of asking libm each time).
+pub type Phases = [(f64, f64); 6];
 
 /// A ship's motion about its mean attitude and track.
 #[derive(Clone, Copy, Debug, PartialEq, Default, serde::Serialize, serde::Deserialize)]
@@ -122,7 +136,7 @@ impl Trajectory {
                 f_b: Vec3::zeros(),
             },
         };
-        t.fixed = t.eval(0.0);
+        t.fixed = t.eval(0.0, &t.phases(0.0));
         t
     }
 
@@ -136,16 +150,36 @@ impl Trajectory {
         if self.ship.is_none() {
             return self.fixed;
         }
-        self.eval(t_s)
+        self.eval(t_s, &self.phases(t_s))
     }
 
-    fn eval(&self, t: f64) -> BodyTruth {
+    /// Each motion's ω (rad/s, 0 where there is none), in the order of [`Phases`].
+    pub fn omegas(&self) -> [f64; 6] {
+        let m = self.ship.unwrap_or_default();
+        [m.roll, m.pitch, m.yaw, m.heave, m.sway, m.surge].map(|x| x.omega())
+    }
+
+    /// The motions' phases at `t_s`, from libm.
+    pub fn phases(&self, t_s: f64) -> Phases {
+        self.omegas().map(|w| (w * t_s).sin_cos())
+    }
+
+    /// The truth at `t_s` with the motions' phases `ph` at that time (as [`Self::phases`]
+    /// gives them, or carried to within rounding).
+    pub fn at_phases(&self, t_s: f64, ph: &Phases) -> BodyTruth {
+        if self.ship.is_none() {
+            return self.fixed;
+        }
+        self.eval(t_s, ph)
+    }
+
+    fn eval(&self, t: f64, ph: &Phases) -> BodyTruth {
         let m = self.ship.unwrap_or_default();
         let deg = core::f64::consts::PI / 180.0;
         // Attitude and its rates.
-        let (p, pd, _) = m.pitch.eval(t, deg);
-        let (r, rd, _) = m.roll.eval(t, deg);
-        let (y, yd, _) = m.yaw.eval(t, deg);
+        let (r, rd, _) = m.roll.eval_sc(ph[0], deg);
+        let (p, pd, _) = m.pitch.eval_sc(ph[1], deg);
+        let (y, yd, _) = m.yaw.eval_sc(ph[2], deg);
         let att = Euler {
             pitch_rad: self.attitude0.pitch_rad + p,
             roll_rad: self.attitude0.roll_rad + r,
@@ -153,9 +187,9 @@ impl Trajectory {
         };
         // Displacement in the level heading frame, then E/N.
         let (sp, cp) = (self.sin_psi0, self.cos_psi0);
-        let (su, sud, sudd) = m.surge.eval(t, 1.0);
-        let (sw, swd, swdd) = m.sway.eval(t, 1.0);
-        let (hv, hvd, hvdd) = m.heave.eval(t, 1.0);
+        let (hv, hvd, hvdd) = m.heave.eval_sc(ph[3], 1.0);
+        let (sw, swd, swdd) = m.sway.eval_sc(ph[4], 1.0);
+        let (su, sud, sudd) = m.surge.eval_sc(ph[5], 1.0);
         let (fwd, fwdd, fwddd) = (m.speed_m_per_s * t + su, m.speed_m_per_s + sud, sudd);
         // forward = (−sinψ0, cosψ0), right = (cosψ0, sinψ0) in (E, N).
         let de = [
