@@ -421,13 +421,11 @@ mod tests {
             if c.valid && c.left + 1 == left {
                 carried += 1;
             }
-            for i in 0..5 {
-                let (t, ph) = if i == 4 {
-                    (t0, at)
-                } else {
-                    let ph: Phases = core::array::from_fn(|j| rotate(at[j], c.nodes[i][j]));
-                    (t0 + 0.5 * h * (1.0 + GL4[i].0), ph)
-                };
+            let nodes = GL4.iter().zip(&c.nodes).map(|((x, _), rot)| {
+                let ph: Phases = core::array::from_fn(|j| rotate(at[j], rot[j]));
+                (t0 + 0.5 * h * (1.0 + x), ph)
+            });
+            for (t, ph) in nodes.chain([(t0, at)]) {
                 for (a, b) in ph.iter().zip(traj.phases(t)) {
                     worst = worst.max((a.0 - b.0).abs()).max((a.1 - b.1).abs());
                 }
