@@ -518,3 +518,21 @@ fn a_repeat_with_the_table_at_rest_at_any_angle_is_not_frozen() {
         }
     }
 }
+
+#[test]
+fn a_repeat_is_frozen_only_beyond_the_encoder_threshold() {
+    // The threshold is a turn of more than 1e-7 rad (about the LSB of a 26-bit encoder): a
+    // repeated sample with the table turned by exactly 1e-7 is still a table at rest to the
+    // check, one turned by 2e-7 is frozen data.
+    let init = InitialState {
+        lat_rad: 0.7,
+        ..InitialState::default()
+    };
+    let mut a = Ins::new(InsConfig::default(), init).unwrap();
+    assert!(a.feed(&good(0), 0.0).is_ok());
+    assert!(a.feed(&good(1), 1e-7).is_ok(), "exactly at the threshold");
+    assert!(matches!(
+        a.feed(&good(2), 3e-7),
+        Err(InsError::FrozenData { .. })
+    ));
+}

@@ -221,6 +221,8 @@ fn a_reset_whose_first_samples_are_refused_for_their_data_keeps_the_clock() {
     }
     let st = ins.solution().status;
     assert_eq!(st.filled_samples + st.lost_samples, 3, "{st:?}");
+    // The gap report counts the same periods, bridged and lost together.
+    assert_eq!(ins.solution().gap.periods, 3, "{:?}", ins.solution().gap);
     assert!(
         (ins.time_s() - clean.time_s()).abs() < 1e-9,
         "{} vs {}",
@@ -261,4 +263,37 @@ fn a_high_bit_stuck_from_now_on_is_a_reset_not_a_46_hour_gap() {
     assert_eq!(refused.len(), 1, "{refused:?}");
     assert_eq!(ins.time_s(), clean.time_s());
     assert_eq!(ins.nav(), clean.nav());
+}
+
+#[test]
+fn a_reset_partly_bridged_and_partly_held_reports_all_its_periods() {
+    // As above, with max_gap_fill = 2: the reset's chain of three periods is bridged for two
+    // and put on the clock, body held, for one. The counters and the gap report count all
+    // three, and the clock stays on true time.
+    let (clean, _) = run(N, Some);
+    let mut ins = Ins::new(
+        InsConfig {
+            encoder_resolution_rad: 0.0,
+            gyro_arw_rad_per_sqrt_s: 0.0,
+            accel_vrw_m_per_s_per_sqrt_s: 0.0,
+            max_gap_fill: 2,
+            ..InsConfig::default()
+        },
+        InitialState {
+            lat_rad: 0.7,
+            ..InitialState::default()
+        },
+    )
+    .unwrap();
+    for k in 0..N {
+        let mut s = good(if k >= AT { k - AT } else { k });
+        if k == AT + 1 {
+            s.status = ImuStatus(ImuStatus::CRC_ERROR);
+        }
+        let _ = ins.feed_sample(&s, 0.0);
+    }
+    let st = ins.solution().status;
+    assert_eq!((st.filled_samples, st.lost_samples), (2, 1), "{st:?}");
+    assert_eq!(ins.solution().gap.periods, 3, "{:?}", ins.solution().gap);
+    assert!((ins.time_s() - clean.time_s()).abs() < 1e-9);
 }

@@ -446,4 +446,39 @@ mod tests {
             assert!(net.abs() < 1e-12, "net {net}");
         }
     }
+
+    #[test]
+    fn the_reversing_presets_dwell_at_every_position_going_round_and_back() {
+        // Four-position: 90° steps, eight-position: 45° steps; the dwells visit every multiple
+        // of the step once going round (0 … 360°) and once coming back, and the moves sum to
+        // zero. A wrong step (180° instead of 45°) visits two positions, not eight.
+        for (preset, n) in [
+            (Schedule::four_position_reversing(Z, 0.5, 1.0, 10.0), 4u32),
+            (Schedule::eight_position_reversing(Z, 0.5, 1.0, 10.0), 8),
+        ] {
+            let s = preset.unwrap();
+            let step = core::f64::consts::TAU / f64::from(n);
+            let mut angle = 0.0;
+            let mut dwelt = [0u32; 8];
+            for g in s.segments() {
+                match g {
+                    Segment::Rotate { angle_rad, .. } => {
+                        assert!((angle_rad.abs() - step).abs() < 1e-15, "{angle_rad}");
+                        angle += angle_rad;
+                    }
+                    Segment::Dwell { .. } => {
+                        let k = (angle / step).round();
+                        assert!((angle - k * step).abs() < 1e-12, "{angle}");
+                        dwelt[(k.rem_euclid(f64::from(n))) as usize] += 1;
+                    }
+                    Segment::Continuous { .. } => panic!("no continuous segment"),
+                }
+            }
+            assert!(angle.abs() < 1e-12, "net {angle}");
+            assert!(
+                dwelt[..n as usize].iter().all(|d| *d == 2),
+                "{n}: {dwelt:?}"
+            );
+        }
+    }
 }
