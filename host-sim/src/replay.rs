@@ -270,7 +270,7 @@ enum Sink<'a> {
 }
 
 impl Sink<'_> {
-    fn refused(&mut self, e: &dyn std::fmt::Debug) {
+    fn refused(&mut self, e: &dyn crate::run::Refusal) {
         match self {
             Self::Truth(r) => r.refused(e),
             Self::Bare(c) => c.refused(e),

@@ -557,23 +557,41 @@ impl Recorder<'_> {
     }
 
     #[cold]
-    pub(crate) fn refused(&mut self, e: &dyn std::fmt::Debug) {
+    pub(crate) fn refused(&mut self, e: &dyn Refusal) {
         self.counters.refused(e);
+    }
+}
+
+/// A refusal as [`Counters`] tally it: its kind (the error variant's name) and, for
+/// `last_error`, its whole description.
+pub(crate) trait Refusal: std::fmt::Debug {
+    /// The variant's name.
+    fn kind(&self) -> &'static str;
+}
+
+impl Refusal for rins_core::ins::InsError {
+    fn kind(&self) -> &'static str {
+        rins_core::ins::InsError::kind(self)
+    }
+}
+
+impl Refusal for rins_core::navigator::NavigatorError {
+    fn kind(&self) -> &'static str {
+        rins_core::navigator::NavigatorError::kind(self)
     }
 }
 
 impl Counters {
     /// Counts a sample the loop refused, by the kind of its error.
     #[cold]
-    pub(crate) fn refused(&mut self, e: &dyn std::fmt::Debug) {
+    pub(crate) fn refused(&mut self, e: &dyn Refusal) {
         self.refused_samples += 1;
-        let name = format!("{e:?}");
-        let kind = name.split([' ', '(', '{']).next().unwrap_or("").to_string();
-        match self.refused_by_kind.iter_mut().find(|(n, _)| *n == kind) {
+        let kind = e.kind();
+        match self.refused_by_kind.iter_mut().find(|(n, _)| n == kind) {
             Some((_, n)) => *n += 1,
-            None => self.refused_by_kind.push((kind, 1)),
+            None => self.refused_by_kind.push((kind.to_string(), 1)),
         }
-        self.last_error = Some(name);
+        self.last_error = Some(format!("{e:?}"));
     }
 }
 

@@ -536,3 +536,39 @@ fn a_repeat_is_frozen_only_beyond_the_encoder_threshold() {
         Err(InsError::FrozenData { .. })
     ));
 }
+
+#[test]
+fn each_refusal_names_its_own_kind() {
+    // `InsError::kind` is what the simulator tallies refusals by: it must be the variant's
+    // name, for every kind a bad sample can produce.
+    let mut a = ins();
+    let mut bad = |f: &dyn Fn(&mut ImuSample), angle: f64| {
+        let mut s = good(5);
+        f(&mut s);
+        a.feed(&s, angle).unwrap_err()
+    };
+    let errors = [
+        bad(&|s| s.dtheta_rad[0] = f64::NAN, 0.0),
+        bad(&|s| s.dvel_m_per_s[2] = 1e9, 0.0),
+        bad(&|s| s.dt_s = -0.01, 0.0),
+        bad(&|s| s.dt_s = 0.02, 0.0),
+        bad(&|s| s.seq = 3, 0.0),
+        bad(&|s| s.seq = 4, 0.0),
+        bad(&|s| s.status = ImuStatus(ImuStatus::CRC_ERROR), 0.0),
+        bad(&|_| {}, 1e-3),
+    ];
+    let mut kinds: Vec<&str> = errors.iter().map(|e| e.kind()).collect();
+    for e in &errors {
+        let debug = format!("{e:?}");
+        assert!(debug.starts_with(e.kind()), "{debug} is not a {}", e.kind());
+    }
+    kinds.sort_unstable();
+    kinds.dedup();
+    assert!(kinds.len() >= 7, "{kinds:?}");
+    let nav = rins_core::navigator::NavigatorError::Ins(errors[0]);
+    assert_eq!(nav.kind(), "NonFinite");
+    assert_eq!(
+        rins_core::navigator::NavigatorError::FilterBusy.kind(),
+        "FilterBusy"
+    );
+}

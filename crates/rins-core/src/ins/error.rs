@@ -87,3 +87,22 @@ pub enum InsError {
     /// The update would have produced an invalid state.
     Diverged(Diverged),
 }
+
+impl InsError {
+    /// The variant's name (`"NonFinite"`, `"SequenceGap"`, …): what a tally of refusals is
+    /// keyed by.
+    pub const fn kind(&self) -> &'static str {
+        match self {
+            Self::NonFinite { .. } => "NonFinite",
+            Self::OutOfRange { .. } => "OutOfRange",
+            Self::BadPeriod { .. } => "BadPeriod",
+            Self::IrregularPeriod { .. } => "IrregularPeriod",
+            Self::RepeatedSequence { .. } => "RepeatedSequence",
+            Self::OutOfOrder { .. } => "OutOfOrder",
+            Self::SequenceGap { .. } => "SequenceGap",
+            Self::SensorFault { .. } => "SensorFault",
+            Self::FrozenData { .. } => "FrozenData",
+            Self::Diverged(_) => "Diverged",
+        }
+    }
+}

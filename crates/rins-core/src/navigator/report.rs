@@ -96,3 +96,17 @@ pub enum NavigatorError {
     /// A filter outcome that answers no outstanding job (e.g. applied twice).
     UnexpectedOutcome,
 }
+
+impl NavigatorError {
+    /// The variant's name; a refused sample's is the loop's own ([`InsError::kind`]).
+    pub const fn kind(&self) -> &'static str {
+        match self {
+            Self::Ins(e) => e.kind(),
+            Self::Align(_) => "Align",
+            Self::Filter(_) => "Filter",
+            Self::FilterNotRunning => "FilterNotRunning",
+            Self::FilterBusy => "FilterBusy",
+            Self::UnexpectedOutcome => "UnexpectedOutcome",
+        }
+    }
+}
