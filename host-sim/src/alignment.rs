@@ -201,10 +201,7 @@ pub struct AlignmentSummary {
     pub measurements_rejected: u32,
 }
 
-fn wrap_pi(a: f64) -> f64 {
-    let tau = core::f64::consts::TAU;
-    a - tau * (a / tau).round()
-}
+use rins_core::turntable::angle::wrap_pi;
 
 /// The summary of `nav` now (the end of fine alignment) against `truth`, for a sensor
 /// whose true constant drift and bias in s are `drift_s`, `bias_s` (SI).

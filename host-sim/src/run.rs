@@ -171,9 +171,7 @@ pub(crate) fn position_errors(
 }
 
 fn wrap_deg_arcsec(d_rad: f64) -> f64 {
-    let pi = core::f64::consts::PI;
-    let w = d_rad - 2.0 * pi * (d_rad / (2.0 * pi)).round();
-    w * RAD_TO_ARCSEC
+    rins_core::turntable::angle::wrap_pi(d_rad) * RAD_TO_ARCSEC
 }
 
 pub(crate) fn row(sol: &Solution, t: &BodyTruth, e: &PositionErrors) -> Row {

@@ -82,10 +82,7 @@ const ARCSEC: f64 = 180.0 / std::f64::consts::PI * 3600.0;
 const DEG_PER_H: f64 = 180.0 / std::f64::consts::PI * 3600.0;
 const UG: f64 = 1e6 / 9.80665;
 
-fn wrap_pi(x: f64) -> f64 {
-    let y = (x + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI);
-    y - std::f64::consts::PI
-}
+use rins_core::turntable::angle::wrap_pi;
 
 /// The row of one alignment report against the truth attitude `t`.
 pub fn align_row(a: &AlignmentReport, t: &rins_core::attitude::Euler) -> AlignTelemetryRow {

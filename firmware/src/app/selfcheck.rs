@@ -53,15 +53,7 @@ pub struct AlignErrors {
     pub sigma_heading_arcsec: f64,
 }
 
-fn wrap_pi(x: f64) -> f64 {
-    let two_pi = 2.0 * core::f64::consts::PI;
-    let y = x - two_pi * libm::round(x / two_pi);
-    if y <= -core::f64::consts::PI {
-        y + two_pi
-    } else {
-        y
-    }
-}
+use rins_core::turntable::angle::wrap_pi;
 
 /// Errors of the body attitude in `report` against the scenario's truth.
 pub fn align_errors(report: &NavigatorReport) -> AlignErrors {

@@ -71,9 +71,7 @@ pub struct Encoder<SPI> {
     warnings: u32,
 }
 
-fn wrap_pi(x: f64) -> f64 {
-    rins_core::turntable::angle::wrap_pi(x)
-}
+use rins_core::turntable::angle::wrap_pi;
 
 impl<SPI: SpiDevice> Encoder<SPI> {
     /// Takes the bus.

@@ -103,11 +103,6 @@ fn check_sigma(sigma: f64) -> Result<(), FilterError> {
     Ok(())
 }
 
-/// `a − b` wrapped to (−π, π].
-fn wrap_pi(x: f64) -> f64 {
-    libm::remainder(x, 2.0 * core::f64::consts::PI)
-}
-
 impl Eskf {
     /// Zero-velocity update: the true velocity is zero, `z = v̂^n` (m/s), σ per axis.
     pub fn zero_velocity(
@@ -168,7 +163,7 @@ impl Eskf {
         let sl = sigma_horizontal_m / (r.meridian_m + estimate.height_m);
         let sn = sigma_horizontal_m / ((r.prime_vertical_m + estimate.height_m) * c);
         let dl = estimate.lat_rad - fix.lat_rad;
-        let dn = wrap_pi(estimate.lon_rad - fix.lon_rad);
+        let dn = crate::turntable::angle::wrap_pi(estimate.lon_rad - fix.lon_rad);
         match sigma_height_m {
             Some(sh) if !self.cfg.vertical_hold => self.update_block::<3>(
                 POS,

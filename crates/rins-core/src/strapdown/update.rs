@@ -16,6 +16,7 @@ use super::subsamples::Interval;
 use super::vertical::{damping_gains, Vertical};
 use crate::attitude::{dcm_from_quat, quat_from_rotvec, quat_from_small_rotvec};
 use crate::earth::{radii_m, rotate_sin_cos, Earth, SinCos};
+use crate::turntable::angle::wrap_lon_rad;
 use crate::{Quat, Vec3};
 use serde::{Deserialize, Serialize};
 
@@ -128,7 +129,7 @@ impl Mechanisation {
         self.lat_sc = SinCos::of(state.lat_rad);
         self.inv_rm_h_prev_per_m = 1.0 / (radii_m(self.lat_sc.sin).meridian_m + state.height_m);
         self.state = NavState {
-            lon_rad: wrap_pi(state.lon_rad),
+            lon_rad: wrap_lon_rad(state.lon_rad),
             ..state
         };
         if self.vertical == Vertical::Hold {
@@ -235,7 +236,7 @@ impl Mechanisation {
             q_sn: [q1.w, q1.i, q1.j, q1.k],
             v_n_m_per_s: [v1.x, v1.y, v1.z],
             lat_rad: lat1,
-            lon_rad: wrap_pi(lon1),
+            lon_rad: wrap_lon_rad(lon1),
             height_m: h1,
         };
         if !next.is_finite() || !accel_state.is_finite() {
@@ -254,18 +255,5 @@ impl Mechanisation {
         self.lat_sc = rotate_sin_cos(&self.lat_sc, dlat);
         self.vertical_accel_m_per_s2 = accel_state;
         Ok(())
-    }
-}
-
-/// Longitude wrapped to (−π, π].
-#[inline]
-fn wrap_pi(lon_rad: f64) -> f64 {
-    use core::f64::consts::PI;
-    if lon_rad > PI {
-        lon_rad - 2.0 * PI
-    } else if lon_rad <= -PI {
-        lon_rad + 2.0 * PI
-    } else {
-        lon_rad
     }
 }
