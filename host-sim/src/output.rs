@@ -27,21 +27,10 @@ pub fn csv(rows: &[Row]) -> String {
     s.push_str(CSV_HEADER);
     s.push('\n');
     for r in rows {
-        let _ = writeln!(
-            s,
-            "{},{},{},{},{},{},{},{},{},{},{}",
-            r.t_s,
-            r.dlat_arcmin,
-            r.dlon_arcmin,
-            r.dpos_m,
-            r.dve_m_per_s,
-            r.dvn_m_per_s,
-            r.dvu_m_per_s,
-            r.dpitch_arcsec,
-            r.droll_arcsec,
-            r.dyaw_arcsec,
-            r.table_angle_deg
-        );
+        for x in r.errors() {
+            let _ = write!(s, "{x},");
+        }
+        let _ = writeln!(s, "{}", r.table_angle_deg);
     }
     s
 }

@@ -49,6 +49,24 @@ pub struct Row {
     pub table_angle_deg: f64,
 }
 
+impl Row {
+    /// Time and the nine errors, in the order of `errors.csv` (the table angle left out).
+    pub fn errors(&self) -> [f64; 10] {
+        [
+            self.t_s,
+            self.dlat_arcmin,
+            self.dlon_arcmin,
+            self.dpos_m,
+            self.dve_m_per_s,
+            self.dvn_m_per_s,
+            self.dvu_m_per_s,
+            self.dpitch_arcsec,
+            self.droll_arcsec,
+            self.dyaw_arcsec,
+        ]
+    }
+}
+
 /// Position errors (the `final` and `max_abs` of the summary).
 #[derive(Clone, Copy, Debug, PartialEq, Default, Serialize)]
 pub struct PositionErrors {

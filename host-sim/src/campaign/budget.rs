@@ -57,15 +57,7 @@ pub fn budget(c: &Campaign, step_s: f64) -> Result<Budget, String> {
             Ok(BudgetPoint {
                 rank: 0,
                 label: p.label.clone(),
-                table: PointTable {
-                    scheme: serde_json::to_string(&p.scheme)
-                        .unwrap_or_default()
-                        .trim_matches('"')
-                        .to_string(),
-                    rate_deg_per_s: p.rate_deg_per_s,
-                    dwell_s: p.dwell_s,
-                    axis_b: p.axis_b,
-                },
+                table: p.table(),
                 cep95_m: last(&pr.cep95_m),
                 mean_en_m: pr.mean_en_m.last().copied().unwrap_or([f64::NAN; 2]),
                 sigma_dlat_arcmin: last(&pr.sigma_dlat_arcmin),

@@ -12,7 +12,7 @@ use super::draw::{draw, scenario_at};
 use super::error::CampaignError;
 use super::manifest;
 use super::merge::{merge, CampaignJson, Invocation};
-use super::record::{self, ErrorRow, Record};
+use super::record::{self, Record};
 use super::spec::Campaign;
 use crate::output::write_atomic;
 
@@ -39,22 +39,6 @@ pub struct RunReport {
     pub wall_s: f64,
     /// The merged statistics, when this invocation covered every run (no shard, or 1 of 1).
     pub merged: Option<CampaignJson>,
-}
-
-/// A row of `errors.csv` as a record's row.
-fn error_row(r: &crate::run::Row) -> ErrorRow {
-    [
-        r.t_s,
-        r.dlat_arcmin,
-        r.dlon_arcmin,
-        r.dpos_m,
-        r.dve_m_per_s,
-        r.dvn_m_per_s,
-        r.dvu_m_per_s,
-        r.dpitch_arcsec,
-        r.droll_arcsec,
-        r.dyaw_arcsec,
-    ]
 }
 
 /// Whether run `index`'s record is there (and of this campaign).
@@ -136,7 +120,7 @@ pub fn run(
             dlon_arcmin: f.dlon_arcmin,
             dpos_m: f.dpos_m,
             wall_s: out.summary.wall_s,
-            rows: out.rows.iter().map(error_row).collect(),
+            rows: out.rows.iter().map(crate::run::Row::errors).collect(),
         };
         let p = record::path(dir, i);
         write_atomic(&p, &rec.encode()).map_err(|e| CampaignError::io(&p, &e))?;

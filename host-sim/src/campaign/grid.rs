@@ -3,6 +3,7 @@
 //! (docs/physics.md §11: common random numbers, the axis sweep).
 
 use super::file::{Grid, DEFAULT_MAX_POINTS};
+use super::stats::PointTable;
 use crate::scenario::file::SchemeName;
 use crate::scenario::{resolve, Scenario, ScenarioError, ScenarioFile};
 
@@ -21,6 +22,26 @@ pub struct GridPoint {
     pub dwell_s: f64,
     /// The scenario.
     pub scenario: Scenario,
+}
+
+impl GridPoint {
+    /// The point's table as `campaign.json` reports it.
+    pub fn table(&self) -> PointTable {
+        PointTable {
+            scheme: scheme_name(self.scheme),
+            rate_deg_per_s: self.rate_deg_per_s,
+            dwell_s: self.dwell_s,
+            axis_b: self.axis_b,
+        }
+    }
+}
+
+/// The scenario file's name of `s` (`"four-position-reversing"`).
+pub fn scheme_name(s: SchemeName) -> String {
+    serde_json::to_string(&s)
+        .unwrap_or_default()
+        .trim_matches('"')
+        .to_string()
 }
 
 /// `n` axes spread near-uniformly over the upper hemisphere (z > 0): the Fibonacci lattice,
@@ -188,8 +209,7 @@ fn label(
 ) -> String {
     let mut parts = Vec::new();
     if g.scheme.is_some() {
-        let s = serde_json::to_string(&scheme).unwrap_or_default();
-        parts.push(format!("scheme={}", s.trim_matches('"')));
+        parts.push(format!("scheme={}", scheme_name(scheme)));
     }
     if g.rate_deg_per_s.is_some() {
         parts.push(format!("rate={rate}"));

@@ -81,15 +81,15 @@ impl Manifest {
             points: c
                 .points
                 .iter()
-                .map(|p| PointInfo {
-                    label: p.label.clone(),
-                    scheme: serde_json::to_string(&p.scheme)
-                        .unwrap_or_default()
-                        .trim_matches('"')
-                        .to_string(),
-                    rate_deg_per_s: p.rate_deg_per_s,
-                    dwell_s: p.dwell_s,
-                    axis_b: p.axis_b,
+                .map(|p| {
+                    let t = p.table();
+                    PointInfo {
+                        label: p.label.clone(),
+                        scheme: t.scheme,
+                        rate_deg_per_s: t.rate_deg_per_s,
+                        dwell_s: t.dwell_s,
+                        axis_b: t.axis_b,
+                    }
                 })
                 .collect(),
         }

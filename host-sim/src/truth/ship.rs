@@ -13,7 +13,7 @@
 use core::f64::consts::TAU;
 
 use nalgebra::{Matrix3, Vector3};
-use rins_core::attitude::Euler;
+use rins_core::attitude::{dcm_from_sines, Euler};
 use rins_core::earth::{normal_gravity_m_per_s2, omega_ie_n, radii_m, WGS84_A_M, WGS84_E2};
 
 use super::BodyTruth;
@@ -237,17 +237,7 @@ impl Trajectory {
             + Vec3::new(0.0, rd, 0.0);
         // C_b^n of `dcm_from_euler`, from the sines and cosines above (one more for yaw).
         let (sy, cy) = att.yaw_rad.sin_cos();
-        let c_bn = Matrix3::new(
-            cy * cg - sy * st * sg,
-            -sy * ct,
-            cy * sg + sy * st * cg,
-            sy * cg + cy * st * sg,
-            cy * ct,
-            sy * sg - cy * st * cg,
-            -ct * sg,
-            st,
-            ct * cg,
-        );
+        let c_bn = dcm_from_sines([st, ct], [sg, cg], [sy, cy]);
         let c_nb = c_bn.transpose();
         BodyTruth {
             lat_rad: lat,

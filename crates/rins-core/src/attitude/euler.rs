@@ -21,6 +21,12 @@ pub fn dcm_from_euler(e: &Euler) -> Mat3 {
     let (sp, cp) = (libm::sin(e.pitch_rad), libm::cos(e.pitch_rad));
     let (sr, cr) = (libm::sin(e.roll_rad), libm::cos(e.roll_rad));
     let (sy, cy) = (libm::sin(e.yaw_rad), libm::cos(e.yaw_rad));
+    dcm_from_sines([sp, cp], [sr, cr], [sy, cy])
+}
+
+/// [`dcm_from_euler`] from the angles' `[sin, cos]` (pitch, roll, yaw), for a caller that
+/// has them already.
+pub fn dcm_from_sines([sp, cp]: [f64; 2], [sr, cr]: [f64; 2], [sy, cy]: [f64; 2]) -> Mat3 {
     Mat3::new(
         cy * cr - sy * sp * sr,
         -sy * cp,

@@ -10,6 +10,6 @@ mod rodrigues;
 mod rotvec;
 
 pub use dcm::{dcm_from_quat, quat_from_dcm, skew};
-pub use euler::{dcm_from_euler, euler_from_dcm, Euler};
+pub use euler::{dcm_from_euler, dcm_from_sines, euler_from_dcm, Euler};
 pub use rodrigues::rodrigues;
 pub use rotvec::{quat_from_rotvec, quat_from_small_rotvec, rotvec_from_quat};
