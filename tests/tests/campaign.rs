@@ -351,6 +351,14 @@ fn bad_campaign_input_is_refused_naming_file_line_and_key() {
             "statistics rows per run",
         ),
         (
+            // The rows a run records are counted over the campaign's duration, not the base's.
+            good.replace("duration_h = 0.02", "duration_h = 1000.0")
+                .replace("seed = 1\n", "seed = 1\ncsv_interval_s = 10.0\n"),
+            5,
+            "csv_interval_s",
+            "statistics rows per run",
+        ),
+        (
             good.replace("seed = 1\n", "seed = 1\nbound_m = -1.0\n"),
             5,
             "bound_m",

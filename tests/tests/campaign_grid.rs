@@ -165,6 +165,11 @@ fn a_grid_in_shards_equals_one_run_and_resumes() {
     let r = campaign::run(&c, &sharded, None, true).unwrap();
     assert_eq!((r.ran, r.skipped), (1, 5));
     assert_eq!(r.merged.unwrap().points, single.points);
+    // With a grid, `runs` decides which record is which: another `runs` is another campaign,
+    // refused in the same directory (records would land on the wrong points).
+    let more = parse(&text.replace("runs = 3", "runs = 4"), &dir);
+    let e = campaign::run(&more, &sharded, None, true).unwrap_err();
+    assert!(matches!(e, campaign::CampaignError::Foreign { .. }), "{e}");
     for d in [&dir, &one, &sharded] {
         let _ = std::fs::remove_dir_all(d);
     }

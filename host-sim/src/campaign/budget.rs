@@ -25,7 +25,7 @@ pub struct BudgetPoint {
     pub cep95_m: f64,
     /// Predicted mean horizontal position error, east and north (m).
     pub mean_en_m: [f64; 2],
-    /// Predicted σ of δL and δλ (arcmin).
+    /// Predicted σ of δL (arcmin).
     pub sigma_dlat_arcmin: f64,
     /// Predicted σ of δλ (arcmin).
     pub sigma_dlon_arcmin: f64,

@@ -90,16 +90,17 @@ pub(crate) fn expand(
         refuse,
     )?;
     let dwells = list(&grid.dwell_s, t.dwell_s, "dwell_s", refuse)?;
-    let axes = match grid.axis_count {
+    let n_axes = match grid.axis_count {
         Some(0) => return Err(refuse("axis_count", "must be ≥ 1".into())),
-        Some(n) => hemisphere(n),
-        None => list(&grid.axis, t.axis, "axis", refuse)?,
+        Some(n) => n as usize,
+        None => list(&grid.axis, t.axis, "axis", refuse)?.len(),
     };
     let max = grid.max_points.unwrap_or(DEFAULT_MAX_POINTS);
-    let count = [schemes.len(), rates.len(), dwells.len(), axes.len()]
+    // Counted before the hemisphere is built: a mistyped axis_count is refused, not allocated.
+    let count = [schemes.len(), rates.len(), dwells.len(), n_axes]
         .iter()
         .fold(1u64, |n, k| n.saturating_mul(*k as u64));
-    if max == 0 || count > max {
+    if max == 0 || count > max || count > super::file::MAX_RUNS {
         let key = if grid.max_points.is_some() {
             "max_points"
         } else {
@@ -109,10 +110,15 @@ pub(crate) fn expand(
             key,
             format!(
                 "the grid expands to {count} points, more than max_points = {max} (raise \
-                 `max_points` in [grid] if that many are meant)"
+                 `max_points` in [grid] if that many are meant; {} at most)",
+                super::file::MAX_RUNS
             ),
         ));
     }
+    let axes = match grid.axis_count {
+        Some(n) => hemisphere(n),
+        None => list(&grid.axis, t.axis, "axis", refuse)?,
+    };
     let mut points = Vec::with_capacity(count as usize);
     for &scheme in &schemes {
         for &rate in &rates {

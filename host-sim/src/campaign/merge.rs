@@ -278,7 +278,7 @@ pub fn merge_sharded(
             predicted: predicted
                 .as_ref()
                 .and_then(|f| f.points.get(p))
-                .filter(|pr| pr.t_s.len() == over_time.t_s.len())
+                .filter(|pr| pr.t_s == over_time.t_s)
                 .cloned(),
             over_time: Some(over_time),
         });

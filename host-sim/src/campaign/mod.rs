@@ -1,7 +1,7 @@
 //! Monte-Carlo campaigns: one base scenario run many times, each run with its own constant
 //! drift and bias drawn from the campaign's σ's and its own noise seed, at every point of an
-//! optional grid over the table's scheme, rate, dwell and axis ([`grid`]; no covariance
-//! prediction yet).
+//! optional grid over the table's scheme, rate, dwell and axis ([`grid`]), with the σ's the
+//! linear error model predicts beside them ([`predict`], [`budget`]).
 //!
 //! - [`load`] reads and checks a campaign file ([`CampaignFile`]: exactly the fixed
 //!   keys; refusals name file, line and key like the scenario loader's);

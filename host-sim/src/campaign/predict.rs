@@ -9,8 +9,10 @@
 //!
 //! The base's own drift and bias are the same in every run: they move the mean, which is
 //! propagated as the filter's x (its response is linear too). What it leaves out: the base's
-//! scale factors and misalignments (not states of §10's model; their response is in the
-//! Monte Carlo, not here). A Gauss–Markov bias is taken with its largest axis' σ and the gyro's τ for all
+//! scale factors and misalignments and the campaign's σ's of them (not states of §10's
+//! model; their response is in the Monte Carlo, not here), and alignment: a base with
+//! `[align]` starts from its own alignment errors, which the prediction does not model, so
+//! [`ensure`] predicts none for it. A Gauss–Markov bias is taken with its largest axis' σ and the gyro's τ for all
 //! three axes (the core's model has one of each).
 
 use nalgebra::Matrix3;
@@ -78,12 +80,11 @@ pub fn cep(mean: [f64; 2], p: [f64; 3], prob: f64) -> f64 {
     super::stats::quantile(&radii, prob)
 }
 
-/// The filter configuration whose Q is the scenario's noise (P₀ is set apart).
+/// The filter configuration whose Q is the scenario's noise (P₀ is set apart). The white
+/// noise is the random walk alone: the simulated quantiser carries its remainder from sample
+/// to sample (`imu::errors`), so its error stays below half an LSB instead of walking.
 fn model(sc: &Scenario) -> FilterConfig {
-    let dt = 1.0 / sc.file.imu_rate_hz;
-    let white = |t: &TriadErrors| {
-        core::array::from_fn(|k| (t.random_walk[k].powi(2) + t.lsb * t.lsb / (12.0 * dt)).sqrt())
-    };
+    let white = |t: &TriadErrors| core::array::from_fn(|k| t.random_walk[k]);
     let evolution = |t: &TriadErrors, tau_s: f64| {
         if t.gm_sigma.amax() > 0.0 && tau_s > 0.0 {
             BiasModel::GaussMarkov {
@@ -102,7 +103,9 @@ fn model(sc: &Scenario) -> FilterConfig {
         vrw_m_per_s_per_sqrt_s: white(a),
         drift_model: evolution(g, g.gm_tau_s),
         bias_model: evolution(a, a.gm_tau_s),
-        vertical_hold: matches!(sc.vertical, Vertical::Hold),
+        // A damped channel is held to its reference, like a held one; only a free channel is
+        // free (and diverges as e^{t/570 s}: its prediction stops when P overflows).
+        vertical_hold: !matches!(sc.vertical, Vertical::Free),
         ..FilterConfig::default()
     }
 }
@@ -268,7 +271,7 @@ pub fn ensure(dir: &std::path::Path, c: &super::Campaign) -> Result<(), super::C
             return Ok(());
         }
     }
-    if c.points.len() > MOST_POINTS {
+    if c.points.len() > MOST_POINTS || c.base.align.is_some() {
         return Ok(());
     }
     use rayon::prelude::*;
@@ -279,11 +282,16 @@ pub fn ensure(dir: &std::path::Path, c: &super::Campaign) -> Result<(), super::C
             predict(&pt.scenario, &c.file.sigma, &row_times(&pt.scenario), 1.0)
                 .map_err(|e| format!("{}: {e}", pt.label))
         })
-        .collect::<Result<Vec<_>, String>>()
-        .map_err(|e| super::CampaignError::Io {
-            path: p.clone(),
-            message: format!("the covariance prediction failed: {e}"),
-        })?;
+        .collect::<Result<Vec<_>, String>>();
+    // The prediction is a companion of the runs, not a condition for them: a step the model
+    // refuses (a free vertical channel's P overflowing, say) leaves it out, and says so.
+    let points = match points {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("note: no covariance prediction ({e})");
+            return Ok(());
+        }
+    };
     let f = PredictedFile {
         fingerprint: c.fingerprint,
         points,

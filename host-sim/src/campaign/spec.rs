@@ -134,6 +134,22 @@ pub fn parse(src: &str, file: &str, dir: &Path) -> Result<Campaign, ScenarioErro
         if let Some(c) = f.csv_interval_s {
             sc.file.csv_interval_s = c;
         }
+        if let Some(h) = f.duration_h {
+            if !(h.is_finite() && h > 0.0 && h <= 1000.0) {
+                return Err(refuse(None, "duration_h", "must be in (0, 1000]".into()));
+            }
+            let aligning_s = sc.align.map_or(0.0, |a| a.coarse_s + a.fine_s);
+            if aligning_s > h * 3600.0 {
+                return Err(refuse(
+                    None,
+                    "duration_h",
+                    format!("the base's alignment ({aligning_s} s) does not fit in it"),
+                ));
+            }
+            sc.duration_s = h * 3600.0;
+            sc.file.duration_h = h;
+        }
+        // After the duration override: the rows a run will record.
         let rows = sc.duration_s / sc.file.csv_interval_s;
         if rows > MAX_ROWS as f64 - 2.0 {
             let key = if f.csv_interval_s.is_some() {
@@ -149,21 +165,6 @@ pub fn parse(src: &str, file: &str, dir: &Path) -> Result<Campaign, ScenarioErro
                      {MAX_ROWS}; set a longer csv_interval_s"
                 ),
             ));
-        }
-        if let Some(h) = f.duration_h {
-            if !(h.is_finite() && h > 0.0 && h <= 1000.0) {
-                return Err(refuse(None, "duration_h", "must be in (0, 1000]".into()));
-            }
-            let aligning_s = sc.align.map_or(0.0, |a| a.coarse_s + a.fine_s);
-            if aligning_s > h * 3600.0 {
-                return Err(refuse(
-                    None,
-                    "duration_h",
-                    format!("the base's alignment ({aligning_s} s) does not fit in it"),
-                ));
-            }
-            sc.duration_s = h * 3600.0;
-            sc.file.duration_h = h;
         }
         Ok(sc)
     };
@@ -223,10 +224,13 @@ pub fn parse(src: &str, file: &str, dir: &Path) -> Result<Campaign, ScenarioErro
         }
     }
     if let Some(g) = &f.grid {
-        // Only with a grid, so that a campaign without one keeps its records.
+        // With a grid, `runs` decides which record is which (run i of point p is record
+        // p·runs + i): records of another `runs` are another campaign's. Without one a
+        // campaign can still be extended by raising `runs`.
         let text = serde_json::to_string(g).unwrap_or_default();
         fp = fnv1a(b"grid\0", fp);
         fp = fnv1a(text.as_bytes(), fp);
+        fp = fnv1a(&f.runs.to_le_bytes(), fp);
     }
     Ok(Campaign {
         label,

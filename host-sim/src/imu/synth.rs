@@ -82,10 +82,10 @@ pub struct Synth {
 /// the next sample's start and to the quadrature nodes by angle addition with the constant
 /// rotations `ω·h` and `ω·τ_i` (kept for one sample length h), re-anchored on libm every
 /// [`TRIG_REANCHOR`] samples and whenever a sample does not start where the last one ended
-/// (within 1e-9 of h). Each addition rounds a few times at 1e-16; sixteen of them add at most
-/// 5e-15 (the bound of [`TRIG_REANCHOR`]) to the anchor's own error, which is libm's: its
-/// argument ω·t is rounded to ulp(ω·t), 6e-13 rad at 72 h, so the carried phases are as good
-/// as libm's.
+/// (within 1e-9 of h, or a few ulps of t: `k·dt` is itself rounded). Each addition rounds a
+/// few times at 1e-16; sixteen of them add at most 5e-15 (the bound of [`TRIG_REANCHOR`]) to
+/// the anchor's own error, which is libm's: its argument ω·t is rounded to ulp(ω·t),
+/// 2.9e-11 rad at 72 h (ω·t ≈ 2.3e5 rad), so the carried phases are as good as libm's.
 #[derive(Clone, Debug, Default)]
 struct PhaseCarry {
     valid: bool,
@@ -107,7 +107,7 @@ impl PhaseCarry {
         let follows = self.valid
             && self.h_bits == h_s.to_bits()
             && self.left > 0
-            && (t0_s - (self.t0_s + h_s)).abs() <= 1e-9 * h_s;
+            && (t0_s - (self.t0_s + h_s)).abs() <= 1e-9 * h_s + 4.0 * f64::EPSILON * t0_s.abs();
         if follows {
             self.at = core::array::from_fn(|m| rotate(self.at[m], self.step[m]));
             self.left -= 1;
