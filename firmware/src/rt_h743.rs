@@ -65,7 +65,16 @@ mod app {
         }
         let drive = StepDir::new(b.dir, b.en, b.fault, b.step, StepDirConfig::default());
         let mut tick = b.tick;
-        tick.start(scenario::CONTROL_RATE_HZ);
+        // Checked at compile time: a rate the timer cannot make does not build.
+        const TICK: rins_firmware::drivers::tick::TickRate =
+            match rins_firmware::drivers::tick::TickRate::new(
+                rins_firmware::board::stm32h743::Tim6::COUNT_HZ,
+                scenario::CONTROL_RATE_HZ,
+            ) {
+                Ok(r) => r,
+                Err(_) => panic!("CONTROL_RATE_HZ: the 16-bit TIM6 at 1 MHz cannot tick at it"),
+            };
+        tick.start(TICK);
         defmt::info!(
             "rins-firmware on STM32H743: IMU {=u32} Hz",
             scenario::IMU_RATE_HZ

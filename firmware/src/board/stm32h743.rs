@@ -211,10 +211,13 @@ impl StepClock for Tim2Step {
 pub struct Tim6;
 
 impl Tim6 {
-    /// Starts update interrupts at `hz`.
-    pub fn start(&mut self, hz: u32) {
-        Reg(TIM6 + 0x28).write(CLOCK_HZ / 1_000_000 - 1); // 1 MHz
-        Reg(TIM6 + 0x2C).write(1_000_000 / hz - 1);
+    /// The timer's count rate after its prescaler.
+    pub const COUNT_HZ: u32 = 1_000_000;
+
+    /// Starts update interrupts at `rate` (checked when it was made, against [`Self::COUNT_HZ`]).
+    pub fn start(&mut self, rate: crate::drivers::tick::TickRate) {
+        Reg(TIM6 + 0x28).write(CLOCK_HZ / Self::COUNT_HZ - 1); // 1 MHz
+        Reg(TIM6 + 0x2C).write(u32::from(rate.reload()));
         Reg(TIM6 + 0x0C).write(1); // UIE
         Reg(TIM6).write(1); // CEN
     }
