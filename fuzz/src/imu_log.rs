@@ -40,17 +40,7 @@ pub fn check(data: &[u8]) -> usize {
             match x {
                 Ok(rec) => {
                     let s = &rec.sample;
-                    let v = [
-                        rec.t_s,
-                        s.dt_s,
-                        s.dtheta_rad[0],
-                        s.dtheta_rad[1],
-                        s.dtheta_rad[2],
-                        s.dvel_m_per_s[0],
-                        s.dvel_m_per_s[1],
-                        s.dvel_m_per_s[2],
-                        rec.table_angle_rad,
-                    ];
+                    let v = rec.floats();
                     assert!(v.iter().all(|x| x.is_finite()), "{rec:?}");
                     assert!(s.dt_s > 0.0 && rec.t_s >= last_t, "{rec:?}");
                     last_t = rec.t_s;

@@ -28,6 +28,24 @@ pub struct LogRecord {
     pub table_angle_rad: f64,
 }
 
+impl LogRecord {
+    /// The record's nine floats in the log's column order: t, dt, Δθ x y z, Δv x y z, θ.
+    pub fn floats(&self) -> [f64; 9] {
+        let s = &self.sample;
+        [
+            self.t_s,
+            s.dt_s,
+            s.dtheta_rad[0],
+            s.dtheta_rad[1],
+            s.dtheta_rad[2],
+            s.dvel_m_per_s[0],
+            s.dvel_m_per_s[1],
+            s.dvel_m_per_s[2],
+            self.table_angle_rad,
+        ]
+    }
+}
+
 /// The header's length from the preamble, `None` when the magic is wrong.
 pub fn header_len(preamble: &[u8; PREAMBLE_BYTES]) -> Option<u32> {
     let (magic, len) = preamble.split_at(8);
@@ -66,17 +84,7 @@ pub fn decode(b: &[u8; RECORD_BYTES]) -> LogRecord {
 /// The bytes of one record.
 pub fn encode(r: &LogRecord) -> [u8; RECORD_BYTES] {
     let s = &r.sample;
-    let v = [
-        r.t_s,
-        s.dt_s,
-        s.dtheta_rad[0],
-        s.dtheta_rad[1],
-        s.dtheta_rad[2],
-        s.dvel_m_per_s[0],
-        s.dvel_m_per_s[1],
-        s.dvel_m_per_s[2],
-        r.table_angle_rad,
-    ];
+    let v = r.floats();
     let mut b = [0u8; RECORD_BYTES];
     for (chunk, x) in b.chunks_exact_mut(8).zip(v.iter()) {
         chunk.copy_from_slice(&x.to_le_bytes());

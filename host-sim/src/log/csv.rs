@@ -263,21 +263,10 @@ impl<W: Write> LogWriter for CsvWriter<W> {
     fn write_record(&mut self, r: &LogRecord) -> std::io::Result<()> {
         let s = &r.sample;
         self.buf.clear();
-        let _ = writeln!(
-            self.buf,
-            "{},{},{},{},{},{},{},{},{},{},{}",
-            r.t_s,
-            s.dt_s,
-            s.dtheta_rad[0],
-            s.dtheta_rad[1],
-            s.dtheta_rad[2],
-            s.dvel_m_per_s[0],
-            s.dvel_m_per_s[1],
-            s.dvel_m_per_s[2],
-            r.table_angle_rad,
-            s.seq,
-            s.status.0
-        );
+        for x in r.floats() {
+            let _ = write!(self.buf, "{x},");
+        }
+        let _ = writeln!(self.buf, "{},{}", s.seq, s.status.0);
         self.out.write_all(self.buf.as_bytes())
     }
 
