@@ -7,10 +7,11 @@
 #   damaged: refused, aligning again), bit-identical final solution QEMU vs host, the telemetry
 #   capture decoded and checked, a run fed from a recorded IMU log (rins-sim export of the QEMU
 #   truth, read by semihosting) equal to its host reference, the bench (instructions per
-#   update and tick), the footprint against footprint.toml (+10 % fails). Optionally (RINS_CHECK_RATES="400 1000") the QEMU
-#   self-check at other IMU rates.
+#   update and tick), the footprint against footprint.toml (+10 % fails), and the live run:
+#   `rins-sim monitor` attached to the board's UART over TCP receives every frame.
+#   Optionally (RINS_CHECK_RATES="400 1000") the QEMU self-check at other IMU rates.
 # Needs: rustup target thumbv7em-none-eabihf, qemu-system-arm, llvm-size (all on the CI image
-# once .ci/run installed them).
+# once .ci/run installed them), python3 (a free port for the live run).
 set -euo pipefail
 cd "$(dirname "$0")"
 HOST=x86_64-unknown-linux-gnu
@@ -100,6 +101,35 @@ echo "== telemetry capture decoded on the host"
 # The test is #[ignore]d in the host-test step above (no capture yet); here it must run.
 RINS_TELEMETRY_CAPTURE="$OUT/telemetry.bin" cargo test --target "$HOST" --test telemetry_capture -- --ignored --nocapture 2>&1 |
   grep -E 'frames decoded|test result'
+
+echo "== QEMU live: rins-sim monitor attached by TCP (scripts/qemu-live.sh) gets every frame"
+# UART0 as a TCP server; QEMU waits for the monitor, which records what it receives and exits
+# when QEMU closes the socket. Every frame of the 10 minutes must arrive: the monitor counts
+# none lost, refused or cut off, its recording passes the same capture test as the file's,
+# and it equals the file capture byte for byte (the uplink the file run received does not
+# change the downlink). The one counter restart is the warm restart at 500.5 s: the frame
+# counter starts again at 0 (tests/telemetry_capture.rs).
+LIVE="$(pwd)/$OUT/telemetry-live.bin"
+SUMMARY="$(pwd)/$OUT/monitor-live.json"
+rm -f "$LIVE" "$LIVE.events.csv" "$SUMMARY"
+port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+scripts/qemu-live.sh "$ELF" "$port" 2>"$OUT/qemu-live.log" &
+qemu_pid=$!
+trap 'kill "$qemu_pid" 2>/dev/null || true' EXIT
+(cd .. && timeout 300 cargo run -q --release -p rins-sim -- monitor "tcp:127.0.0.1:$port" \
+  --listen 127.0.0.1:0 --exit-at-end --record "$LIVE" --summary "$SUMMARY") |
+  tee "$OUT/monitor-live.txt" || {
+  cat "$OUT/qemu-live.log"; echo "the monitor failed on the live stream"; exit 1; }
+wait "$qemu_pid" || { cat "$OUT/qemu-live.log"; echo "the live QEMU run failed"; exit 1; }
+trap - EXIT
+grep -qx 'RINS-CHECK pass' "$OUT/qemu-live.log" || {
+  cat "$OUT/qemu-live.log"; echo "the live QEMU self-check did not pass"; exit 1; }
+grep -q '^monitor: 1800 frames, 0 lost, 0 out of order, 1 counter restarts, 0 CRC errors, 0 junk, 0 truncated, 1 connects, 1 disconnects' \
+  "$OUT/monitor-live.txt" || { echo "the monitor did not receive every frame"; exit 1; }
+RINS_TELEMETRY_CAPTURE="$LIVE" cargo test --target "$HOST" --test telemetry_capture -- --ignored 2>&1 |
+  grep -E 'test result'
+cmp "$LIVE" "$OUT/telemetry.bin" || { echo "the live recording differs from the file capture"; exit 1; }
+echo "live recording = file capture, byte for byte"
 
 echo "== bench (QEMU -icount shift=0: instructions)"
 RINS_TELEMETRY_OUT="$OUT/bench-uart.bin" scripts/qemu-run.sh "$BENCH" >/dev/null 2>"$OUT/bench.log" || {

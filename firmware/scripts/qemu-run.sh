@@ -3,7 +3,9 @@
 #   -icount shift=0,sleep=off  one instruction per virtual ns; idle time is skipped, so the
 #                              10-minute scenario runs in seconds and every run is identical
 #   semihosting                exit code, and the plain-text report on stderr
-#   UART0 (-serial)            telemetry, to $RINS_TELEMETRY_OUT (default target/telemetry.bin);
+#   UART0 (-serial)            telemetry, to $RINS_TELEMETRY_OUT (default target/telemetry.bin),
+#                              or with $RINS_TELEMETRY_TCP=HOST:PORT to a TCP server there
+#                              (scripts/qemu-live.sh);
 #                              with $RINS_UPLINK_IN set, UART0 also receives that file's bytes
 #                              (uplink frames: SetPosition, PositionFix) from boot on
 #   stdout                     defmt frames (decode: defmt-print -e ELF); when stdout is a
@@ -15,6 +17,14 @@ elf=${1:?usage: qemu-run.sh ELF}
 out=${RINS_TELEMETRY_OUT:-target/telemetry.bin}
 mkdir -p "$(dirname "$out")"
 serial=(-serial "file:$out")
+if [ -n "${RINS_TELEMETRY_TCP:-}" ]; then
+  # Live: UART0 is a TCP server at HOST:PORT; QEMU waits for the first client (rins-sim
+  # monitor tcp:HOST:PORT) before it starts, so not one frame goes out unseen.
+  serial=(-serial "tcp:$RINS_TELEMETRY_TCP,server=on,wait=on")
+fi
+if [ -n "${RINS_UPLINK_IN:-}" ] && [ -n "${RINS_TELEMETRY_TCP:-}" ]; then
+  echo "qemu-run: RINS_UPLINK_IN and RINS_TELEMETRY_TCP both want UART0" >&2; exit 2
+fi
 if [ -n "${RINS_UPLINK_IN:-}" ]; then
   # QEMU 7.2's `file` chardev has no input; its `pipe` one reads PATH.in and writes PATH.out,
   # regular files included (opened, not created: both made here, the output emptied).

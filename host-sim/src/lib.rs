@@ -17,6 +17,7 @@ pub mod errors;
 pub mod export;
 pub mod imu;
 pub mod log;
+pub mod monitor;
 pub mod output;
 pub mod paper;
 pub mod plot;

@@ -105,6 +105,40 @@ enum Command {
         #[arg(long, default_value = "zero-error-tilted")]
         scenario: String,
     },
+    /// Watch the firmware's telemetry live in a web page: SOURCE is `-` (stdin),
+    /// `tcp:HOST:PORT` (QEMU's `-serial tcp:…`), `serial:PATH[@BAUD]` or a /dev/ path, or a
+    /// file followed as it grows (`file:PATH` or PATH); with --replay, a finished capture
+    /// played back at --speed. Serves http://127.0.0.1:8750/ by default (loopback only).
+    Monitor {
+        /// The source (see above).
+        source: String,
+        /// Address and port to serve the page on (port 0: any free one, printed).
+        #[arg(long, default_value = "127.0.0.1:8750")]
+        listen: String,
+        /// Record the raw stream into FILE (never overwritten), with FILE.events.csv beside
+        /// it (connects and disconnects by byte offset).
+        #[arg(long)]
+        record: Option<PathBuf>,
+        /// Baud rate of a serial SOURCE given without @BAUD.
+        #[arg(long, default_value_t = 115_200)]
+        baud: u32,
+        /// SOURCE is a finished capture: play it back, paced by the frames' sample counts.
+        #[arg(long)]
+        replay: bool,
+        /// Replay speed, × real time (`max`: as fast as it can); the page can change it.
+        #[arg(long, default_value = "1")]
+        speed: String,
+        /// The firmware's IMU rate (Hz), to date replayed frames by their sample counts.
+        #[arg(long, default_value_t = 200.0)]
+        imu_rate_hz: f64,
+        /// Exit when the source ends or first disconnects (tests, scripts), instead of
+        /// serving on.
+        #[arg(long)]
+        exit_at_end: bool,
+        /// At exit, write the last snapshot (counters and values, JSON) to FILE.
+        #[arg(long)]
+        summary: Option<PathBuf>,
+    },
     /// Replay a recorded IMU log through the same loop as `run`: rins-csv, rins-bin or a
     /// PSINS `.imu` file (recognised by its first bytes), or - for standard input. Writes
     /// solution.csv, solution.png and summary.json into DIR; with --truth also the errors.csv
@@ -535,6 +569,72 @@ fn main() -> ExitCode {
                 Err(e) => {
                     eprintln!("error: {}: {e}; nothing written", out.display());
                     ExitCode::FAILURE
+                }
+            }
+        }
+        Command::Monitor {
+            source,
+            listen,
+            record,
+            baud,
+            replay,
+            speed,
+            imu_rate_hz,
+            exit_at_end,
+            summary,
+        } => {
+            let spec = match rins_sim::monitor::source::SourceSpec::parse(&source, baud, replay) {
+                Ok(s) => s,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let speed = match speed.as_str() {
+                "max" => None,
+                s => match s.parse::<f64>() {
+                    Ok(v) if v.is_finite() && v > 0.0 && v <= 1e6 => Some(v),
+                    _ => {
+                        eprintln!("error: --speed {s}: expected a number in (0, 1e6], or max");
+                        return ExitCode::from(2);
+                    }
+                },
+            };
+            if !(imu_rate_hz.is_finite() && imu_rate_hz > 0.0) {
+                eprintln!("error: --imu-rate-hz {imu_rate_hz}: expected a positive rate");
+                return ExitCode::from(2);
+            }
+            let opts = rins_sim::monitor::Options {
+                source: spec,
+                listen,
+                record,
+                imu_rate_hz,
+                speed,
+                exit_at_end,
+                summary,
+            };
+            match rins_sim::monitor::run(&opts) {
+                Ok(s) => {
+                    println!(
+                        "monitor: {} frames, {} lost, {} out of order, {} counter restarts, \
+                         {} CRC errors, {} junk, {} truncated, {} connects, {} disconnects, \
+                         {} bytes",
+                        s.link.frames,
+                        s.link.lost,
+                        s.link.out_of_order,
+                        s.link.restarts,
+                        s.link.crc_errors,
+                        s.link.junk,
+                        s.link.truncated,
+                        s.link.connects,
+                        s.link.disconnects,
+                        s.link.bytes
+                    );
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(2)
                 }
             }
         }
