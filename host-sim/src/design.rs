@@ -3,7 +3,8 @@
 //! modulation analysis.
 
 use nalgebra::{Matrix3, Vector3};
-use rins_core::modulation::{optimal_axis, OptimalAxis, Residuals, SensorErrors};
+use rins_core::modulation::{optimal_axis, DualResiduals, OptimalAxis, Residuals, SensorErrors};
+use rins_core::turntable::dual::DualSchedule;
 use rins_core::turntable::Schedule;
 use serde::Serialize;
 
@@ -14,8 +15,10 @@ use crate::units::{ARCSEC, DEG, DEG_PER_H, UG};
 pub struct SchemeResidual {
     /// Scheme name.
     pub scheme: String,
-    /// Axis used.
+    /// Axis used (for a two-axis scheme: the inner axis, in the outer gimbal frame).
     pub axis: [f64; 3],
+    /// A two-axis scheme's outer axis (in b); null for one axis.
+    pub outer_axis: Option<[f64; 3]>,
     /// Constant drift left in b (deg/h).
     pub drift_deg_per_h: [f64; 3],
     /// Constant bias left in b (µg).
@@ -57,6 +60,35 @@ fn excursion(s: &Schedule, c_mean: &Matrix3<f64>, eps_s: &Vector3<f64>, period_s
         peak = peak.max(phi.norm());
     }
     peak
+}
+
+/// [`excursion`] for a two-axis schedule (docs/physics.md §6.7): the same midpoint rule over
+/// one cycle, `C_s^b = R(U_o, α)R(U_i, β)`.
+fn excursion_dual(s: &DualSchedule, c_mean: &Matrix3<f64>, eps_s: &Vector3<f64>) -> f64 {
+    use rins_core::attitude::rodrigues;
+    let t = s.cycle_s();
+    let (ui, uo) = (s.inner_axis_g(), s.outer_axis_b());
+    let n = 20_000;
+    let h = t / f64::from(n);
+    let (mut phi, mut peak) = (Vector3::zeros(), 0.0f64);
+    for k in 0..n {
+        let (alpha, beta) = s.angles_at((f64::from(k) + 0.5) * h);
+        phi += (rodrigues(&uo, alpha) * rodrigues(&ui, beta) - c_mean) * eps_s * h;
+        peak = peak.max(phi.norm());
+    }
+    peak
+}
+
+/// A unit vector perpendicular to `u`: x made perpendicular (y when `u` is near x), so that
+/// an inner axis along z gets the outer axis x.
+fn perpendicular(u: &[f64; 3]) -> [f64; 3] {
+    let u = Vector3::from(*u);
+    let e = if u.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    arr(&(e - u * u.dot(&e)).normalize())
 }
 
 /// The whole answer.
@@ -191,8 +223,27 @@ pub fn design_axis(
                 // A table that never moves has no period.
                 period_s: (period.is_finite() && s.max_rate_rad_per_s() > 0.0).then_some(period),
                 peak_attitude_arcsec: peak_rad / ARCSEC,
+                outer_axis: None,
             });
         }
+        // Two axes: this one inner, a perpendicular one outer (docs/physics.md §6.7).
+        let outer = perpendicular(&ax);
+        let d = DualSchedule::sixteen_position(ax, outer, w, a, 60.0)
+            .map_err(|e| format!("dual-16-position: {e:?}"))?;
+        let r = DualResiduals::of(&d, &errors);
+        let drift = clean(arr(&(r.drift_b / DEG_PER_H)), drift_size);
+        let rate = clean(arr(&(r.rate_drift_b / DEG_PER_H)), sf_size);
+        residuals.push(SchemeResidual {
+            scheme: format!("dual-16-position{label}"),
+            axis: ax,
+            outer_axis: Some(outer),
+            drift_deg_per_h: drift,
+            bias_ug: clean(arr(&(r.bias_b / UG)), bias_size),
+            scale_factor_drift_deg_per_h: rate,
+            total_drift_deg_per_h: (Vector3::from(drift) + Vector3::from(rate)).norm(),
+            period_s: Some(r.period_s),
+            peak_attitude_arcsec: excursion_dual(&d, &r.c_sb_mean, &eps) / ARCSEC,
+        });
     }
     Ok(DesignReport {
         kind: kind.to_string(),
@@ -251,6 +302,9 @@ pub fn table(r: &DesignReport) -> String {
             period,
             x.peak_attitude_arcsec
         );
+        if let Some(o) = &x.outer_axis {
+            let _ = writeln!(s, "{:30} {:28} (outer axis, in b)", "", v(o));
+        }
     }
     s
 }

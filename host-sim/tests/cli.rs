@@ -253,6 +253,42 @@ fn listing_and_design_commands() {
         none["period_s"].is_null() && none["peak_attitude_arcsec"] == 0.0,
         "{none}"
     );
+    // Two axes (docs/physics.md §6.7): inner z, outer x; nothing left in any direction,
+    // where every single axis about z keeps the z components whole. Period at 5 °/s and
+    // 5 °/s²: 16 × (60 s + 180°/θ̇ + θ̇/a) = 16 × 97 s.
+    let find = |name: &str| {
+        v["residuals"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|r| r["scheme"] == name)
+            .unwrap_or_else(|| panic!("no {name}"))
+            .clone()
+    };
+    let dz = find("dual-16-position about z");
+    assert_eq!(dz["outer_axis"], serde_json::json!([1.0, 0.0, 0.0]), "{dz}");
+    for key in ["drift_deg_per_h", "bias_ug", "scale_factor_drift_deg_per_h"] {
+        assert_eq!(dz[key], serde_json::json!([0.0, 0.0, 0.0]), "{key}: {dz}");
+    }
+    assert!(
+        (dz["period_s"].as_f64().unwrap() - 1552.0).abs() < 1e-9,
+        "{dz}"
+    );
+    assert!(dz["peak_attitude_arcsec"].as_f64().unwrap() > 0.0, "{dz}");
+    let single = find("eight-position-reversing about z");
+    assert!((single["drift_deg_per_h"][2].as_f64().unwrap() - 0.005).abs() < 1e-15);
+    let dx = find("dual-16-position about --axis");
+    let o: Vec<f64> = dx["outer_axis"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert!(
+        o[0].abs() < 1e-12 && (o[1].hypot(o[2]) - 1.0).abs() < 1e-12,
+        "{dx}"
+    );
+    assert!(find("continuous")["outer_axis"].is_null());
     let (code, _, err) = rins_sim(&[
         "design-axis",
         "--drift-deg-per-h",

@@ -2,12 +2,14 @@
 //! drives a [`crate::motor::MotorDriver`] along it (docs/physics.md §5–§6, issue 3).
 //!
 //! - [`schedule`]: what to do, as validated data (presets and user sequences);
+//! - [`dual`]: two-axis schedules (an outer axis carrying an inner one), §6.7;
 //! - [`profile`]: the trapezoidal angle/rate/acceleration profile, exactly periodic;
 //! - [`controller`]: the fixed-rate loop over the motor, with fault detection and a safe state;
 //! - [`angle`]: wrapping helpers.
 
 pub mod angle;
 pub mod controller;
+pub mod dual;
 pub mod profile;
 pub mod schedule;
 
