@@ -1,0 +1,273 @@
+//! Increments of a static body, the IMU on a two-axis table (docs/physics.md §6.7).
+//!
+//! `C_s^b = R(U_o, α)·R(U_i, β)`, the gimbals following a [`DualSchedule`] (one moves at a
+//! time, each piece a constant acceleration). The IMU senses
+//!
+//! ```text
+//! ω_is^s = C_b^s ω_ib^b + ω_bs^s,   ω_bs^s = β̇·U_i + α̇·R(U_i, β)ᵀU_o,   f^s = C_b^s f^b
+//! ```
+//!
+//! and reports `Δθ = ∫((I + M)ω_is^s + ε)dt`, `Δv = ∫(f^s + ∇)dt` over each sample. Each
+//! sample is split where a profile piece ends, and each part is integrated by 5-point
+//! Gauss–Legendre. Within a piece the integrand is a smooth function of an angle quadratic in
+//! time, so the rule's error is `O((θ̇h)^10)`: about 1e-26 of the increment at 10 °/s and
+//! 100 Hz. A sample wholly inside a dwell repeats the dwell's first sample, which is computed
+//! once.
+
+use core::convert::Infallible;
+use nalgebra::{Matrix3, Vector3};
+use rins_core::attitude::{dcm_from_euler, rodrigues, Euler};
+use rins_core::earth::{normal_gravity_m_per_s2, omega_ie_n};
+use rins_core::sensors::{ImuSample, ImuSensor, ImuStatus};
+use rins_core::turntable::dual::{DualSchedule, Gimbal};
+use rins_core::turntable::{Piece, Profile, Segment};
+
+type Vec3 = Vector3<f64>;
+
+/// Gauss–Legendre nodes and weights on [−1, 1], 5 points.
+const GL5: [(f64, f64); 5] = [
+    (0.0, 0.568_888_888_888_888_9),
+    (-0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
+    (0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
+    (-0.906_179_845_938_664, 0.236_926_885_056_189_1),
+    (0.906_179_845_938_664, 0.236_926_885_056_189_1),
+];
+
+/// Constant sensor errors in s.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct ConstantErrors {
+    /// Gyro drift ε (rad/s).
+    pub drift_s: Vec3,
+    /// Accelerometer bias ∇ (m/s²).
+    pub bias_s: Vec3,
+    /// Gyro scale factor and misalignment M (dimensionless).
+    pub gyro_matrix_s: Matrix3<f64>,
+}
+
+/// One piece of one step, on the cycle's clock.
+#[derive(Clone, Copy, Debug)]
+struct TimedPiece {
+    t0_s: f64,
+    piece: Piece,
+    gimbal: Gimbal,
+    moving: bool,
+    /// Gimbal angles (α, β) at the start of the step.
+    base: (f64, f64),
+}
+
+/// A perfect (or constant-error) IMU on a two-axis table, on a static body.
+#[derive(Clone, Debug)]
+pub struct DualStaticImu {
+    pieces: Vec<TimedPiece>,
+    cycle_s: f64,
+    inner: Vec3,
+    outer: Vec3,
+    omega_ib_b: Vec3,
+    f_b: Vec3,
+    c_bn: Matrix3<f64>,
+    errors: ConstantErrors,
+    dt_s: f64,
+    k: u64,
+    /// The piece the last sample ended in.
+    cursor: usize,
+    /// The first whole-dwell sample of the piece it was computed in.
+    dwell_memo: Option<(usize, [f64; 3], [f64; 3])>,
+}
+
+impl DualStaticImu {
+    /// A static body at `lat_rad` with attitude `att`, the table following `schedule` from
+    /// both angles 0, sampled every `dt_s`.
+    pub fn new(
+        lat_rad: f64,
+        att: Euler,
+        schedule: &DualSchedule,
+        errors: ConstantErrors,
+        dt_s: f64,
+    ) -> Self {
+        let mut pieces = Vec::new();
+        let (mut t, mut alpha, mut beta) = (0.0, 0.0, 0.0);
+        for (step, single) in schedule.step_schedules() {
+            let profile = Profile::new(&single);
+            let moving = matches!(step.segment, Segment::Rotate { .. });
+            for p in profile.pieces() {
+                pieces.push(TimedPiece {
+                    t0_s: t + p.t0_s,
+                    piece: *p,
+                    gimbal: step.gimbal,
+                    moving,
+                    base: (alpha, beta),
+                });
+            }
+            t += profile.cycle_s();
+            match step.gimbal {
+                Gimbal::Inner => beta += profile.cycle_net_rad(),
+                Gimbal::Outer => alpha += profile.cycle_net_rad(),
+            }
+        }
+        let c_bn = dcm_from_euler(&att);
+        let c_nb = c_bn.transpose();
+        let g = normal_gravity_m_per_s2(lat_rad.sin(), 0.0);
+        Self {
+            pieces,
+            cycle_s: t,
+            inner: schedule.inner_axis_g(),
+            outer: schedule.outer_axis_b(),
+            omega_ib_b: c_nb * omega_ie_n(lat_rad.sin(), lat_rad.cos()),
+            f_b: c_nb * Vec3::new(0.0, 0.0, g),
+            c_bn,
+            errors,
+            dt_s,
+            k: 0,
+            cursor: 0,
+            dwell_memo: None,
+        }
+    }
+
+    /// The gimbal angles (α, β) and rates at `t_s` within piece `i` of the cycle.
+    fn state(&self, i: usize, tau_s: f64) -> (f64, f64, f64, f64) {
+        let Some(tp) = self.pieces.get(i) else {
+            return (0.0, 0.0, 0.0, 0.0);
+        };
+        let (th, rate) = tp.piece.at(tau_s);
+        let (a, b) = tp.base;
+        match tp.gimbal {
+            Gimbal::Outer => (a + th, b, rate, 0.0),
+            Gimbal::Inner => (a, b + th, 0.0, rate),
+        }
+    }
+
+    /// `C_s^b` at the cycle time `tc_s` (for the truth).
+    pub fn c_sb_at(&self, t_s: f64) -> Matrix3<f64> {
+        let tc = t_s - (t_s / self.cycle_s).floor() * self.cycle_s;
+        let i = self.pieces.iter().rposition(|p| p.t0_s <= tc).unwrap_or(0);
+        let t0 = self.pieces.get(i).map_or(0.0, |p| p.t0_s);
+        let (a, b, _, _) = self.state(i, tc - t0);
+        rodrigues(&self.outer, a) * rodrigues(&self.inner, b)
+    }
+
+    /// The true sensor attitude `C_s^n` at `t_s`.
+    pub fn c_sn_at(&self, t_s: f64) -> Matrix3<f64> {
+        self.c_bn * self.c_sb_at(t_s)
+    }
+
+    /// `∫ω_is^s dt` and `∫f^s dt` over `[τ0, τ1]` within piece `i` (times into the piece).
+    fn integrate(&self, i: usize, tau0: f64, tau1: f64) -> (Vec3, Vec3) {
+        let (half, mid) = (0.5 * (tau1 - tau0), 0.5 * (tau0 + tau1));
+        let (mut w, mut f) = (Vec3::zeros(), Vec3::zeros());
+        for (x, wt) in GL5 {
+            let (a, b, da, db) = self.state(i, mid + half * x);
+            let r_i = rodrigues(&self.inner, b);
+            let c_bs = (rodrigues(&self.outer, a) * r_i).transpose();
+            let w_bs = self.inner * db + r_i.transpose() * self.outer * da;
+            w += (c_bs * self.omega_ib_b + w_bs) * wt;
+            f += (c_bs * self.f_b) * wt;
+        }
+        (w * half, f * half)
+    }
+}
+
+impl ImuSensor for DualStaticImu {
+    type Error = Infallible;
+
+    fn read_sample(&mut self) -> Result<ImuSample, Infallible> {
+        let n = self.pieces.len();
+        let t1 = self.k as f64 * self.dt_s;
+        let t2 = t1 + self.dt_s;
+        let cycle = (t1 / self.cycle_s).floor();
+        let (mut t, end) = (t1 - cycle * self.cycle_s, t2 - cycle * self.cycle_s);
+        let piece_end = |p: &TimedPiece| p.t0_s + p.piece.dur_s;
+        // Back to the cycle's first piece when the sample starts a new cycle.
+        if self.pieces.get(self.cursor).is_some_and(|p| p.t0_s > t) {
+            self.cursor = 0;
+        }
+        while self
+            .pieces
+            .get(self.cursor)
+            .is_some_and(|p| piece_end(p) <= t)
+        {
+            self.cursor += 1;
+        }
+        let whole_dwell = self
+            .pieces
+            .get(self.cursor)
+            .is_some_and(|p| !p.moving && piece_end(p) >= end);
+        let (dtheta, dvel) = match self.dwell_memo {
+            Some((i, th, dv)) if whole_dwell && i == self.cursor => {
+                (Vec3::from(th), Vec3::from(dv))
+            }
+            _ => {
+                let (mut w, mut f) = (Vec3::zeros(), Vec3::zeros());
+                let mut i = self.cursor;
+                while t < end {
+                    let (t0, stop) = match self.pieces.get(i % n) {
+                        Some(p) => {
+                            // Past the cycle's end: the next cycle's pieces.
+                            let shift = (i / n) as f64 * self.cycle_s;
+                            (p.t0_s + shift, (piece_end(p) + shift).min(end))
+                        }
+                        None => break,
+                    };
+                    let (dw, df) = self.integrate(i % n, t - t0, stop - t0);
+                    w += dw;
+                    f += df;
+                    t = stop;
+                    i += 1;
+                }
+                let m = self.errors.gyro_matrix_s;
+                let th = w + m * w + self.errors.drift_s * self.dt_s;
+                let dv = f + self.errors.bias_s * self.dt_s;
+                if whole_dwell {
+                    self.dwell_memo = Some((self.cursor, [th.x, th.y, th.z], [dv.x, dv.y, dv.z]));
+                }
+                (th, dv)
+            }
+        };
+        let seq = self.k as u32;
+        self.k += 1;
+        Ok(ImuSample {
+            dtheta_rad: [dtheta.x, dtheta.y, dtheta.z],
+            dvel_m_per_s: [dvel.x, dvel.y, dvel.z],
+            dt_s: self.dt_s,
+            seq,
+            status: ImuStatus::OK,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The increments against a fine midpoint rule over the same motion, across piece ends.
+    #[test]
+    fn increments_match_fine_quadrature_across_piece_ends() {
+        let d = DualSchedule::sixteen_position(
+            [0.0, 0.0, 1.0],
+            [1.0, 0.0, 0.0],
+            10f64.to_radians(),
+            5f64.to_radians(),
+            0.3,
+        )
+        .unwrap();
+        let dt = 0.01;
+        let mut imu = DualStaticImu::new(0.7, Euler::default(), &d, ConstantErrors::default(), dt);
+        let mut worst: f64 = 0.0;
+        for k in 0..6000u64 {
+            let s = imu.read_sample().unwrap_or_else(|e| match e {});
+            if k % 37 != 0 {
+                continue;
+            }
+            // Midpoint rule with 2000 panels; the rates by central differences of C_s^b.
+            let (t1, n) = (k as f64 * dt, 2000);
+            let h = dt / f64::from(n);
+            let mut f = Vec3::zeros();
+            for j in 0..n {
+                let t = t1 + (f64::from(j) + 0.5) * h;
+                f += imu.c_sb_at(t).transpose() * imu.f_b * h;
+            }
+            worst = worst.max((Vec3::from(s.dvel_m_per_s) - f).norm());
+        }
+        // Midpoint error ~ h²/24·|f̈|·dt with |f̈| ≲ g·θ̇² + g·|θ̈|: ~1e-12 m/s.
+        assert!(worst < 1e-10, "{worst:e}");
+    }
+}

@@ -1,0 +1,147 @@
+//! 72 h static runs at 100 Hz on a two-axis table (docs/physics.md §6.7, issue 15), the
+//! increments exact (`DualStaticImu`): the zero-error floor of the 16-position sequence;
+//! constant drift and bias that leave no secular longitude error where the best single axis
+//! keeps the vertical drift; a 5 ppm scale factor whose only secular term is the Earth
+//! rate's.
+
+use std::f64::consts::PI;
+
+use nalgebra::{Matrix3, Vector3};
+use rins_core::attitude::Euler;
+use rins_core::turntable::dual::{DualSchedule, DualStep, Gimbal};
+use rins_core::turntable::Segment;
+use rins_sim::dual_run::{run_dual_static, DualOutcome, DualRun};
+use rins_sim::imu::ConstantErrors;
+
+const DEG: f64 = PI / 180.0;
+const DEG_PER_H: f64 = DEG / 3600.0;
+const UG: f64 = 9.80665e-6;
+const LAT_DEG: f64 = 39.9461;
+const OMEGA_IE: f64 = 7.292_115e-5;
+const HOURS: f64 = 72.0;
+const Z: [f64; 3] = [0.0, 0.0, 1.0];
+const X: [f64; 3] = [1.0, 0.0, 0.0];
+
+/// Inner z, outer x, 10 °/s, 10 °/s², 60 s dwells: a 1,264 s cycle.
+fn sixteen() -> DualSchedule {
+    DualSchedule::sixteen_position(Z, X, 10.0 * DEG, 10.0 * DEG, 60.0).unwrap()
+}
+
+/// `eight-position-reversing` about z (±45° eight times each way, a 60 s dwell before each
+/// move): the best single-axis sequence, whose moves cancel too (§6.6), as a two-axis
+/// sequence whose outer gimbal never moves.
+fn eight_reversing_about_z() -> DualSchedule {
+    let mut steps = Vec::new();
+    for sign in [1.0, -1.0] {
+        for _ in 0..8 {
+            steps.push(DualStep {
+                gimbal: Gimbal::Inner,
+                segment: Segment::Dwell { time_s: 60.0 },
+            });
+            steps.push(DualStep {
+                gimbal: Gimbal::Inner,
+                segment: Segment::Rotate {
+                    angle_rad: sign * 45.0 * DEG,
+                    rate_rad_per_s: 10.0 * DEG,
+                    accel_rad_per_s2: 10.0 * DEG,
+                },
+            });
+        }
+    }
+    DualSchedule::new(Z, X, &steps).unwrap()
+}
+
+/// A level body heading 37° (level: the core's tilted-body floor, 4e-4 m in 6 h with
+/// `static_run` too, would hide the table's own floor).
+fn run(schedule: DualSchedule, errors: ConstantErrors) -> DualOutcome {
+    let out = run_dual_static(&DualRun {
+        lat_deg: LAT_DEG,
+        lon_deg: 140.0,
+        attitude_b: Euler {
+            yaw_rad: 37.0 * DEG,
+            ..Euler::default()
+        },
+        duration_h: HOURS,
+        imu_rate_hz: 100.0,
+        schedule,
+        errors,
+    })
+    .unwrap();
+    println!("{out:?}");
+    out
+}
+
+/// δλ at the end (rad).
+fn final_dlon_rad(o: &DualOutcome) -> f64 {
+    o.final_dlon_arcmin / 60.0 * DEG
+}
+
+#[test]
+fn zero_error_floor_of_the_sixteen_position_sequence() {
+    let o = run(sixteen(), ConstantErrors::default());
+    // Measured: position 0.097 m, velocity 2.4e-5 m/s, sensor attitude 0.0031″; bounds
+    // about 3× measured, as for the single-axis floors (README). This is the core's floor
+    // for a tilted sensor frame, not the table's: the half-turns keep the IMU off level, and
+    // a static body pitched 1° and rolled −2° without any table shows the same 4.3e-4 m in
+    // 6 h through `static_run` (0 m level).
+    assert!(o.max_dpos_m < 0.3, "{o:?}");
+    assert!(o.max_dv_horizontal_m_per_s < 7.5e-5, "{o:?}");
+    assert!(o.max_attitude_arcsec < 0.01, "{o:?}");
+}
+
+#[test]
+fn drift_and_bias_on_two_axes_leave_no_secular_error_where_one_axis_keeps_the_vertical() {
+    let e = ConstantErrors {
+        drift_s: Vector3::new(0.003, 0.004, 0.005) * DEG_PER_H,
+        bias_s: Vector3::new(50.0, 50.0, 50.0) * UG,
+        gyro_matrix_s: Matrix3::zeros(),
+    };
+    let dual = run(sixteen(), e);
+    let single = run(eight_reversing_about_z(), e);
+    let t = HOURS * 3600.0;
+    let lat = LAT_DEG * DEG;
+    // First order (7.1)–(7.2): about z the single axis leaves ⟨C_s^b⟩ε = ε_z·z, vertical in
+    // n for a level body, so δλ grows as ε_z·sinL·t (13.87′). The bounded terms (the
+    // Earth-rate and Schuler responses, §7.2) take 0.3 % off at 72 h (13.83′, the paper's
+    // §3.2 case): 2 % leaves room for them and for nothing else.
+    let predicted = 0.005 * DEG_PER_H * lat.sin() * t;
+    let s = final_dlon_rad(&single);
+    assert!(
+        (s / predicted - 1.0).abs() < 0.02,
+        "{s:e} vs {predicted:e} rad"
+    );
+    // Two axes: (6.15) leaves nothing, so (7.1) predicts no secular growth and what is left
+    // is bounded. Measured: final δλ −0.0020′ (2.9 m along the parallel) against the single
+    // axis's 13.8′ (19.7 km); peak 34 m against 19.7 km. Bounds: 1 % of the single axis's
+    // δλ (a secular 0.01·ε_z·sinL would reach it), and 100 m for the peak (3× measured: the
+    // modulated bias and drift at the 1,264 s cycle, below the Schuler period, have no closed
+    // form here).
+    let d = final_dlon_rad(&dual);
+    assert!(d.abs() < 0.01 * s.abs(), "{d:e} vs single {s:e} rad");
+    assert!(dual.max_dpos_m < 100.0, "{dual:?}");
+    println!(
+        "72 h: two axes δλ {:.4}′, peak {:.1} m; best single axis (eight-position-reversing \
+         about z) δλ {:.3}′, peak {:.0} m",
+        dual.final_dlon_arcmin, dual.max_dpos_m, single.final_dlon_arcmin, single.max_dpos_m
+    );
+}
+
+#[test]
+fn a_scale_factor_on_two_axes_leaves_only_the_earth_rate_term() {
+    let k = 5e-6;
+    let e = ConstantErrors {
+        gyro_matrix_s: Matrix3::from_diagonal_element(k),
+        ..ConstantErrors::default()
+    };
+    let dual = run(sixteen(), e);
+    // (7.2) with ⟨C_s^b M ω_bs^s⟩ = 0 (6.16): what is left is ⟨C_s^b M C_b^s⟩ω_ie^b = k·ω_ie,
+    // along the Earth's axis, so δλ grows at k·ω_ie.
+    let predicted = k * OMEGA_IE * HOURS * 3600.0;
+    let d = final_dlon_rad(&dual);
+    // The paper's §3.4 cases give this term alone (0.325′ first order, 0.324′ simulated);
+    // a rate term left by the sequence would add k·θ̇ times the moving share (0.24), about 570× more.
+    assert!(
+        (d / predicted - 1.0).abs() < 0.02,
+        "{d:e} vs {predicted:e} rad"
+    );
+}
