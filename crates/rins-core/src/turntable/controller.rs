@@ -9,6 +9,7 @@
 //! | [`TableFault::Overspeed`] | measured rate above `overspeed_factor`·(schedule rate) + `overspeed_margin_rad_per_s` | `overspeed_ticks` | stop |
 //! | [`TableFault::Stall`] | commanded rate ≥ `stall_min_rate_rad_per_s` but the measured rate below 10 % of it | `stall_ticks` | hold |
 //! | [`TableFault::Tracking`] | \|encoder − previous command\| above `max_tracking_error_rad` | `tracking_ticks` | hold |
+//! | [`TableFault::Partner`] | the other axis of a two-axis table latched a fault ([`super::dual_controller`]) | the same tick | hold |
 //!
 //! A fault is latched: the profile stops, the safe command (hold or stop) is re-sent every
 //! tick, and [`TickReport`] keeps giving the last valid encoder angle, so the navigation loop
@@ -148,6 +149,9 @@ pub enum TableFault {
     Stall,
     /// The table does not follow the command.
     Tracking,
+    /// The other axis of a two-axis table faulted: this one holds where it is
+    /// ([`super::dual_controller`]).
+    Partner,
 }
 
 impl TableFault {
@@ -156,7 +160,7 @@ impl TableFault {
     pub fn safe_command(self) -> TableCommand {
         match self {
             Self::Driver | Self::EncoderDead | Self::Overspeed => TableCommand::Stop,
-            Self::EncoderJump | Self::Stall | Self::Tracking => TableCommand::Hold,
+            Self::EncoderJump | Self::Stall | Self::Tracking | Self::Partner => TableCommand::Hold,
         }
     }
 }
@@ -338,6 +342,19 @@ impl TableController {
             return Some(TableFault::Tracking);
         }
         None
+    }
+
+    /// Enters the safe state for `fault` now, without a tick (a two-axis controller latching
+    /// this axis when the other faults); the caller sends [`TableFault::safe_command`].
+    /// Returns false, and changes nothing, when already in a safe state.
+    pub fn enter_safe(&mut self, fault: TableFault) -> bool {
+        if self.mode != TableMode::Running {
+            return false;
+        }
+        self.mode = TableMode::Safe(fault);
+        self.faults = self.faults.saturating_add(1);
+        self.last_sent = None;
+        true
     }
 
     /// Leaves the safe state: counters reset, and the profile restarts with the table's angle

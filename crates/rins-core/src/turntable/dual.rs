@@ -247,6 +247,34 @@ impl DualSchedule {
         })
     }
 
+    /// The single-axis schedule one gimbal follows: its own moves and dwells, and a dwell as
+    /// long as each of the other gimbal's moves (consecutive dwells merged). Both gimbals'
+    /// schedules last one cycle, so two [`super::TableController`]s ticking together follow
+    /// the two-axis sequence ([`super::dual_controller`]).
+    pub fn gimbal_schedule(&self, gimbal: Gimbal) -> Result<Schedule, ScheduleError> {
+        let axis = match gimbal {
+            Gimbal::Inner => self.inner_axis_g,
+            Gimbal::Outer => self.outer_axis_b,
+        };
+        let mut segs: heapless::Vec<Segment, MAX_DUAL_STEPS> = heapless::Vec::new();
+        for (st, single) in self.step_schedules() {
+            let seg = match st.segment {
+                Segment::Rotate { .. } if st.gimbal == gimbal => st.segment,
+                _ => Segment::Dwell {
+                    time_s: super::Profile::new(&single).cycle_s(),
+                },
+            };
+            match (segs.last_mut(), seg) {
+                (Some(Segment::Dwell { time_s: t }), Segment::Dwell { time_s }) => *t += time_s,
+                _ => {
+                    // At most one segment per step: the steps fit.
+                    let _ = segs.push(seg);
+                }
+            }
+        }
+        Schedule::new([axis.x, axis.y, axis.z], &segs)
+    }
+
     /// The gimbal angles (α outer, β inner), in [0, 2π), at `t_s` (wrapped into one cycle).
     pub fn angles_at(&self, t_s: f64) -> (f64, f64) {
         let cycle = self.cycle_s();

@@ -3,6 +3,7 @@
 //!
 //! - [`schedule`]: what to do, as validated data (presets and user sequences);
 //! - [`dual`]: two-axis schedules (an outer axis carrying an inner one), §6.7;
+//! - [`dual_controller`]: two controllers ticking together, latched together;
 //! - [`profile`]: the trapezoidal angle/rate/acceleration profile, exactly periodic;
 //! - [`controller`]: the fixed-rate loop over the motor, with fault detection and a safe state;
 //! - [`angle`]: wrapping helpers.
@@ -10,6 +11,7 @@
 pub mod angle;
 pub mod controller;
 pub mod dual;
+pub mod dual_controller;
 pub mod profile;
 pub mod schedule;
 
