@@ -101,6 +101,33 @@ fn a_tcp_source_with_bad_data_and_a_reconnect_is_counted_and_recorded_whole() {
         .unwrap();
     assert_eq!(offset, cut, "the disconnect is noted at its byte offset");
     drop(m);
+    // The recording replayed: its events file puts the disconnect back where it was, so the
+    // replay counts what the live session counted.
+    let sum = dir.join("replay-summary.json");
+    let out = Command::new(env!("CARGO_BIN_EXE_rins-sim"))
+        .args([
+            "monitor",
+            rec.to_str().unwrap(),
+            "--replay",
+            "--speed",
+            "max",
+        ])
+        .args(["--listen", "127.0.0.1:0", "--exit-at-end", "--summary"])
+        .arg(&sum)
+        .stdin(Stdio::null())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let r: serde_json::Value = serde_json::from_slice(&std::fs::read(&sum).unwrap()).unwrap();
+    assert_eq!(
+        r["link"], st["link"],
+        "replayed {} vs live {}",
+        r["link"], st["link"]
+    );
 }
 
 #[test]
@@ -420,4 +447,57 @@ fn bad_command_lines_are_refused_with_the_reason() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(says), "{args:?}: {err}");
     }
+}
+
+#[test]
+fn a_serial_port_is_read_like_any_other() {
+    // A pseudo-terminal stands in for the USB serial port (python3's pty module: no device,
+    // no root); the serialport crate opens it by path and sets its baud rate.
+    use std::io::BufRead;
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("monitor-serial");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let cap = dir.join("capture.bin");
+    let sum = dir.join("summary.json");
+    let c = capture(120, 80);
+    std::fs::write(&cap, &c.bytes).unwrap();
+    let script =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/monitor_common/pty_feed.py");
+    let mut feeder = Command::new("python3")
+        .arg(&script)
+        .arg(&cap)
+        .arg("0.5")
+        .stdout(Stdio::piped())
+        .spawn()
+        .expect("python3 runs");
+    let mut dev = String::new();
+    std::io::BufReader::new(feeder.stdout.take().unwrap())
+        .read_line(&mut dev)
+        .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_rins-sim"))
+        .args(["monitor", &format!("serial:{}@921600", dev.trim())])
+        .args(["--listen", "127.0.0.1:0", "--exit-at-end", "--summary"])
+        .arg(&sum)
+        .stdin(Stdio::null())
+        .output()
+        .unwrap();
+    let _ = feeder.wait();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let s: serde_json::Value = serde_json::from_slice(&std::fs::read(&sum).unwrap()).unwrap();
+    let e = &c.expected;
+    assert_eq!(n(&s, "/link/frames"), e.frames, "{s}");
+    assert_eq!(n(&s, "/link/lost"), e.lost);
+    assert_eq!(n(&s, "/link/crc_errors"), e.crc_errors);
+    assert_eq!(n(&s, "/link/junk"), e.junk);
+    // The cut-off last frame, when the port went away.
+    assert_eq!(n(&s, "/link/truncated"), e.truncated);
+    assert_eq!(n(&s, "/link/bytes"), c.bytes.len() as u64);
+    assert!(s["source"]["name"]
+        .as_str()
+        .unwrap()
+        .starts_with("serial:/dev/"));
 }

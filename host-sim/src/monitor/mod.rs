@@ -179,6 +179,11 @@ impl Player for Shared {
     fn finished(&self) {
         lock(&self.state).disconnected("end of capture", true);
     }
+    fn cut(&self) {
+        let mut st = lock(&self.state);
+        st.disconnected("recorded disconnect", false);
+        st.connected();
+    }
     fn stopping(&self) -> bool {
         self.stop.load(Ordering::SeqCst)
     }
@@ -207,6 +212,10 @@ impl http::App for Shared {
 /// Runs the monitor: binds, prints the address, reads the source, serves the page. Returns
 /// when the source ends with `exit_at_end`, else never (until the process is stopped).
 pub fn run(opts: &Options) -> Result<Snapshot, String> {
+    let cuts = match &opts.source {
+        SourceSpec::Replay(p) => replay::recorded_cuts(p),
+        _ => Vec::new(),
+    };
     let capture = match &opts.source {
         SourceSpec::Replay(p) => {
             if opts.record.is_some() {
@@ -235,7 +244,13 @@ pub fn run(opts: &Options) -> Result<Snapshot, String> {
     let server = shared.clone();
     std::thread::spawn(move || http::serve(listener, server));
     match &capture {
-        Some(bytes) => replay::play(bytes, opts.imu_rate_hz, shared.as_ref(), opts.exit_at_end),
+        Some(bytes) => replay::play(
+            bytes,
+            &cuts,
+            opts.imu_rate_hz,
+            shared.as_ref(),
+            opts.exit_at_end,
+        ),
         None => source::read_live(&opts.source, shared.as_ref(), opts.exit_at_end),
     }
     if !opts.exit_at_end {

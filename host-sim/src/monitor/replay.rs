@@ -53,20 +53,40 @@ pub struct Piece {
     pub range: std::ops::Range<usize>,
     /// Due time (s of the capture).
     pub due_s: f64,
+    /// The recording's source went away after this piece (`FILE.events.csv`).
+    pub cut_after: bool,
+}
+
+/// The byte offsets at which a recording's source went away, from the events file beside it
+/// (`record::events_path`); none when there is no such file. Lines that do not parse are
+/// skipped: the recording itself is what is replayed.
+pub fn recorded_cuts(capture: &std::path::Path) -> Vec<usize> {
+    let Ok(text) = std::fs::read_to_string(super::record::events_path(capture)) else {
+        return Vec::new();
+    };
+    text.lines()
+        .skip(1)
+        .filter_map(|l| {
+            let mut f = l.split(',');
+            let (_, off, ev) = (f.next()?, f.next()?, f.next()?);
+            (ev == "disconnect").then(|| off.parse().ok()).flatten()
+        })
+        .collect()
 }
 
 /// Cuts `capture` at its delimiters and dates each piece by its frame's sample count, from 0
 /// at the first frame. A piece that is not a frame is due with the one before (those before
 /// the first frame, with it). A count that goes back (the controller restarted) is due at
 /// once, and the time after it runs on from there.
-pub fn pieces(capture: &[u8], imu_rate_hz: f64) -> Vec<Piece> {
+pub fn pieces(capture: &[u8], imu_rate_hz: f64, cuts: &[usize]) -> Vec<Piece> {
     let mut out = Vec::new();
     let mut start = 0;
     // (due, sample count in s) of the last frame.
     let mut last_frame: Option<(f64, f64)> = None;
     for (i, &b) in capture.iter().enumerate() {
         let last = i + 1 == capture.len();
-        if b != 0 && !last {
+        let cut = cuts.contains(&(i + 1));
+        if b != 0 && !last && !cut {
             continue;
         }
         let body = capture.get(start..=i).unwrap_or(&[]);
@@ -80,6 +100,7 @@ pub fn pieces(capture: &[u8], imu_rate_hz: f64) -> Vec<Piece> {
         out.push(Piece {
             range: start..i + 1,
             due_s: last_frame.map_or(0.0, |(d, _)| d),
+            cut_after: cut,
         });
         start = i + 1;
     }
@@ -102,14 +123,16 @@ pub trait Player {
     fn reset(&self);
     /// The capture is done (the page keeps the last state; a restart plays it again).
     fn finished(&self);
+    /// The recorded source went away here, and came back.
+    fn cut(&self);
     /// The monitor is stopping.
     fn stopping(&self) -> bool;
 }
 
 /// Plays `capture` until it is done and no restart is asked for (or, with `exit_at_end`,
 /// until it is done).
-pub fn play(capture: &[u8], imu_rate_hz: f64, p: &dyn Player, exit_at_end: bool) {
-    let pieces = pieces(capture, imu_rate_hz);
+pub fn play(capture: &[u8], cuts: &[usize], imu_rate_hz: f64, p: &dyn Player, exit_at_end: bool) {
+    let pieces = pieces(capture, imu_rate_hz, cuts);
     let total = capture.len() as u64;
     'again: loop {
         // Capture time reached so far, advanced by wall time × speed.
@@ -142,6 +165,9 @@ pub fn play(capture: &[u8], imu_rate_hz: f64, p: &dyn Player, exit_at_end: bool)
                     break;
                 }
                 j += 1;
+                if piece.cut_after {
+                    break;
+                }
             }
             if j > i {
                 let (a, b) = (
@@ -149,6 +175,10 @@ pub fn play(capture: &[u8], imu_rate_hz: f64, p: &dyn Player, exit_at_end: bool)
                     pieces.get(j - 1).map_or(0, |x| x.range.end),
                 );
                 p.play(capture.get(a..b).unwrap_or(&[]), b as u64, total, ctl);
+                // A disconnect at the very end is the end (`finished` below counts it).
+                if j < pieces.len() && pieces.get(j - 1).is_some_and(|x| x.cut_after) {
+                    p.cut();
+                }
                 i = j;
             } else {
                 std::thread::sleep(Duration::from_millis(10));
@@ -192,14 +222,14 @@ mod tests {
         cap.extend(frame(2, 400)); // a count that goes back (a restart): due at once
         cap.extend(frame(3, 500)); // and on from there
         cap.extend([0x07, 0x07]); // cut off, no delimiter
-        let p = pieces(&cap, 200.0);
+        let p = pieces(&cap, 200.0, &[]);
         let due: Vec<f64> = p.iter().map(|x| x.due_s).collect();
         assert_eq!(due, [0.0, 0.0, 2.0, 2.0, 2.5, 2.5]);
         // Junk before the first frame (a recording started mid-frame) is due with it.
         let mut late = vec![0x33, 0x44, 0x00];
         late.extend(frame(0, 100_000));
         late.extend(frame(1, 100_200));
-        let due: Vec<f64> = pieces(&late, 200.0).iter().map(|x| x.due_s).collect();
+        let due: Vec<f64> = pieces(&late, 200.0, &[]).iter().map(|x| x.due_s).collect();
         assert_eq!(due, [0.0, 0.0, 1.0]);
         assert_eq!(
             p.last().unwrap().range.end,
@@ -207,7 +237,12 @@ mod tests {
             "every byte is in a piece"
         );
         assert!(p.windows(2).all(|w| w[0].range.end == w[1].range.start));
-        assert!(pieces(&[], 200.0).is_empty());
+        assert!(pieces(&[], 200.0, &[]).is_empty());
+        // A recorded disconnect cuts a piece where it happened, mid-frame or not.
+        let cut = pieces(&cap, 200.0, &[5]);
+        assert_eq!(cut[0].range, 0..5);
+        assert!(cut[0].cut_after && !cut[1].cut_after);
+        assert_eq!(cut[1].range.start, 5);
     }
 
     #[test]
