@@ -195,6 +195,8 @@ fn listing_and_design_commands() {
         "50,50,50",
         "--axis",
         "1,0,0",
+        "--scale-factor-ppm",
+        "5,5,5",
         "--json",
     ]);
     assert_eq!(code, 0);
@@ -275,6 +277,12 @@ fn listing_and_design_commands() {
         "{dz}"
     );
     assert!(dz["peak_attitude_arcsec"].as_f64().unwrap() > 0.0, "{dz}");
+    // The scale factor's column is not zero by default: continuous rotation keeps k·θ̇ on z.
+    let cont_z = find("continuous about z");
+    assert!(
+        cont_z["scale_factor_drift_deg_per_h"][2].as_f64().unwrap() > 0.0,
+        "{cont_z}"
+    );
     let single = find("eight-position-reversing about z");
     assert!((single["drift_deg_per_h"][2].as_f64().unwrap() - 0.005).abs() < 1e-15);
     let dx = find("dual-16-position about --axis");

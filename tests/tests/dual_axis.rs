@@ -80,10 +80,11 @@ fn final_dlon_rad(o: &DualOutcome) -> f64 {
 fn zero_error_floor_of_the_sixteen_position_sequence() {
     let o = run(sixteen(), ConstantErrors::default());
     // Measured: position 0.097 m, velocity 2.4e-5 m/s, sensor attitude 0.0031″; bounds
-    // about 3× measured, as for the single-axis floors (README). This is the core's floor
-    // for a tilted sensor frame, not the table's: the half-turns keep the IMU off level, and
-    // a static body pitched 1° and rolled −2° without any table shows the same 4.3e-4 m in
-    // 6 h through `static_run` (0 m level).
+    // about 3× measured, as for the single-axis floors (README). This floor is not explained
+    // yet, and it is not the second axis: `eight-position-reversing` about z through the
+    // same exact IMU (ideal profile, no servo) shows 0.062 m, where the servo-table runs of
+    // rins-sim show 1.8e-4 m. The candidates are the ideal profile's acceleration corners
+    // against the two-sample algorithm, and `DualStaticImu` itself below its tested 1e-10.
     assert!(o.max_dpos_m < 0.3, "{o:?}");
     assert!(o.max_dv_horizontal_m_per_s < 7.5e-5, "{o:?}");
     assert!(o.max_attitude_arcsec < 0.01, "{o:?}");

@@ -103,6 +103,11 @@ fn the_period_is_sixteen_dwells_and_sixteen_half_turns() {
     near(s.angles_at(move_s + 1.0), (0.0, PI));
     near(s.angles_at(2.0 * move_s + dwell + 1.0), (PI, PI));
     near(s.angles_at(want - 1.0), (0.0, 0.0));
+    // Exactly at the end of the first move (the step's own profile's length): the move is
+    // done, β = 180°, not the next step's start read as the first step's wrap to 0.
+    let (_, first) = s.step_schedules().next().unwrap();
+    let end = rins_core::turntable::Profile::new(&first).cycle_s();
+    near(s.angles_at(end), (0.0, PI));
     // Half-way through the first move (a symmetric trapezoid): 90°.
     near(s.angles_at(0.5 * move_s), (0.0, 0.5 * PI));
     assert_eq!(
@@ -282,4 +287,30 @@ fn bad_axes_and_sequences_are_refused() {
         DualSchedule::new(Z, X, &[zero; 49]),
         Err(DualScheduleError::Steps(ScheduleProblem::OverCapacity))
     ));
+}
+
+/// Axes 60° apart: the 16-position sequence leaves `⟨C_s^b⟩ = (U_o·U_i)·U_o U_iᵀ` (each of
+/// the four attitudes held equally: `Σ R_o R_i = (2U_oU_oᵀ)(2U_iU_iᵀ)` over α, β ∈ {0, π}),
+/// and still no rate-driven term. (So 2° apart, which is accepted, leaves nearly all of an
+/// error along the axes; below 1° the schedule is refused.)
+#[test]
+fn sixteen_positions_about_axes_not_perpendicular_leave_the_projection() {
+    let (w, a) = (10.0 * DEG, 5.0 * DEG);
+    let inner = Vec3::new(0.0, 0.0, 1.0);
+    let outer = Vec3::new((60.0 * DEG).sin(), 0.0, (60.0 * DEG).cos());
+    let s = DualSchedule::sixteen_position(inner.into(), outer.into(), w, a, 60.0).unwrap();
+    let m = Mat3::new(5e-6, 1e-4, -2e-4, 3e-4, 5e-6, 1e-4, -1e-4, 2e-4, 5e-6);
+    let r = DualResiduals::of(&s, &errors(m));
+    let want = outer * inner.transpose() * outer.dot(&inner);
+    assert!(
+        (r.c_sb_mean - want).abs().max() < 1e-12,
+        "{}\nvs\n{want}",
+        r.c_sb_mean
+    );
+    assert!(want.abs().max() > 0.4, "not trivially zero");
+    assert!(
+        r.rate_drift_b.norm() < 1e-9 * 4e-4 * w,
+        "{:e}",
+        r.rate_drift_b.norm()
+    );
 }

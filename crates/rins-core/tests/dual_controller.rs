@@ -4,10 +4,10 @@
 
 use core::f64::consts::PI;
 
-use rins_core::motor::{MotorDriver, MotorStatus, TableCommand};
+use rins_core::motor::{MotorDriver, MotorFault, MotorStatus, TableCommand};
 use rins_core::turntable::angle::wrap_pi;
-use rins_core::turntable::dual::{DualSchedule, DualStep, Gimbal};
-use rins_core::turntable::dual_controller::{DualControllerError, DualTableController};
+use rins_core::turntable::dual::{DualSchedule, DualScheduleError, DualStep, Gimbal};
+use rins_core::turntable::dual_controller::{DualTableController, DualTickReport};
 use rins_core::turntable::{
     ControllerConfig, Profile, ScheduleProblem, Segment, TableFault, TableMode,
 };
@@ -22,6 +22,8 @@ struct Gimbal1 {
     angle: f64,
     tick: u64,
     stall_at: u64,
+    /// From this tick its driver reports a fault.
+    driver_fault_at: u64,
     commands: Vec<TableCommand>,
 }
 
@@ -31,6 +33,7 @@ impl Gimbal1 {
             angle: 0.0,
             tick: 0,
             stall_at,
+            driver_fault_at: u64::MAX,
             commands: Vec::new(),
         }
     }
@@ -56,7 +59,7 @@ impl MotorDriver for Gimbal1 {
     }
     fn status(&mut self) -> Result<MotorStatus, Bus> {
         Ok(MotorStatus {
-            fault: None,
+            fault: (self.tick >= self.driver_fault_at).then_some(MotorFault::Driver),
             enabled: true,
         })
     }
@@ -164,7 +167,8 @@ fn a_sequence_too_long_for_one_gimbal_is_refused() {
         },
     };
     // 40 alternating half-turns: each gimbal's own schedule would need 20 moves and 20
-    // dwells, more than a schedule holds.
+    // dwells, more than a schedule holds. Refused when the schedule is built, as the
+    // controller would refuse it.
     let steps: Vec<DualStep> = (0..40)
         .map(|k| {
             let g = if k % 2 == 0 {
@@ -175,11 +179,118 @@ fn a_sequence_too_long_for_one_gimbal_is_refused() {
             rot(g, if (k / 2) % 2 == 0 { 1.0 } else { -1.0 })
         })
         .collect();
-    let s = DualSchedule::new(Z, X, &steps).unwrap();
-    match DualTableController::new(&s, ControllerConfig::default()) {
-        Err(DualControllerError::Schedule(Gimbal::Inner, e)) => {
+    match DualSchedule::new(Z, X, &steps) {
+        Err(DualScheduleError::GimbalSchedule(Gimbal::Inner, e)) => {
             assert_eq!(e.problem, ScheduleProblem::OverCapacity);
         }
         other => panic!("{other:?}"),
     }
+}
+
+#[test]
+fn an_inner_stall_latches_the_outer_and_a_held_partner_still_latches_its_own_fault() {
+    let s = sixteen();
+    let cfg = ControllerConfig::default();
+    let dt = 1.0 / cfg.control_rate_hz;
+    let mut c = DualTableController::new(&s, cfg).unwrap();
+    // The inner gimbal stalls 5 s into its first half-turn; the outer one's driver fails
+    // at 30 s, while it is held for its partner.
+    let (mut i, mut o) = (Gimbal1::new((5.0 / dt) as u64), Gimbal1::new(u64::MAX));
+    o.driver_fault_at = (30.0 / dt) as u64;
+    let (mut latched, mut escalated) = (None, None);
+    for k in 0..(40.0 / dt) as u64 {
+        let r = c.tick(&mut i, &mut o);
+        if let Some((g, f)) = r.latched_by {
+            if latched.is_none() {
+                assert_eq!((g, f), (Gimbal::Inner, TableFault::Stall));
+                assert_eq!(r.outer.mode, TableMode::Safe(TableFault::Partner));
+                assert_eq!(r.outer.command, TableCommand::Hold);
+                assert_eq!(o.commands.last(), Some(&TableCommand::Hold));
+                assert_eq!(
+                    r.outer.setpoint.angle_rad, 0.0,
+                    "no setpoint in the safe state"
+                );
+                latched = Some(k);
+            }
+        }
+        if r.outer.new_fault == Some(TableFault::Driver) {
+            // Its own fault replaces the partner's hold: a dead drive is stopped.
+            assert_eq!(r.outer.mode, TableMode::Safe(TableFault::Driver));
+            assert_eq!(r.outer.command, TableCommand::Stop);
+            escalated = Some(k);
+        }
+    }
+    assert!(
+        latched.is_some_and(|k| k < (6.0 / dt) as u64),
+        "{latched:?}"
+    );
+    assert_eq!(
+        escalated,
+        Some((30.0 / dt) as u64),
+        "the driver fault at once"
+    );
+    assert_eq!(o.commands.last(), Some(&TableCommand::Stop));
+    assert_eq!(c.outer().mode(), TableMode::Safe(TableFault::Driver));
+    assert_eq!(c.inner().mode(), TableMode::Safe(TableFault::Stall));
+}
+
+#[test]
+fn running_means_both_axes_run() {
+    let s = sixteen();
+    let mut c = DualTableController::new(&s, ControllerConfig::default()).unwrap();
+    let (mut i, mut o) = (Gimbal1::new(u64::MAX), Gimbal1::new(u64::MAX));
+    let r = c.tick(&mut i, &mut o);
+    assert!(r.running());
+    let safe = |mut t: rins_core::turntable::TickReport| {
+        t.mode = TableMode::Safe(TableFault::Stall);
+        t
+    };
+    for (inner, outer) in [(safe(r.inner), r.outer), (r.inner, safe(r.outer))] {
+        let one = DualTickReport {
+            inner,
+            outer,
+            latched_by: None,
+        };
+        assert!(!one.running());
+    }
+}
+
+#[test]
+fn the_other_gimbals_steps_merge_into_one_dwell() {
+    // 48 steps: every move followed by two 30 s dwells. Step by step, each gimbal's own
+    // schedule would need 8 moves and 40 dwells, more than a schedule holds; merged, the
+    // dwells between two of its moves are one.
+    let (w, a) = (10.0 * DEG, 10.0 * DEG);
+    let mut steps = Vec::new();
+    for sign in [1.0, 1.0, -1.0, -1.0, -1.0, -1.0, 1.0, 1.0] {
+        for g in [Gimbal::Inner, Gimbal::Outer] {
+            steps.push(DualStep {
+                gimbal: g,
+                segment: Segment::Rotate {
+                    angle_rad: sign * PI,
+                    rate_rad_per_s: w,
+                    accel_rad_per_s2: a,
+                },
+            });
+            for _ in 0..2 {
+                steps.push(DualStep {
+                    gimbal: g,
+                    segment: Segment::Dwell { time_s: 30.0 },
+                });
+            }
+        }
+    }
+    let s = DualSchedule::new(Z, X, &steps).unwrap();
+    // The inner gimbal moves first: 8 moves, 8 dwells; the outer one starts with a dwell.
+    for (g, n) in [(Gimbal::Inner, 16), (Gimbal::Outer, 17)] {
+        let own = s.gimbal_schedule(g).unwrap();
+        assert_eq!(
+            own.segments().len(),
+            n,
+            "{g:?}: 8 moves and the merged dwells"
+        );
+        let c = Profile::new(&own).cycle_s();
+        assert!((c - s.cycle_s()).abs() < 1e-9);
+    }
+    assert!(DualTableController::new(&s, ControllerConfig::default()).is_ok());
 }

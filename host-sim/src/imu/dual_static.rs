@@ -174,16 +174,21 @@ impl ImuSensor for DualStaticImu {
         let t1 = self.k as f64 * self.dt_s;
         let t2 = t1 + self.dt_s;
         let cycle = (t1 / self.cycle_s).floor();
-        let (mut t, end) = (t1 - cycle * self.cycle_s, t2 - cycle * self.cycle_s);
+        // Clamped: the remainder can round to the cycle's length itself.
+        let mut t = (t1 - cycle * self.cycle_s).clamp(0.0, self.cycle_s);
+        let end = t2 - cycle * self.cycle_s;
         let piece_end = |p: &TimedPiece| p.t0_s + p.piece.dur_s;
-        // Back to the cycle's first piece when the sample starts a new cycle.
-        if self.pieces.get(self.cursor).is_some_and(|p| p.t0_s > t) {
+        // Back to the cycle's first piece when the sample starts a new cycle (or the cursor
+        // ran past the last piece on a rounding-sized remainder).
+        if self.cursor >= n || self.pieces.get(self.cursor).is_some_and(|p| p.t0_s > t) {
             self.cursor = 0;
         }
-        while self
-            .pieces
-            .get(self.cursor)
-            .is_some_and(|p| piece_end(p) <= t)
+        // Never past the last piece: a time at or beyond its end (by rounding) is in it.
+        while self.cursor + 1 < n
+            && self
+                .pieces
+                .get(self.cursor)
+                .is_some_and(|p| piece_end(p) <= t)
         {
             self.cursor += 1;
         }
@@ -267,7 +272,60 @@ mod tests {
             }
             worst = worst.max((Vec3::from(s.dvel_m_per_s) - f).norm());
         }
-        // Midpoint error ~ h²/24·|f̈|·dt with |f̈| ≲ g·θ̇² + g·|θ̈|: ~1e-12 m/s.
+        // Midpoint error ~ h²/24·|f̈|·dt with |f̈| ≲ g·θ̇² + g·|θ̈|: ~1e-14 m/s.
+        assert!(worst < 1e-10, "{worst:e}");
+    }
+
+    /// Δθ against `∫(C_b^s ω_ib^b + ω_bs^s)dt` with `[ω_bs^s×] = C_b^s·Ċ_s^b` from central
+    /// differences of `C_s^b`, over an unbalanced ±90° sequence about tilted axes (so that
+    /// `R_i` is not symmetric during the outer moves and a transposed `R_i` would show).
+    #[test]
+    fn angle_increments_match_the_attitude_derivative() {
+        use rins_core::turntable::dual::DualStep;
+        let (w, a) = (10f64.to_radians(), 5f64.to_radians());
+        let rot = |gimbal, deg: f64| DualStep {
+            gimbal,
+            segment: Segment::Rotate {
+                angle_rad: deg.to_radians(),
+                rate_rad_per_s: w,
+                accel_rad_per_s2: a,
+            },
+        };
+        let d = DualSchedule::new(
+            [0.0, 0.6, 0.8],
+            [1.0, 0.0, 0.0],
+            &[
+                rot(Gimbal::Inner, 90.0),
+                rot(Gimbal::Outer, 90.0),
+                rot(Gimbal::Inner, -90.0),
+                rot(Gimbal::Outer, -90.0),
+            ],
+        )
+        .unwrap();
+        let dt = 0.01;
+        let mut imu = DualStaticImu::new(0.7, Euler::default(), &d, ConstantErrors::default(), dt);
+        let mut worst: f64 = 0.0;
+        for k in 0..8000u64 {
+            let s = imu.read_sample().unwrap_or_else(|e| match e {});
+            if k % 23 != 0 {
+                continue;
+            }
+            let (t1, n, e) = (k as f64 * dt, 400, 1e-6);
+            let h = dt / f64::from(n);
+            let mut th = Vec3::zeros();
+            for j in 0..n {
+                let t = t1 + (f64::from(j) + 0.5) * h;
+                let c = imu.c_sb_at(t);
+                let c_dot = (imu.c_sb_at(t + e) - imu.c_sb_at(t - e)) / (2.0 * e);
+                let wx = c.transpose() * c_dot;
+                let w_bs = Vec3::new(wx[(2, 1)], wx[(0, 2)], wx[(1, 0)]);
+                th += (c.transpose() * imu.omega_ib_b + w_bs) * h;
+            }
+            worst = worst.max((Vec3::from(s.dtheta_rad) - th).norm());
+        }
+        // Central differences with e = 1e-6 s: rounding ~1e-16/e = 1e-10 rad/s, times dt:
+        // ~1e-12 rad (truncation e²·θ̇³ is far smaller). A transposed R_i errs by about
+        // θ̇·dt·|U_o − R_iU_o| ≈ 1e-3 rad.
         assert!(worst < 1e-10, "{worst:e}");
     }
 }

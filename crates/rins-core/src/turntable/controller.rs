@@ -269,7 +269,7 @@ impl TableController {
             self.last_angle_rad = angle;
         }
         let mut new_fault = None;
-        if let (Some(f), TableMode::Running) = (fault, self.mode) {
+        if let (Some(f), true) = (fault, self.latches_own_faults()) {
             self.mode = TableMode::Safe(f);
             self.faults = self.faults.saturating_add(1);
             new_fault = Some(f);
@@ -286,7 +286,7 @@ impl TableController {
             (TableMode::Safe(f), _) => (Setpoint::default(), f.safe_command()),
             (TableMode::Running, None) => (Setpoint::default(), TableCommand::Hold),
         };
-        if motor.command(command).is_err() && self.mode == TableMode::Running {
+        if motor.command(command).is_err() && self.latches_own_faults() {
             self.mode = TableMode::Safe(TableFault::Driver);
             self.faults = self.faults.saturating_add(1);
             new_fault = Some(TableFault::Driver);
@@ -342,6 +342,17 @@ impl TableController {
             return Some(TableFault::Tracking);
         }
         None
+    }
+
+    /// Running, or held for the other axis of a two-axis table ([`TableFault::Partner`]): a
+    /// fault of its own still latches (a dead drive or encoder then gets its stop, not the
+    /// partner's hold).
+    #[inline(always)]
+    fn latches_own_faults(&self) -> bool {
+        matches!(
+            self.mode,
+            TableMode::Running | TableMode::Safe(TableFault::Partner)
+        )
     }
 
     /// Enters the safe state for `fault` now, without a tick (a two-axis controller latching

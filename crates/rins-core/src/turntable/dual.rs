@@ -24,8 +24,9 @@ use crate::Vec3;
 /// Most steps a two-axis sequence may hold (the 16-position preset uses 32).
 pub const MAX_DUAL_STEPS: usize = 48;
 
-/// Smallest angle between the two axes: below 1° the second axis modulates almost nothing
-/// that the first does not (sin 1°).
+/// Smallest angle between the two axes (sin 1°): closer, the two are one axis for any
+/// purpose a second gimbal serves. (A sequence's residual depends on the angle between them;
+/// see [`DualSchedule::sixteen_position`].)
 const MIN_AXIS_SINE: f64 = 0.017_452_406_437_283_51;
 
 /// Largest closure error accepted (rad): the moves' sum must be a whole number of turns.
@@ -70,6 +71,9 @@ pub enum DualScheduleError {
     Step(ScheduleError),
     /// A gimbal's moves do not sum to whole turns: the sequence does not close.
     NotClosed(Gimbal),
+    /// A gimbal's own schedule (its moves, the other's as dwells, merged) is refused: more
+    /// than `MAX_SEGMENTS` segments, or a merged dwell over its limit.
+    GimbalSchedule(Gimbal, ScheduleError),
     /// The cycle lasts no time.
     ZeroCycle,
 }
@@ -137,11 +141,17 @@ impl DualSchedule {
         if cycle_s.is_nan() || cycle_s <= 0.0 {
             return Err(DualScheduleError::ZeroCycle);
         }
-        Ok(Self {
+        let s = Self {
             inner_axis_g: inner,
             outer_axis_b: outer,
             steps: list,
-        })
+        };
+        // Each gimbal's controller runs its own schedule: refuse here what it would refuse.
+        for g in [Gimbal::Inner, Gimbal::Outer] {
+            s.gimbal_schedule(g)
+                .map_err(|e| DualScheduleError::GimbalSchedule(g, e))?;
+        }
+        Ok(s)
     }
 
     /// The single-axis schedule of one step (its gimbal's axis, its one segment), `None`
@@ -169,11 +179,18 @@ impl DualSchedule {
 
     /// The published-style 16-position sequence: each gimbal turns ±180° eight times, in the
     /// order A+ B+ A− B− B− A+ B+ A− A− B− A+ B+ B+ A− B− A+ (A inner, B outer), a dwell of
-    /// `dwell_s` after every move. Each gimbal's moves alternate in direction in mirrored
-    /// pairs, so every one of the four attitudes the two 180° turns reach is held four times,
-    /// every arc is crossed as often each way, and both nets are zero: the cycle averages of
-    /// `C_s^b` and of the rate-driven terms vanish for any drift, bias, scale factor and
-    /// misalignment (docs/physics.md §6.7). Period: 16 dwells and 16 moves of 180°.
+    /// `dwell_s` after every move. The second half mirrors the first with the directions
+    /// reversed, so every one of the four attitudes the two half-turns reach is held four
+    /// times, every arc is crossed as often each way, and both nets are zero
+    /// (docs/physics.md §6.7):
+    /// - the rate-driven terms vanish for any scale factor and misalignment, whatever the
+    ///   axes;
+    /// - `⟨C_s^b⟩ = (U_o·U_i)·U_o U_iᵀ`, which vanishes, with every constant drift and bias,
+    ///   when the axes are perpendicular; otherwise `(U_o·U_i)(U_i·x)U_o` of an error x is
+    ///   left.
+    ///
+    /// Period: 16 dwells and 16 moves of 180°, `16(T + π/θ̇ + θ̇/a)` when the moves reach θ̇
+    /// (θ̇² ≤ π·a; shorter triangles otherwise).
     pub fn sixteen_position(
         inner_axis_g: [f64; 3],
         outer_axis_b: [f64; 3],

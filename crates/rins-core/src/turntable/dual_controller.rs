@@ -3,7 +3,11 @@
 //!
 //! Each axis checks its own drive and encoder as a single-axis table does. A fault on
 //! either latches both: the faulty axis takes its fault's safe command, and in the same
-//! tick the other is put in the safe state as [`TableFault::Partner`] and told to hold. A
+//! tick the other is put in the safe state as [`TableFault::Partner`] and told to hold (its
+//! position command of that tick has already gone out; the hold follows it). A partner that
+//! then faults itself takes its own fault and safe command (a dead drive is stopped, not
+//! held). When both fault in the same tick, each keeps its own fault and `latched_by` names
+//! the inner one. A
 //! two-axis pattern with one gimbal stopped no longer cancels what it was built to cancel,
 //! and a gimbal still turning beside a stalled one can drive into it. Both encoders are read
 //! on every tick whatever the mode, so navigation goes on with the angles the gimbals
@@ -11,7 +15,7 @@
 
 use super::controller::{ControllerConfig, ControllerConfigError, TableController};
 use super::dual::{DualSchedule, Gimbal};
-use super::{ScheduleError, TableFault, TableMode, TickReport};
+use super::{ScheduleError, Setpoint, TableFault, TableMode, TickReport};
 use crate::motor::MotorDriver;
 
 /// Why a two-axis controller cannot be built.
@@ -79,11 +83,12 @@ impl DualTableController {
         let partner = TableFault::Partner;
         if let Some(f) = inner.new_fault.filter(|f| *f != partner) {
             if self.outer.enter_safe(partner) {
-                // Best effort: a failed bus shows as the outer axis's own fault next tick.
+                // A failed bus here is seen by the outer axis's own status read next tick.
                 let _ = outer_motor.command(partner.safe_command());
                 outer.mode = self.outer.mode();
                 outer.new_fault = Some(partner);
                 outer.command = partner.safe_command();
+                outer.setpoint = Setpoint::default();
             }
             latched_by = Some((Gimbal::Inner, f));
         } else if let Some(f) = outer.new_fault.filter(|f| *f != partner) {
@@ -92,6 +97,7 @@ impl DualTableController {
                 inner.mode = self.inner.mode();
                 inner.new_fault = Some(partner);
                 inner.command = partner.safe_command();
+                inner.setpoint = Setpoint::default();
             }
             latched_by = Some((Gimbal::Outer, f));
         }
