@@ -18,20 +18,12 @@ use core::convert::Infallible;
 use nalgebra::{Matrix3, Vector3};
 use rins_core::attitude::{dcm_from_euler, rodrigues, Euler};
 use rins_core::earth::{normal_gravity_m_per_s2, omega_ie_n};
+use rins_core::modulation::average::GL5;
 use rins_core::sensors::{ImuSample, ImuSensor, ImuStatus};
 use rins_core::turntable::dual::{DualSchedule, Gimbal};
 use rins_core::turntable::{Piece, Profile, Segment};
 
 type Vec3 = Vector3<f64>;
-
-/// Gauss–Legendre nodes and weights on [−1, 1], 5 points.
-const GL5: [(f64, f64); 5] = [
-    (0.0, 0.568_888_888_888_888_9),
-    (-0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
-    (0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
-    (-0.906_179_845_938_664, 0.236_926_885_056_189_1),
-    (0.906_179_845_938_664, 0.236_926_885_056_189_1),
-];
 
 /// Constant sensor errors in s.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]

@@ -19,8 +19,8 @@ use crate::attitude::skew;
 use crate::turntable::{Piece, Profile};
 use crate::{Mat3, Vec3};
 
-/// Gauss–Legendre nodes and weights on [−1, 1], 5 points.
-const GL5: [(f64, f64); 5] = [
+/// Gauss–Legendre nodes and weights on [−1, 1], 5 points (exact for polynomials of degree 9).
+pub const GL5: [(f64, f64); 5] = [
     (0.0, 0.568_888_888_888_888_9),
     (-0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
     (0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
