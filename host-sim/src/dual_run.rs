@@ -1,6 +1,6 @@
 //! A static navigation run on a two-axis table (docs/physics.md §6.7): the IMU of
-//! [`DualStaticImu`] through the core's loop, the position and sensor-attitude errors
-//! against the truth, and the longitude's secular rate.
+//! [`DualStaticImu`] through the core's loop, and the position and sensor-attitude errors
+//! against the truth (the same outcome as `static_run`'s).
 //!
 //! The loop navigates in s and takes one table angle; given 0 (and its default axis) it
 //! reports `C_s^n` as the body attitude, which is what is compared here. Position and
@@ -15,7 +15,7 @@ use rins_core::turntable::dual::DualSchedule;
 
 use crate::errors::StaticTruth;
 use crate::imu::{ConstantErrors, DualStaticImu};
-use crate::static_run::RunError;
+use crate::static_run::{RunError, StaticOutcome};
 
 /// What to run.
 #[derive(Clone, Debug, PartialEq)]
@@ -36,28 +36,9 @@ pub struct DualRun {
     pub errors: ConstantErrors,
 }
 
-/// What came out.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
-pub struct DualOutcome {
-    /// δλ at the end (arcmin).
-    pub final_dlon_arcmin: f64,
-    /// Horizontal position error at the end (m).
-    pub final_dpos_m: f64,
-    /// Largest horizontal position error over every update (m).
-    pub max_dpos_m: f64,
-    /// Largest horizontal velocity error (m/s).
-    pub max_dv_horizontal_m_per_s: f64,
-    /// Largest sensor-attitude error `|rotvec(q_sn,true* ⊗ q_sn)|` (arcsec).
-    pub max_attitude_arcsec: f64,
-    /// The least-squares slope of δλ(t) over the run (rad/s): its secular rate, with the
-    /// bounded oscillations averaged out.
-    pub dlon_slope_rad_per_s: f64,
-    /// Updates run.
-    pub updates: u64,
-}
-
-/// Runs `run`.
-pub fn run_dual_static(run: &DualRun) -> Result<DualOutcome, RunError> {
+/// Runs `run`. The outcome is `static_run`'s, with the attitude error that of the sensor
+/// frame, `|rotvec(q_sn,true* ⊗ q_sn)|` (arcsec).
+pub fn run_dual_static(run: &DualRun) -> Result<StaticOutcome, RunError> {
     let lat = run.lat_deg.to_radians();
     let lon = run.lon_deg.to_radians();
     let dt = 1.0 / run.imu_rate_hz;
@@ -76,42 +57,17 @@ pub fn run_dual_static(run: &DualRun) -> Result<DualOutcome, RunError> {
     let mut imu = DualStaticImu::new(lat, run.attitude_b, &run.schedule, run.errors, dt);
     let truth = StaticTruth::new(lat, lon, &run.attitude_b);
     let samples = (run.duration_h * 3600.0 * run.imu_rate_hz).round() as u64;
-    let mut out = DualOutcome {
-        final_dlon_arcmin: 0.0,
-        final_dpos_m: 0.0,
-        max_dpos_m: 0.0,
-        max_dv_horizontal_m_per_s: 0.0,
-        max_attitude_arcsec: 0.0,
-        dlon_slope_rad_per_s: 0.0,
-        updates: 0,
-    };
-    // Sums for the least-squares line δλ = a + b·t.
-    let (mut n, mut st, mut stt, mut sy, mut sty) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    let mut out = StaticOutcome::starting_at(truth.error(&ins.solution()));
     for _ in 0..samples {
         let sample = imu.read_sample().unwrap_or_else(|e| match e {});
         if let Step::Updated(sol) = ins.feed(&sample, 0.0).map_err(RunError::Ins)? {
-            let e = truth.error(&sol);
+            let mut e = truth.error(&sol);
             let q_true = quat_from_dcm(&imu.c_sn_at(sol.time_s));
             let dq = q_true.conjugate() * sol.nav.quat();
-            let att = 2.0 * dq.imag().norm().atan2(dq.w.abs()) * crate::errors::RAD_TO_ARCSEC;
-            out.max_attitude_arcsec = out.max_attitude_arcsec.max(att);
-            out.max_dpos_m = out.max_dpos_m.max(e.dpos_m);
-            let [ve, vn, _] = e.dv_enu_m_per_s;
-            out.max_dv_horizontal_m_per_s = out.max_dv_horizontal_m_per_s.max(ve.hypot(vn));
-            out.final_dlon_arcmin = e.dlon_arcmin;
-            out.final_dpos_m = e.dpos_m;
-            out.updates = sol.updates;
-            let (t, y) = (sol.time_s, e.dlon_arcmin / crate::errors::RAD_TO_ARCMIN);
-            n += 1.0;
-            st += t;
-            stt += t * t;
-            sy += y;
-            sty += t * y;
+            e.attitude_arcsec =
+                2.0 * dq.imag().norm().atan2(dq.w.abs()) * crate::errors::RAD_TO_ARCSEC;
+            out.record(e, sol.updates);
         }
-    }
-    let den = n * stt - st * st;
-    if den > 0.0 {
-        out.dlon_slope_rad_per_s = (n * sty - st * sy) / den;
     }
     Ok(out)
 }

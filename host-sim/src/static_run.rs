@@ -52,6 +52,29 @@ pub struct StaticOutcome {
     pub updates: u64,
 }
 
+impl StaticOutcome {
+    /// Nothing recorded yet: `first` is the error at the start.
+    pub fn starting_at(first: NavError) -> Self {
+        Self {
+            last: first,
+            max_dpos_m: 0.0,
+            max_attitude_arcsec: 0.0,
+            max_dv_horizontal_m_per_s: 0.0,
+            updates: 0,
+        }
+    }
+
+    /// Takes the error `e` of update number `updates`.
+    pub fn record(&mut self, e: NavError, updates: u64) {
+        self.max_dpos_m = self.max_dpos_m.max(e.dpos_m);
+        self.max_attitude_arcsec = self.max_attitude_arcsec.max(e.attitude_arcsec);
+        let [ve, vn, _] = e.dv_enu_m_per_s;
+        self.max_dv_horizontal_m_per_s = self.max_dv_horizontal_m_per_s.max(ve.hypot(vn));
+        self.last = e;
+        self.updates = updates;
+    }
+}
+
 /// Runs `run` with exact increments; errors only if the configuration is refused or a
 /// sample is (neither happens with a valid configuration).
 pub fn run_static(run: &StaticRun) -> Result<StaticOutcome, RunError> {
@@ -71,26 +94,14 @@ pub fn run_static(run: &StaticRun) -> Result<StaticOutcome, RunError> {
     let mut imu = StaticSpinImu::new(lat, 0.0, run.attitude_b, axis, rate, 0.0, dt);
     let samples = (run.duration_h * 3600.0 * run.ins.imu_rate_hz).round() as u64;
     let truth = StaticTruth::new(lat, lon, &run.attitude_b);
-    let mut out = StaticOutcome {
-        last: truth.error(&ins.solution()),
-        max_dpos_m: 0.0,
-        max_attitude_arcsec: 0.0,
-        max_dv_horizontal_m_per_s: 0.0,
-        updates: 0,
-    };
+    let mut out = StaticOutcome::starting_at(truth.error(&ins.solution()));
     for _ in 0..samples {
         let sample = imu.read_sample().unwrap_or_else(|e| match e {});
         if let Step::Updated(sol) = ins
             .feed(&sample, imu.table_angle_rad())
             .map_err(RunError::Ins)?
         {
-            let e = truth.error(&sol);
-            out.max_dpos_m = out.max_dpos_m.max(e.dpos_m);
-            out.max_attitude_arcsec = out.max_attitude_arcsec.max(e.attitude_arcsec);
-            let [ve, vn, _] = e.dv_enu_m_per_s;
-            out.max_dv_horizontal_m_per_s = out.max_dv_horizontal_m_per_s.max(ve.hypot(vn));
-            out.last = e;
-            out.updates = sol.updates;
+            out.record(truth.error(&sol), sol.updates);
         }
     }
     Ok(out)

@@ -10,8 +10,9 @@ use nalgebra::{Matrix3, Vector3};
 use rins_core::attitude::Euler;
 use rins_core::turntable::dual::{DualSchedule, DualStep, Gimbal};
 use rins_core::turntable::Segment;
-use rins_sim::dual_run::{run_dual_static, DualOutcome, DualRun};
+use rins_sim::dual_run::{run_dual_static, DualRun};
 use rins_sim::imu::ConstantErrors;
+use rins_sim::static_run::StaticOutcome;
 
 const DEG: f64 = PI / 180.0;
 const DEG_PER_H: f64 = DEG / 3600.0;
@@ -53,7 +54,7 @@ fn eight_reversing_about_z() -> DualSchedule {
 
 /// A level body heading 37° (level: the core's tilted-body floor, 4e-4 m in 6 h with
 /// `static_run` too, would hide the table's own floor).
-fn run(schedule: DualSchedule, errors: ConstantErrors) -> DualOutcome {
+fn run(schedule: DualSchedule, errors: ConstantErrors) -> StaticOutcome {
     let out = run_dual_static(&DualRun {
         lat_deg: LAT_DEG,
         lon_deg: 140.0,
@@ -72,8 +73,8 @@ fn run(schedule: DualSchedule, errors: ConstantErrors) -> DualOutcome {
 }
 
 /// δλ at the end (rad).
-fn final_dlon_rad(o: &DualOutcome) -> f64 {
-    o.final_dlon_arcmin / 60.0 * DEG
+fn final_dlon_rad(o: &StaticOutcome) -> f64 {
+    o.last.dlon_arcmin / 60.0 * DEG
 }
 
 #[test]
@@ -123,7 +124,7 @@ fn drift_and_bias_on_two_axes_leave_no_secular_error_where_one_axis_keeps_the_ve
     println!(
         "72 h: two axes δλ {:.4}′, peak {:.1} m; best single axis (eight-position-reversing \
          about z) δλ {:.3}′, peak {:.0} m",
-        dual.final_dlon_arcmin, dual.max_dpos_m, single.final_dlon_arcmin, single.max_dpos_m
+        dual.last.dlon_arcmin, dual.max_dpos_m, single.last.dlon_arcmin, single.max_dpos_m
     );
 }
 

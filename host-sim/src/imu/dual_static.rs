@@ -21,7 +21,7 @@ use rins_core::earth::{normal_gravity_m_per_s2, omega_ie_n};
 use rins_core::modulation::average::GL5;
 use rins_core::sensors::{ImuSample, ImuSensor, ImuStatus};
 use rins_core::turntable::dual::{DualSchedule, Gimbal};
-use rins_core::turntable::{Piece, Profile, Segment};
+use rins_core::turntable::{Piece, Segment};
 
 type Vec3 = Vector3<f64>;
 
@@ -77,24 +77,19 @@ impl DualStaticImu {
         dt_s: f64,
     ) -> Self {
         let mut pieces = Vec::new();
-        let (mut t, mut alpha, mut beta) = (0.0, 0.0, 0.0);
-        for (step, single) in schedule.step_schedules() {
-            let profile = Profile::new(&single);
-            let moving = matches!(step.segment, Segment::Rotate { .. });
-            for p in profile.pieces() {
+        let mut t = 0.0;
+        for ts in schedule.timed_steps() {
+            let moving = matches!(ts.step.segment, Segment::Rotate { .. });
+            for p in ts.profile.pieces() {
                 pieces.push(TimedPiece {
-                    t0_s: t + p.t0_s,
+                    t0_s: ts.start_s + p.t0_s,
                     piece: *p,
-                    gimbal: step.gimbal,
+                    gimbal: ts.step.gimbal,
                     moving,
-                    base: (alpha, beta),
+                    base: (ts.alpha0_rad, ts.beta0_rad),
                 });
             }
-            t += profile.cycle_s();
-            match step.gimbal {
-                Gimbal::Inner => beta += profile.cycle_net_rad(),
-                Gimbal::Outer => alpha += profile.cycle_net_rad(),
-            }
+            t = ts.start_s + ts.profile.cycle_s();
         }
         let c_bn = dcm_from_euler(&att);
         let c_nb = c_bn.transpose();

@@ -21,7 +21,7 @@ use super::average::CycleAverage;
 use super::residual::SensorErrors;
 use crate::attitude::rodrigues;
 use crate::turntable::dual::{DualSchedule, Gimbal};
-use crate::turntable::{Profile, Segment};
+use crate::turntable::Segment;
 use crate::{Mat3, Vec3};
 
 /// The residuals of a two-axis schedule, in b.
@@ -44,30 +44,26 @@ impl DualResiduals {
     pub fn of(schedule: &DualSchedule, errors: &SensorErrors) -> Self {
         let (ui, uo) = (schedule.inner_axis_g(), schedule.outer_axis_b());
         let m = errors.gyro_matrix_s;
-        let (mut alpha, mut beta) = (0.0, 0.0);
         let mut c_sum = Mat3::zeros();
         let mut r_sum = Vec3::zeros();
         let mut total_s = 0.0;
-        for (step, single) in schedule.step_schedules() {
-            let profile = Profile::new(&single);
-            let avg = CycleAverage::of_one_cycle(&profile);
+        for ts in schedule.timed_steps() {
+            let avg = CycleAverage::of_one_cycle(&ts.profile);
             let dt = avg.duration_s;
-            let (r_o, r_i) = (rodrigues(&uo, alpha), rodrigues(&ui, beta));
-            let moving = matches!(step.segment, Segment::Rotate { .. });
-            match (step.gimbal, moving) {
+            let (r_o, r_i) = (rodrigues(&uo, ts.alpha0_rad), rodrigues(&ui, ts.beta0_rad));
+            let moving = matches!(ts.step.segment, Segment::Rotate { .. });
+            match (ts.step.gimbal, moving) {
                 (Gimbal::Inner, true) => {
                     let j = avg.c_sb_mean(&ui) * dt;
                     let jr = avg.rate_c_sb_mean(&ui) * dt;
                     c_sum += r_o * r_i * j;
                     r_sum += r_o * r_i * jr * (m * ui);
-                    beta += profile.cycle_net_rad();
                 }
                 (Gimbal::Outer, true) => {
                     let j = avg.c_sb_mean(&uo) * dt;
                     let jr = avg.rate_c_sb_mean(&uo) * dt;
                     c_sum += r_o * j * r_i;
                     r_sum += r_o * jr * r_i * m * r_i.transpose() * uo;
-                    alpha += profile.cycle_net_rad();
                 }
                 (_, false) => c_sum += r_o * r_i * dt,
             }

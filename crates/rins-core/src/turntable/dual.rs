@@ -78,6 +78,21 @@ pub enum DualScheduleError {
     ZeroCycle,
 }
 
+/// One step of a cycle, timed ([`DualSchedule::timed_steps`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TimedStep {
+    /// The step.
+    pub step: DualStep,
+    /// Its single-axis profile (from angle 0 of its gimbal).
+    pub profile: super::Profile,
+    /// Its start on the cycle's clock (s).
+    pub start_s: f64,
+    /// The outer angle α at its start (rad, unwrapped).
+    pub alpha0_rad: f64,
+    /// The inner angle β at its start (rad, unwrapped).
+    pub beta0_rad: f64,
+}
+
 /// A validated two-axis schedule.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DualSchedule {
@@ -292,6 +307,28 @@ impl DualSchedule {
         Schedule::new([axis.x, axis.y, axis.z], &segs)
     }
 
+    /// Each step that takes time with its own profile, its start on the cycle's clock and
+    /// the gimbal angles it starts from: the walk through a cycle that the averages, the
+    /// angles and the simulated IMU all take.
+    pub fn timed_steps(&self) -> impl Iterator<Item = TimedStep> + '_ {
+        let (mut start_s, mut alpha, mut beta) = (0.0, 0.0, 0.0);
+        self.step_schedules().map(move |(step, single)| {
+            let ts = TimedStep {
+                step,
+                profile: super::Profile::new(&single),
+                start_s,
+                alpha0_rad: alpha,
+                beta0_rad: beta,
+            };
+            start_s += ts.profile.cycle_s();
+            match step.gimbal {
+                Gimbal::Inner => beta += ts.profile.cycle_net_rad(),
+                Gimbal::Outer => alpha += ts.profile.cycle_net_rad(),
+            }
+            ts
+        })
+    }
+
     /// The gimbal angles (α outer, β inner), in [0, 2π), at `t_s` (wrapped into one cycle).
     pub fn angles_at(&self, t_s: f64) -> (f64, f64) {
         let cycle = self.cycle_s();
@@ -301,19 +338,17 @@ impl DualSchedule {
             0.0
         };
         let (mut alpha, mut beta) = (0.0, 0.0);
-        for (st, s) in self.step_schedules() {
-            let p = super::Profile::new(&s);
-            let d = p.cycle_s();
-            let (into, done) = if t < d { (t, true) } else { (d, false) };
-            let turned = if done {
-                p.at(into).angle_rad
+        for ts in self.timed_steps() {
+            let d = ts.profile.cycle_s();
+            let (turned, done) = if t < d {
+                (ts.profile.at(t).angle_rad, true)
             } else {
-                p.cycle_net_rad()
+                (ts.profile.cycle_net_rad(), false)
             };
-            match st.gimbal {
-                Gimbal::Inner => beta += turned,
-                Gimbal::Outer => alpha += turned,
-            }
+            (alpha, beta) = match ts.step.gimbal {
+                Gimbal::Inner => (ts.alpha0_rad, ts.beta0_rad + turned),
+                Gimbal::Outer => (ts.alpha0_rad + turned, ts.beta0_rad),
+            };
             if done {
                 break;
             }
@@ -327,8 +362,6 @@ impl DualSchedule {
 
     /// One cycle (s).
     pub fn cycle_s(&self) -> f64 {
-        self.step_schedules()
-            .map(|(_, s)| super::Profile::new(&s).cycle_s())
-            .sum()
+        self.timed_steps().map(|ts| ts.profile.cycle_s()).sum()
     }
 }
