@@ -203,6 +203,17 @@ fn non_finite_or_out_of_range_input_is_typed_and_changes_nothing() {
             field: FilterField::Latitude
         })
     );
+    // A block past the 15 states, or one whose end overflows `usize` (it wrapped to 2 and
+    // panicked in nalgebra's view before), is refused.
+    for start in [13, usize::MAX - 1, usize::MAX] {
+        assert_eq!(
+            f.update_block::<3>(start, rins_core::Vec3::zeros(), Vec3::new(1.0, 1.0, 1.0)),
+            Err(FilterError::OutOfRange {
+                field: FilterField::Sigma
+            }),
+            "start {start}"
+        );
+    }
     let mut p = *f.covariance();
     p[(0, 1)] += 1.0;
     assert_eq!(

@@ -196,13 +196,26 @@ impl Eskf {
                 field: FilterField::Sigma,
             });
         }
-        if M == 0 || start + M > 15 || !r.iter().all(|v| *v > 0.0) {
+        // `start + M` is checked, not wrapped: a huge `start` is refused, not a panic.
+        if M == 0 || start.checked_add(M).is_none_or(|end| end > 15) || !r.iter().all(|v| *v > 0.0)
+        {
             return Err(FilterError::OutOfRange {
                 field: FilterField::Sigma,
             });
         }
-        let y = z - self.x.fixed_rows::<M>(start);
-        let s = self.p.fixed_view::<M, M>(start, start) + SMatrix::<f64, M, M>::from_diagonal(&r);
+        // x[sel] and P[sel, sel] + R read element by element with `get` (in range by the
+        // check above): nalgebra's views would link their own bounds panics.
+        let y = SVector::<f64, M>::from_fn(|m, _| {
+            z.get(m).copied().unwrap_or(0.0) - self.x.get(start + m).copied().unwrap_or(0.0)
+        });
+        let s = SMatrix::<f64, M, M>::from_fn(|m, l| {
+            let p = self.p.get((start + m, start + l)).copied().unwrap_or(0.0);
+            if m == l {
+                p + r.get(m).copied().unwrap_or(0.0)
+            } else {
+                p
+            }
+        });
         let s_inv = s.try_inverse().ok_or(FilterError::SingularInnovation)?;
         let nis = (y.transpose() * s_inv * y).x;
         if !nis.is_finite() || nis < 0.0 {

@@ -140,6 +140,16 @@ impl Noise {
 
 /// The 1-component fit of the least expected error (bias by the change to one more term, the
 /// last extrapolated; noise `σ·gain`), and its gain on the gap's integral over [0, m].
+/// The first `N` items of `items`. heapless's `collect` panics past its capacity (and links
+/// that panic into the target image even where, as here, the count cannot exceed it).
+fn bounded<T, const N: usize>(items: impl Iterator<Item = T>) -> heapless::Vec<T, N> {
+    let mut v = heapless::Vec::new();
+    for item in items.take(N) {
+        let _ = v.push(item);
+    }
+    v
+}
+
 fn select_1(
     cons: &[Constraint<1>],
     centre: f64,
@@ -147,19 +157,16 @@ fn select_1(
     m: f64,
     sigma: f64,
 ) -> Option<(Fit<1>, f64)> {
-    let fits: heapless::Vec<(Fit<1>, f64, f64), MAX_TERMS> = (1..=cons.len())
-        .filter_map(|t| {
+    let fits: heapless::Vec<(Fit<1>, f64, f64), MAX_TERMS> =
+        bounded((1..=cons.len()).filter_map(|t| {
             let (f, gain) = Fit::new(cons, t, centre, half, (0.0, m))?;
             Some((f, f.integral(0.0, m).x, gain))
-        })
-        .collect();
-    let mut bias: heapless::Vec<f64, MAX_TERMS> = fits
-        .windows(2)
-        .filter_map(|w| match w {
+        }));
+    let mut bias: heapless::Vec<f64, MAX_TERMS> =
+        bounded(fits.windows(2).filter_map(|w| match w {
             [a, b] => Some(libm::fabs(a.1 - b.1)),
             _ => None,
-        })
-        .collect();
+        }));
     let last = match bias.as_slice() {
         [.., b1, b2] if *b1 > 0.0 => b2 * b2 / b1,
         [.., b] => *b,
@@ -232,12 +239,10 @@ impl Bridge {
         // (terms, the gap's integral, the noise gain) of each degree: only these are kept,
         // the chosen fit is made again (a fit is 0.4 kB, and this is on the IMU task's stack).
         let fits_with = |hold_u: bool| -> heapless::Vec<(usize, SVector<f64, 6>, f64), MAX_TERMS> {
-            (1..=n)
-                .filter_map(|terms| {
-                    let (b, gain) = Self::fit_with(axis, hist, terms, &gap(hold_u, false))?;
-                    Some((terms, b.body.integral(0.0, f64::from(missing)), gain))
-                })
-                .collect()
+            bounded((1..=n).filter_map(|terms| {
+                let (b, gain) = Self::fit_with(axis, hist, terms, &gap(hold_u, false))?;
+                Some((terms, b.body.integral(0.0, f64::from(missing)), gain))
+            }))
         };
         let mut fits = fits_with(false);
         // The body's rotation about U relative to n: where no degree shows it above 3σ of
@@ -262,13 +267,11 @@ impl Bridge {
         let root3 = libm::sqrt(3.0);
         let noise_m = root3 * (noise.dtheta_rad * M_PER_RAD + noise.dvel_m_per_s * M_PER_M_PER_S);
         // Bias of each fit: the change to the next; the last extrapolates the trend.
-        let mut biases: heapless::Vec<(f64, f64), MAX_TERMS> = fits
-            .windows(2)
-            .filter_map(|w| match w {
+        let mut biases: heapless::Vec<(f64, f64), MAX_TERMS> =
+            bounded(fits.windows(2).filter_map(|w| match w {
                 [a, b] => Some(split(a.1 - b.1)),
                 _ => None,
-            })
-            .collect();
+            }));
         let last = match biases.as_slice() {
             [.., (t1, m1), (t2, m2)] if *m1 > 0.0 => (t2 * m2 / m1, m2 * m2 / m1),
             [.., b] => *b,

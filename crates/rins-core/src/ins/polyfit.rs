@@ -68,8 +68,8 @@ impl<const C: usize> Fit<C> {
                 m.set_row(k, &r.transpose());
                 y.set_row(k, &(c.y - base * (c.t1 - c.t0)).transpose());
             }
-            let w = m.transpose().lu().solve(&g)?;
-            (m.lu().solve(&y)?, w.norm())
+            let w = solve(&m.transpose(), &g)?;
+            (solve(&m, &y)?, w.norm())
         } else {
             // Least squares: MᵀM·c = Mᵀy, the unused terms pinned to zero; w_k = r_kᵀ(MᵀM)⁻¹g.
             let mut n = SMatrix::<f64, MAX_TERMS, MAX_TERMS>::zeros();
@@ -83,10 +83,9 @@ impl<const C: usize> Fit<C> {
                     *v = 1.0;
                 }
             }
-            let lu = n.lu();
-            let z = lu.solve(&g)?;
+            let z = solve(&n, &g)?;
             let gain = libm::sqrt(rows.map(|r| r.dot(&z) * r.dot(&z)).sum::<f64>());
-            (lu.solve(&b)?, gain)
+            (solve(&n, &b)?, gain)
         };
         let fit = Self {
             centre,
@@ -108,6 +107,74 @@ impl<const C: usize> Fit<C> {
         );
         (r.transpose() * self.coef).transpose() + self.base * (t1 - t0)
     }
+}
+
+/// Solves `a·x = b` by Gaussian elimination with partial pivoting (the largest pivot in
+/// each column), then back substitution; `None` when a pivot is zero or not finite (`a`
+/// singular). Written out on arrays rather than with nalgebra's LU, whose permutation and
+/// view checks link bounds panics into the target image; every index here is below `N` or
+/// `C` by construction (the pivot row is clamped), so none is linked.
+fn solve<const N: usize, const C: usize>(
+    a: &SMatrix<f64, N, N>,
+    b: &SMatrix<f64, N, C>,
+) -> Option<SMatrix<f64, N, C>> {
+    let mut m: [[f64; N]; N] =
+        core::array::from_fn(|i| core::array::from_fn(|j| a.get((i, j)).copied().unwrap_or(0.0)));
+    let mut r: [[f64; C]; N] =
+        core::array::from_fn(|i| core::array::from_fn(|j| b.get((i, j)).copied().unwrap_or(0.0)));
+    let last = N.saturating_sub(1);
+    for k in 0..N {
+        let mut p = k;
+        let mut best = 0.0;
+        for (i, row) in m.iter().enumerate().skip(k) {
+            let v = libm::fabs(row.get(k).copied().unwrap_or(0.0));
+            if v > best {
+                best = v;
+                p = i;
+            }
+        }
+        if !(best > 0.0 && best.is_finite()) {
+            return None;
+        }
+        let p = p.min(last);
+        m.swap(k, p);
+        r.swap(k, p);
+        let (m_upper, m_lower) = m.split_at_mut((k + 1).min(N));
+        let (r_upper, r_lower) = r.split_at_mut((k + 1).min(N));
+        let (pivot_m, pivot_r) = (m_upper.last()?, r_upper.last()?);
+        let pivot = pivot_m.get(k).copied()?;
+        for (row, row_r) in m_lower.iter_mut().zip(r_lower.iter_mut()) {
+            let f = row.get(k).copied()? / pivot;
+            for (e, pe) in row.iter_mut().zip(pivot_m).skip(k) {
+                *e -= f * pe;
+            }
+            for (e, pe) in row_r.iter_mut().zip(pivot_r) {
+                *e -= f * pe;
+            }
+        }
+    }
+    let mut x = [[0.0; C]; N];
+    for k in (0..N).rev() {
+        let (mk, rk) = (m.get(k)?, r.get(k)?);
+        let d = mk.get(k).copied()?;
+        let (head, tail) = x.split_at_mut((k + 1).min(N));
+        let xk = head.last_mut()?;
+        for (c, (e, rkc)) in xk.iter_mut().zip(rk).enumerate() {
+            let s = tail
+                .iter()
+                .zip(mk.iter().skip(k + 1))
+                .fold(*rkc, |s, (xj, mkj)| {
+                    s - mkj * xj.get(c).copied().unwrap_or(0.0)
+                });
+            *e = s / d;
+        }
+    }
+    Some(SMatrix::from_fn(|i, c| {
+        x.get(i)
+            .and_then(|row| row.get(c))
+            .copied()
+            .unwrap_or(f64::NAN)
+    }))
 }
 
 /// `half·∫_{x0}^{x1} x^i dx` for the first `terms` powers, zero beyond.

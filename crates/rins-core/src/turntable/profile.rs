@@ -227,7 +227,9 @@ impl Profile {
             let mut tin = tr - n * self.cycle_s;
             if !(0.0..self.cycle_s).contains(&tin) {
                 n = libm::floor(tr / self.cycle_s);
-                tin = (tr - n * self.cycle_s).clamp(0.0, self.cycle_s);
+                // max/min, not `clamp`: clamp panics when its bounds are NaN or crossed,
+                // and links that panic (with core's float formatting) into the target.
+                tin = (tr - n * self.cycle_s).max(0.0).min(self.cycle_s);
             }
             *cycle = n;
             let base = if self.cycle_net_rad == 0.0 {
