@@ -19,4 +19,8 @@ fn main() {
     println!("cargo:rustc-link-search={}", out.display());
     println!("cargo:rustc-link-arg-bins=-Tlink.x");
     println!("cargo:rustc-link-arg-bins=-Tdefmt.x");
+    // Keep the relocations in the ELF (no byte of flash): scripts/panic-check.py reads every
+    // call into a panicking function from them, which a disassembly cannot do reliably
+    // (data in code).
+    println!("cargo:rustc-link-arg-bins=--emit-relocs");
 }

@@ -2,16 +2,18 @@
 # Everything CI needs for the firmware, in order:
 #   fmt, clippy -D warnings (target, both boards; host lib and tests), host tests (drivers with
 #   embedded-hal-mock, telemetry crate, host reference run), release builds of both boards,
-#   the QEMU self-check (exit 0; an uplink stream on UART0 RX; a system reset at 500.5 s
-#   resumed from the warm-restart checkpoint), the fallback run (both checkpoint copies
-#   damaged: refused, aligning again), bit-identical final solution QEMU vs host, the telemetry
+#   the panic check of both images (scripts/panic-check.py), the QEMU self-check (exit 0;
+#   an uplink stream on UART0 RX; a system reset at 500.5 s resumed from the warm-restart
+#   checkpoint), the fallback run (both checkpoint copies damaged: refused, aligning
+#   again), bit-identical final solution QEMU vs host, the telemetry
 #   capture decoded and checked, a run fed from a recorded IMU log (rins-sim export of the QEMU
 #   truth, read by semihosting) equal to its host reference, the bench (instructions per
 #   update and tick), the footprint against footprint.toml (+10 % fails), and the live run:
 #   `rins-sim monitor` attached to the board's UART over TCP receives every frame.
 #   Optionally (RINS_CHECK_RATES="400 1000") the QEMU self-check at other IMU rates.
-# Needs: rustup target thumbv7em-none-eabihf, qemu-system-arm, llvm-size (all on the CI image
-# once .ci/run installed them), python3 (a free port for the live run).
+# Needs: rustup target thumbv7em-none-eabihf, qemu-system-arm, llvm-size, llvm-nm,
+# llvm-readelf and llvm-cxxfilt (all on the CI image once .ci/run installed them), python3
+# (the panic check; a free port for the live run).
 set -euo pipefail
 cd "$(dirname "$0")"
 HOST=x86_64-unknown-linux-gnu
@@ -36,6 +38,11 @@ cargo test --target "$HOST" --lib --tests
 echo "== release builds"
 cargo build --release
 cargo build --release --no-default-features --features board-h743 --target-dir target/h743
+
+echo "== panic-free images: no call into core's panic machinery but the listed ones"
+# Each board's release ELF, read from its relocations (scripts/panic-check.py lists the
+# allowed calls and their reasons; README "A panic-free image").
+python3 scripts/panic-check.py "$ELF" target/h743/thumbv7em-none-eabihf/release/rins-firmware
 
 echo "== QEMU self-check (mps2-an500, 10 min of simulated time, an uplink stream on UART0 RX)"
 # The boot window gets the configured site as SetPosition (applied), a corrupt frame (dropped)

@@ -57,11 +57,12 @@ mod app {
             NavLoop::new(scenario::navigator_config()),
             scenario::controller(),
         ) else {
-            defmt::panic!("board or configuration refused");
+            halt("board or configuration refused");
         };
         let mut imu = Imu::new(b.imu_spi, scenario::imu_config());
         if let Err(e) = imu.init(scenario::imu_config()) {
-            defmt::panic!("IMU init: {}", defmt::Debug2Format(&e));
+            defmt::error!("IMU init: {}", e);
+            halt("IMU init failed");
         }
         let drive = StepDir::new(b.dir, b.en, b.fault, b.step, StepDirConfig::default());
         let mut tick = b.tick;
@@ -151,10 +152,23 @@ mod app {
         }
     }
 
-    /// Hands a job to the filter task (one outstanding, a queue of one: never refused).
+    /// Hands a job to the filter task (one outstanding, a queue of one: never refused, as the
+    /// navigator issues no job while one is out). Were it refused, the job is dropped and
+    /// logged: the filter then stays outstanding and the navigator coasts unaided, counting
+    /// `filter_lagged`; no panic.
     fn send_job(job: FilterJob) {
         if filter::spawn(job).is_err() {
-            defmt::panic!("filter job spawned while one is queued");
+            defmt::error!("filter job dropped: one already queued");
+        }
+    }
+
+    /// Stops at start-up without a panic (the image links none, see `check.sh`): logs why,
+    /// leaves the drive stage in its reset state (disabled: it is not built yet) and sleeps.
+    /// The watchdog, once one runs, turns this into a reset.
+    fn halt(why: &str) -> ! {
+        defmt::error!("halted: {=str}", why);
+        loop {
+            cortex_m::asm::wfi();
         }
     }
 

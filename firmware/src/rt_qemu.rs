@@ -633,7 +633,7 @@ mod app {
         });
         heprintln!(
             "RINS-WARM warm_boot={} resumed_seq={:?} refused={:?} checkpoints_written={} \
-             checkpoints_skipped={} last_seq={:?} lost_samples={} clock_error_s={:e} mode={:?}",
+             checkpoints_skipped={} last_seq={:?} lost_samples={} clock_error_s={} mode={:?}",
             boot.warm,
             boot.resumed_seq,
             boot.refused,
@@ -641,7 +641,7 @@ mod app {
             saves.skipped,
             saves.last_seq,
             lost,
-            clock_error_s,
+            report::Sci(clock_error_s, report::SIG),
             mode
         );
         if scenario::RESET_CORRUPTS_CHECKPOINT {

@@ -1,5 +1,9 @@
 //! The plain-text lines the QEMU run prints (semihosting) and the host test prints, so a
 //! script can compare them: every f64 as the hex of its bits, then in decimal for people.
+//!
+//! The decimal numbers are written by [`Fixed`] and [`Sci`] with integer arithmetic only:
+//! core's float formatting (`{:e}`, `{:.3}` on an f64) is 18 KB of flash and links bounds
+//! panics, so the image has none of it (`scripts/panic-check.py`).
 
 use core::fmt::{self, Write};
 use rins_core::ins::Solution;
@@ -46,18 +50,18 @@ pub fn write_result(w: &mut impl Write, sol: &Solution) -> fmt::Result {
     let [ve, vn, vu] = s.v_n_m_per_s;
     write!(
         w,
-        "RINS-RESULT t={:.3} s lat={:.9}° lon={:.9}° h={:.3} m v_enu=({:.2e}, {:.2e}, {:.2e}) m/s \
-         yaw={:.6}° pitch={:.6}° roll={:.6}°",
-        sol.time_s,
-        s.lat_rad * deg,
-        s.lon_rad * deg,
-        s.height_m,
-        ve,
-        vn,
-        vu,
-        att.yaw_rad * deg,
-        att.pitch_rad * deg,
-        att.roll_rad * deg
+        "RINS-RESULT t={} s lat={}° lon={}° h={} m v_enu=({}, {}, {}) m/s \
+         yaw={}° pitch={}° roll={}°",
+        Fixed(sol.time_s, 3),
+        Fixed(s.lat_rad * deg, 9),
+        Fixed(s.lon_rad * deg, 9),
+        Fixed(s.height_m, 3),
+        Sci(ve, 3),
+        Sci(vn, 3),
+        Sci(vu, 3),
+        Fixed(att.yaw_rad * deg, 6),
+        Fixed(att.pitch_rad * deg, 6),
+        Fixed(att.roll_rad * deg, 6)
     )
 }
 
@@ -93,9 +97,13 @@ pub fn write_align(w: &mut impl Write, r: &NavigatorReport) -> fmt::Result {
 pub fn write_align_errors(w: &mut impl Write, a: &AlignErrors) -> fmt::Result {
     write!(
         w,
-        "RINS-ALIGN-ERRORS t_s={} heading_arcsec={:e} pitch_arcsec={:e} roll_arcsec={:e} \
-         sigma_heading_arcsec={:e}",
-        a.time_s, a.heading_arcsec, a.pitch_arcsec, a.roll_arcsec, a.sigma_heading_arcsec
+        "RINS-ALIGN-ERRORS t_s={} heading_arcsec={} pitch_arcsec={} roll_arcsec={} \
+         sigma_heading_arcsec={}",
+        Fixed(a.time_s, 3),
+        Sci(a.heading_arcsec, SIG),
+        Sci(a.pitch_arcsec, SIG),
+        Sci(a.roll_arcsec, SIG),
+        Sci(a.sigma_heading_arcsec, SIG)
     )
 }
 
@@ -103,9 +111,120 @@ pub fn write_align_errors(w: &mut impl Write, a: &AlignErrors) -> fmt::Result {
 pub fn write_errors(w: &mut impl Write, e: &NavErrors) -> fmt::Result {
     write!(
         w,
-        "RINS-ERRORS position_m={:e} velocity_m_per_s={:e} attitude_arcsec={:e}",
-        e.position_m, e.velocity_m_per_s, e.attitude_arcsec
+        "RINS-ERRORS position_m={} velocity_m_per_s={} attitude_arcsec={}",
+        Sci(e.position_m, SIG),
+        Sci(e.velocity_m_per_s, SIG),
+        Sci(e.attitude_arcsec, SIG)
     )
+}
+
+/// Significant digits of the error figures (the checks' bounds are far coarser).
+pub const SIG: u8 = 6;
+
+/// Largest magnitude [`Fixed`] writes with its digits (beyond it, [`Sci`]): 2⁵³, where an
+/// f64 stops holding every integer, divided by nothing.
+const FIXED_MAX: f64 = 9_007_199_254_740_992.0;
+
+/// An f64 with `digits` (≤ 15) after the point, rounded half away from zero: `-12.500`.
+/// Non-finite values are `NaN`, `inf` and `-inf`; a magnitude whose scaled value passes 2⁵³
+/// falls back to [`Sci`]. Integer arithmetic only (see the module doc).
+#[derive(Clone, Copy, Debug)]
+pub struct Fixed(pub f64, pub u8);
+
+impl fmt::Display for Fixed {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let Self(v, digits) = *self;
+        let digits = digits.min(15);
+        let scale = pow10(digits);
+        let scaled = libm::round(libm::fabs(v) * scale as f64);
+        if !v.is_finite() || scaled >= FIXED_MAX {
+            return Sci(v, digits.saturating_add(1)).fmt(f);
+        }
+        let n = scaled as u64;
+        let sign = if v.is_sign_negative() && n != 0 {
+            "-"
+        } else {
+            ""
+        };
+        if digits == 0 {
+            return write!(f, "{sign}{n}");
+        }
+        // `checked_*`: `scale` is never 0, but the compiler cannot see it.
+        write!(
+            f,
+            "{sign}{}.{:0width$}",
+            n.checked_div(scale).unwrap_or(0),
+            n.checked_rem(scale).unwrap_or(0),
+            width = usize::from(digits)
+        )
+    }
+}
+
+/// An f64 in scientific notation with `sig` (1 … 16) significant digits: `1.23457e-3`,
+/// `-4e0`, `0e0`, `NaN`, `inf`, `-inf`. Integer arithmetic on the mantissa (see the module
+/// doc); the decimal exponent comes from `log10` and is corrected by one where it is off.
+#[derive(Clone, Copy, Debug)]
+pub struct Sci(pub f64, pub u8);
+
+impl fmt::Display for Sci {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let Self(v, sig) = *self;
+        if v.is_nan() {
+            return f.write_str("NaN");
+        }
+        let sign = if v.is_sign_negative() { "-" } else { "" };
+        if v.is_infinite() {
+            return write!(f, "{sign}inf");
+        }
+        let a = libm::fabs(v);
+        if a == 0.0 {
+            return write!(f, "{sign}0e0");
+        }
+        // Not `clamp`: its bounds assert stays linked (scripts/panic-check.py caught it).
+        let sig = match sig {
+            0 => 1,
+            17.. => 16,
+            s => s,
+        };
+        let top = pow10(sig);
+        let mut exp = libm::floor(libm::log10(a)) as i32;
+        // Mantissa digits m with 10^(sig−1) ≤ m < 10^sig: m = round(a·10^(sig−1−exp)).
+        let mantissa =
+            |exp: i32| libm::round(a * libm::pow(10.0, f64::from(i32::from(sig) - 1 - exp)));
+        let mut m = mantissa(exp);
+        if m >= top as f64 {
+            exp += 1;
+            m = mantissa(exp);
+        } else if m < (top / 10) as f64 {
+            exp -= 1;
+            m = mantissa(exp);
+        }
+        // Rounding up to 10^sig (9.9999… → 10.000…) moves the point once more.
+        let mut m = (m as u64).min(top);
+        if m == top {
+            m = top / 10;
+            exp += 1;
+        }
+        let unit = top / 10;
+        let lead = m.checked_div(unit).unwrap_or(0);
+        let rest = m.checked_rem(unit).unwrap_or(0);
+        // Trailing zeros of the fraction dropped, like Rust's shortest `{:e}`.
+        let (mut rest, mut width) = (rest, usize::from(sig.saturating_sub(1)));
+        while width > 0 && rest % 10 == 0 {
+            rest /= 10;
+            width -= 1;
+        }
+        if width == 0 {
+            write!(f, "{sign}{lead}e{exp}")
+        } else {
+            write!(f, "{sign}{lead}.{rest:0width$}e{exp}")
+        }
+    }
+}
+
+/// 10^n for n ≤ 19 (u64), saturating beyond.
+fn pow10(n: u8) -> u64 {
+    10u64.saturating_pow(u32::from(n))
 }
 
 /// A fixed-capacity line buffer for `core::fmt` (no heap); output past its size is cut.

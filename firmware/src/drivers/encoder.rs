@@ -41,7 +41,7 @@ impl Default for EncoderConfig {
 }
 
 /// What went wrong with a reading. Each failure has its own variant.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, defmt::Format)]
 pub enum EncoderError<E> {
     /// The SPI transaction failed.
     Spi(E),

@@ -21,7 +21,7 @@ impl Default for ImuConfig {
 }
 
 /// What went wrong with the IMU. Each failure has its own variant.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, defmt::Format)]
 pub enum ImuError<E> {
     /// The SPI transaction failed.
     Spi(E),

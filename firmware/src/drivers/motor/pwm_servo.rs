@@ -22,7 +22,7 @@ impl Default for PwmServoConfig {
 }
 
 /// Which part failed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, defmt::Format)]
 pub enum PwmServoError<P, G> {
     /// The PWM channel.
     Pwm(P),

@@ -8,7 +8,7 @@ use super::{Servo, TableDrive};
 use crate::drivers::encoder::{Encoder, EncoderError};
 
 /// A table call that failed.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, defmt::Format)]
 pub enum TableError<D, S> {
     /// The drive stage.
     Drive(D),
