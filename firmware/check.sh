@@ -5,7 +5,8 @@
 #   the panic check of both images (scripts/panic-check.py), the QEMU self-check (exit 0;
 #   an uplink stream on UART0 RX; a system reset at 500.5 s resumed from the warm-restart
 #   checkpoint), the fallback run (both checkpoint copies damaged: refused, aligning
-#   again), bit-identical final solution QEMU vs host, the telemetry
+#   again), the watchdog run (a hung task, the watchdog's reset, resumed), bit-identical
+#   final solution QEMU vs host, the telemetry
 #   capture decoded and checked, a run fed from a recorded IMU log (rins-sim export of the QEMU
 #   truth, read by semihosting) equal to its host reference, the bench (instructions per
 #   update and tick), the footprint against footprint.toml (+10 % fails), and the live run:
@@ -70,6 +71,23 @@ RINS_TELEMETRY_OUT="$OUT/telemetry-corrupt.bin" \
 grep -E '^RINS-(BOOT|WARM|CHECK)' "$OUT/qemu-corrupt.log"
 grep -qx 'RINS-BOOT warm refused=Store(Corrupt)' "$OUT/qemu-corrupt.log"
 grep -qx 'RINS-CHECK pass' "$OUT/qemu-corrupt.log"
+
+echo "== QEMU watchdog reset (RINS_RESET_TEST=watchdog: the IMU task hangs at 500.5 s)"
+# No reset is requested: the hung IMU task starves the others, nobody feeds the CMSDK
+# watchdog (app::liveness), and it resets the board 2 x 1.5 s after its last feed. The warm
+# boot resumes from the checkpoint, holds through the 2.8 s gap (on the clock, not bridged)
+# and passes the same self-check as the default run.
+RINS_RESET_TEST=watchdog cargo build --release --bin rins-firmware --target-dir target/reset-watchdog
+RINS_TELEMETRY_OUT="$OUT/telemetry-watchdog.bin" \
+  scripts/qemu-run.sh target/reset-watchdog/thumbv7em-none-eabihf/release/rins-firmware \
+  >/dev/null 2>"$OUT/qemu-watchdog.log" || {
+  rc=$?; cat "$OUT/qemu-watchdog.log"; echo "the watchdog run failed (exit $rc)"; exit 1; }
+grep -E '^RINS-(HANG|BOOT|WARM|ERRORS|CHECK)' "$OUT/qemu-watchdog.log"
+grep -qx 'RINS-HANG sample=100100 the IMU task stops; watchdog reset due in 503 samples' \
+  "$OUT/qemu-watchdog.log"
+grep -qx 'RINS-BOOT warm resumed_seq=501 checkpoint_sample=100050 plant_sample=100613' \
+  "$OUT/qemu-watchdog.log" || { echo "the watchdog reset did not resume from the checkpoint"; exit 1; }
+grep -qx 'RINS-CHECK pass' "$OUT/qemu-watchdog.log"
 
 echo "== QEMU end of fine alignment and final solution = host run (bit for bit)"
 cargo test --target "$HOST" --test same_numbers -- --nocapture 2>/dev/null |

@@ -16,10 +16,18 @@ use cortex_m_rt as _;
 use defmt_rtt as _;
 use panic_probe as _;
 
+/// Which tasks ran since the watchdog's last feed (`app::liveness`).
+static LIVENESS: rins_firmware::app::liveness::Liveness =
+    rins_firmware::app::liveness::Liveness::new();
+
 #[rtic::app(device = rins_firmware::pac, peripherals = false, dispatchers = [UART4, UART5])]
 mod app {
+    use super::LIVENESS;
+    use rins_firmware::app::liveness::Task;
     use rins_firmware::app::{control as table, downlink, nav::NavLoop, scenario};
-    use rins_firmware::board::stm32h743::{Board, DataReady, Pin, SpiDev, Tim2Step, Tim6, Usart3};
+    use rins_firmware::board::stm32h743::{
+        Board, DataReady, Iwdg, Pin, SpiDev, Tim2Step, Tim6, Usart3,
+    };
     use rins_firmware::drivers::encoder::Encoder;
     use rins_firmware::drivers::imu::Imu;
     use rins_firmware::drivers::motor::{Servo, ServoConfig, StepDir, StepDirConfig};
@@ -29,6 +37,9 @@ mod app {
     use rins_firmware::rins_telemetry::{AlignmentReport, StatusReport};
 
     type Drive = StepDir<Pin, Pin, Pin, Tim2Step>;
+
+    /// The IWDG's timeout (ms): twice the feed interval.
+    const WATCHDOG_MS: u32 = 2_000;
 
     #[shared]
     struct Shared {
@@ -47,6 +58,7 @@ mod app {
         ctl: TableController,
         servo: Servo<Drive>,
         uart: Usart3,
+        watchdog: Iwdg,
     }
 
     #[init]
@@ -76,6 +88,13 @@ mod app {
                 Err(_) => panic!("CONTROL_RATE_HZ: the 16-bit TIM6 at 1 MHz cannot tick at it"),
             };
         tick.start(TICK);
+        // The watchdog last, once every task can run: 2 s, against a feed about once a
+        // second (the telemetry task's rate, `app::liveness`).
+        let mut watchdog = b.watchdog;
+        if let Err(e) = watchdog.start(WATCHDOG_MS) {
+            defmt::error!("watchdog: {}", e);
+            halt("watchdog did not start");
+        }
         defmt::info!(
             "rins-firmware on STM32H743: IMU {=u32} Hz",
             scenario::IMU_RATE_HZ
@@ -98,6 +117,7 @@ mod app {
                 ctl,
                 servo: Servo::new(drive, ServoConfig::default()),
                 uart: b.uart,
+                watchdog,
             },
         )
     }
@@ -112,6 +132,7 @@ mod app {
     #[task(binds = EXTI0, priority = 3, local = [imu, nav, drdy, sample: u32 = 0],
            shared = [encoder, health, outcome])]
     fn imu_ready(cx: imu_ready::Context) {
+        LIVENESS.mark(Task::Imu);
         let imu_ready::LocalResources {
             imu,
             nav,
@@ -178,10 +199,15 @@ mod app {
         cx.shared.outcome.lock(|o| *o = Some(done));
     }
 
-    #[task(binds = TIM6_DAC, priority = 2, local = [tick, ctl, servo], shared = [encoder, health])]
+    #[task(binds = TIM6_DAC, priority = 2, local = [tick, ctl, servo, watchdog],
+           shared = [encoder, health])]
     fn control_tick(cx: control_tick::Context) {
         let control_tick::LocalResources {
-            tick, ctl, servo, ..
+            tick,
+            ctl,
+            servo,
+            watchdog,
+            ..
         } = cx.local;
         let control_tick::SharedResources {
             mut encoder,
@@ -189,6 +215,10 @@ mod app {
             ..
         } = cx.shared;
         tick.clear_interrupt();
+        LIVENESS.mark(Task::Control);
+        if LIVENESS.take_all() {
+            watchdog.feed();
+        }
         let report = encoder.lock(|e| table::tick(ctl, servo, e));
         if let Some(f) = report.new_fault {
             defmt::warn!("table fault {}", f);
@@ -207,6 +237,7 @@ mod app {
         alignment: AlignmentReport,
     ) {
         let telemetry::LocalResources { uart, seq, .. } = cx.local;
+        LIVENESS.mark(Task::Telemetry);
         let _ = downlink::send_slot(uart, seq, sample, sol, status, alignment);
     }
 }

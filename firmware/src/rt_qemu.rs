@@ -31,6 +31,9 @@ use rins_firmware::sim::SimClock;
 
 /// The simulation's sample clock, shared by the simulated IMU and encoder.
 static CLOCK: SimClock = SimClock::new();
+/// Which tasks ran since the watchdog's last feed (`app::liveness`).
+static LIVENESS: rins_firmware::app::liveness::Liveness =
+    rins_firmware::app::liveness::Liveness::new();
 /// A log-fed plant's encoder angle (the last sample served), shared the same way.
 static LOG_ANGLE: rins_firmware::sim::log::LogAngle = rins_firmware::sim::log::LogAngle::new();
 
@@ -51,10 +54,11 @@ fn print_line<const N: usize>(f: impl FnOnce(&mut report::Line<N>) -> core::fmt:
 
 #[rtic::app(device = rins_firmware::pac, peripherals = false, dispatchers = [UART4RX, UART4TX])]
 mod app {
-    use super::{print_line, CLOCK, LOG_ANGLE};
+    use super::{print_line, CLOCK, LIVENESS, LOG_ANGLE};
     use cortex_m_semihosting::{debug, heprintln};
     use rins_firmware::app::checkpoint::Refusal;
     use rins_firmware::app::checkpoint::{PlantState, CHECKPOINT_PAYLOAD_BYTES};
+    use rins_firmware::app::liveness::Task;
     use rins_firmware::app::{
         control as table, downlink,
         nav::{NavLoop, SampleOutcome},
@@ -62,6 +66,7 @@ mod app {
         uplink::{self, UplinkRx},
         warm::{self, BootReport, Health, SaveCounters},
     };
+    use rins_firmware::board::mps2::ApbWatchdog;
     use rins_firmware::board::mps2::{ApbTimer, Peripherals, Uart, UartRx, SYSCLK_HZ};
     use rins_firmware::board::noinit::{self, CheckpointSlots};
     use rins_firmware::board::semihost::HostFile;
@@ -90,6 +95,9 @@ mod app {
     /// The boot window: at most this many TIMER1 periods of 100 µs (5 s) listening to the
     /// uplink; it closes at once when a `SetPosition` arrives.
     const BOOT_UPLINK_WAKES: u32 = 25_000;
+    /// The watchdog's half-period (25 MHz ticks, 1.5 s): fed about once a second (the
+    /// telemetry task's rate, `app::liveness`), it resets 3 s after the last feed.
+    const WATCHDOG_LOAD_TICKS: u32 = SYSCLK_HZ / 2 * 3;
 
     #[shared]
     struct Shared {
@@ -105,6 +113,8 @@ mod app {
         stage: FilterStage,
         /// What the checkpoint task did.
         saves: SaveCounters,
+        /// Fed by the control tick when every task ran (`app::liveness`).
+        watchdog: ApbWatchdog,
     }
 
     #[local]
@@ -219,6 +229,10 @@ mod app {
                     CLOCK.samples()
                 );
                 boot.resumed_seq = Some(seq);
+                boot.gap_samples = snap
+                    .nav
+                    .last_imu_seq()
+                    .map(|s| CLOCK.samples().wrapping_sub(s.wrapping_add(1)));
                 (snap.nav, snap.stage)
             }
             Err(why) => {
@@ -253,6 +267,8 @@ mod app {
         let mut timer0 = init_clock;
         let init_stack = rins_firmware::board::stack_high_water_bytes();
         heprintln!("RINS-STACK init_high_water_bytes={}", init_stack);
+        let mut watchdog = p.watchdog;
+        watchdog.start(WATCHDOG_LOAD_TICKS);
         timer1.start_periodic(CONTROL_PERIOD_TICKS);
         // Due a few ns before every TIMER0 event, so QEMU 7.2 never warps the virtual clock
         // past one (see `WarpGuard`). Started first; same period.
@@ -267,6 +283,7 @@ mod app {
                 uplink: up,
                 stage,
                 saves: SaveCounters::default(),
+                watchdog,
             },
             Local {
                 imu,
@@ -332,7 +349,7 @@ mod app {
 
     #[task(binds = TIMER0, priority = 3,
            local = [imu, timer0, warm_boot, worst],
-           shared = [encoder, health, outcome, nav])]
+           shared = [encoder, health, outcome, nav, watchdog])]
     fn imu_ready(cx: imu_ready::Context) {
         let imu_ready::LocalResources {
             imu,
@@ -346,12 +363,14 @@ mod app {
             health,
             outcome,
             mut nav,
+            watchdog,
             ..
         } = cx.shared;
+        LIVENESS.mark(Task::Imu);
         // The highest priority that uses `nav`: this lock costs nothing.
         nav.lock(|nav| {
             on_imu_sample(
-                imu, timer0, *warm_boot, worst, nav, encoder, health, outcome,
+                imu, timer0, *warm_boot, worst, nav, encoder, health, outcome, watchdog,
             )
         });
     }
@@ -367,6 +386,7 @@ mod app {
         mut encoder: impl rtic::Mutex<T = Encoder<SimEncoder<'static>>>,
         mut health: impl rtic::Mutex<T = StatusReport>,
         mut outcome: impl rtic::Mutex<T = Option<FilterOutcome>>,
+        mut watchdog: impl rtic::Mutex<T = ApbWatchdog>,
     ) {
         timer0.clear_interrupt();
         // The plant's sample count: the truth's clock, which a controller reset does not
@@ -425,12 +445,31 @@ mod app {
         // The self-check's reset, on the first boot only: the plant's record first (the
         // simulated world does not reset), then AIRCR SYSRESETREQ.
         if n == scenario::RESET_AT_SAMPLE && !warm_boot {
+            // The watchdog test hangs here instead: the plant goes on sampling until the
+            // watchdog's reset, whose time the watchdog's counter tells exactly.
+            let hang_samples = if scenario::RESET_TEST == scenario::ResetTest::Watchdog {
+                watchdog.lock(|w| w.ticks_to_reset()) / IMU_PERIOD_TICKS + 1
+            } else {
+                0
+            };
             let plant = PlantState {
-                sample_clock: n,
+                sample_clock: n.wrapping_add(hang_samples),
                 remainders: imu.device().remainders(),
             };
             if !noinit::plant_save(&plant) {
                 fail("plant record busy");
+            }
+            if scenario::RESET_TEST == scenario::ResetTest::Watchdog {
+                heprintln!(
+                    "RINS-HANG sample={} the IMU task stops; watchdog reset due in {} samples",
+                    n,
+                    hang_samples
+                );
+                // A stuck task: it never returns, so nothing below it runs and nobody
+                // feeds the watchdog.
+                loop {
+                    cortex_m::asm::nop();
+                }
             }
             noinit::system_reset();
         }
@@ -531,7 +570,8 @@ mod app {
         });
     }
 
-    #[task(binds = TIMER1, priority = 2, local = [timer1, ctl, servo], shared = [encoder, health])]
+    #[task(binds = TIMER1, priority = 2, local = [timer1, ctl, servo],
+           shared = [encoder, health, watchdog])]
     fn control_tick(cx: control_tick::Context) {
         let control_tick::LocalResources {
             timer1, ctl, servo, ..
@@ -539,9 +579,14 @@ mod app {
         let control_tick::SharedResources {
             mut encoder,
             mut health,
+            mut watchdog,
             ..
         } = cx.shared;
         timer1.clear_interrupt();
+        LIVENESS.mark(Task::Control);
+        if LIVENESS.take_all() {
+            watchdog.lock(ApbWatchdog::feed);
+        }
         let tick = encoder.lock(|e| table::tick(ctl, servo, e));
         if let Some(f) = tick.new_fault {
             defmt::warn!("table fault {}", f);
@@ -562,6 +607,7 @@ mod app {
         worst: [u32; 3],
     ) {
         let telemetry::LocalResources { uart, seq, .. } = cx.local;
+        LIVENESS.mark(Task::Telemetry);
         if !downlink::send_slot(uart, seq, sample, sol, status, alignment) {
             defmt::error!("telemetry frame too long");
         }
@@ -662,10 +708,12 @@ mod app {
         }
         // The reset resumed, cost exactly the periods since the checkpoint and the reboot,
         // and they are on the clock (to round-off: 1e-6 s is 2e-4 of a period).
-        if boot.resumed_seq.is_none()
-            || lost != selfcheck::expected_lost_samples()
-            || clock_error_s.abs() > 1e-6
-        {
+        // The watchdog test's gap is the hang's, known at the warm boot.
+        let expected_lost = match (scenario::RESET_TEST, boot.gap_samples) {
+            (scenario::ResetTest::Watchdog, Some(gap)) => selfcheck::lost_samples_for_gap(gap),
+            _ => selfcheck::expected_lost_samples(),
+        };
+        if boot.resumed_seq.is_none() || lost != expected_lost || clock_error_s.abs() > 1e-6 {
             heprintln!("RINS-CHECK fail: the reset was not resumed from the checkpoint");
             debug::exit(debug::EXIT_FAILURE);
             return;

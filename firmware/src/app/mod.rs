@@ -6,6 +6,7 @@
 pub mod checkpoint;
 pub mod control;
 pub mod downlink;
+pub mod liveness;
 pub mod nav;
 pub mod replay;
 pub mod report;

@@ -36,10 +36,13 @@ pub const TELEMETRY_EVERY_SAMPLES: u32 = IMU_RATE_HZ;
 pub const SITE_DEG_DEG_M: (f64, f64, f64) = (39.9461, 140.0, 0.0);
 /// Table rate (deg/s).
 pub const TABLE_RATE_DEG_PER_S: f64 = 5.0;
-/// Samples whose IMU frame is corrupted in the run: a CRC error, a status fault, and a
-/// 10-sample gap in free navigation (ten frames in a row failing their CRC, from
-/// [`GAP_AT_SAMPLE`]): each is bridged from both sides (docs/physics.md §4.10).
-pub const IMU_FAULTS: [(u32, ImuFault); 2 + GAP_SAMPLES as usize] = imu_faults();
+/// Samples whose IMU frame is corrupted in the run: a CRC error, a status fault, a hung bus
+/// (a burst read that times out, [`BUS_HANG_AT_SAMPLE`]) and a 10-sample gap in free
+/// navigation (ten frames in a row failing their CRC, from [`GAP_AT_SAMPLE`]): each is
+/// bridged from both sides (docs/physics.md §4.10).
+pub const IMU_FAULTS: [(u32, ImuFault); 3 + GAP_SAMPLES as usize] = imu_faults();
+/// The sample whose burst read hangs the bus once (270 s, in fine alignment).
+pub const BUS_HANG_AT_SAMPLE: u32 = 9 * TOTAL_SAMPLES / 20;
 /// The first sample of the 10-sample gap (480 s, free navigation).
 pub const GAP_AT_SAMPLE: u32 = 4 * TOTAL_SAMPLES / 5;
 /// Its length (samples).
@@ -48,12 +51,13 @@ pub const GAP_SAMPLES: u32 = 10;
 // Evaluated at compile time only (it builds a `const`): an index out of range fails the
 // build, it cannot panic at run time.
 #[allow(clippy::indexing_slicing)]
-const fn imu_faults() -> [(u32, ImuFault); 2 + GAP_SAMPLES as usize] {
-    let mut f = [(TOTAL_SAMPLES / 4, ImuFault::BitFlip); 2 + GAP_SAMPLES as usize];
+const fn imu_faults() -> [(u32, ImuFault); 3 + GAP_SAMPLES as usize] {
+    let mut f = [(TOTAL_SAMPLES / 4, ImuFault::BitFlip); 3 + GAP_SAMPLES as usize];
     f[1] = (TOTAL_SAMPLES / 2, ImuFault::GyroFault);
+    f[2] = (BUS_HANG_AT_SAMPLE, ImuFault::BusHang);
     let mut i = 0;
     while i < GAP_SAMPLES {
-        f[2 + i as usize] = (GAP_AT_SAMPLE + i, ImuFault::BitFlip);
+        f[3 + i as usize] = (GAP_AT_SAMPLE + i, ImuFault::BitFlip);
         i += 1;
     }
     f
@@ -76,25 +80,48 @@ pub const RESET_AT_SAMPLE: u32 = 5 * TOTAL_SAMPLES / 6 + IMU_RATE_HZ / 2;
 /// Samples the simulated IMU produces while the controller reboots (50 ms, a model: the
 /// reset, startup and `init`; the plant's clock counts samples, not time).
 pub const REBOOT_SAMPLES: u32 = IMU_RATE_HZ / 20;
-/// The reset test of this build (`RINS_RESET_TEST`): `resume` (the default: the checkpoint
-/// is valid and navigation goes on) or `corrupt` (the reset also flips a bit in both
-/// checkpoint slots: the controller must refuse them and align again).
-pub const RESET_CORRUPTS_CHECKPOINT: bool = parse_reset_test(option_env!("RINS_RESET_TEST"));
+/// The reset test of this build (`RINS_RESET_TEST`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ResetTest {
+    /// `resume` (the default): AIRCR SYSRESETREQ at [`RESET_AT_SAMPLE`]; the checkpoint is
+    /// valid and navigation goes on.
+    Resume,
+    /// `corrupt`: the same reset also flips a bit in both checkpoint slots; the controller
+    /// must refuse them and align again.
+    Corrupt,
+    /// `watchdog`: at [`RESET_AT_SAMPLE`] the IMU task hangs (a stuck task, no reset
+    /// requested). The other tasks starve, nobody feeds the watchdog, and it resets the
+    /// board; the checkpoint is then seconds old, beyond the bridge, and the controller
+    /// aligns again.
+    Watchdog,
+}
+
+/// This build's reset test.
+pub const RESET_TEST: ResetTest = parse_reset_test(option_env!("RINS_RESET_TEST"));
+/// Whether the reset also damages both checkpoint copies ([`ResetTest::Corrupt`]).
+pub const RESET_CORRUPTS_CHECKPOINT: bool = matches!(RESET_TEST, ResetTest::Corrupt);
 /// A recorded IMU log (a rins binary log at the board's rate, `rins-sim export … --format
 /// rins-bin`) to feed the plant instead of the closed form: its absolute path on the host,
 /// set at build time with `RINS_REPLAY_LOG` and read by semihosting (`sim::log`).
 pub const REPLAY_LOG: Option<&str> = option_env!("RINS_REPLAY_LOG");
 
-/// `RINS_RESET_TEST` at compile time: unset or `resume` → false, `corrupt` → true; anything
+/// `RINS_RESET_TEST` at compile time: unset or `resume`, `corrupt`, `watchdog`; anything
 /// else fails the build.
-const fn parse_reset_test(s: Option<&str>) -> bool {
-    let Some(s) = s else { return false };
-    let corrupt = same(s.as_bytes(), b"corrupt");
-    assert!(
-        corrupt || same(s.as_bytes(), b"resume"),
-        "RINS_RESET_TEST: `resume` or `corrupt`"
-    );
-    corrupt
+const fn parse_reset_test(s: Option<&str>) -> ResetTest {
+    let Some(s) = s else {
+        return ResetTest::Resume;
+    };
+    if same(s.as_bytes(), b"corrupt") {
+        ResetTest::Corrupt
+    } else if same(s.as_bytes(), b"watchdog") {
+        ResetTest::Watchdog
+    } else {
+        assert!(
+            same(s.as_bytes(), b"resume"),
+            "RINS_RESET_TEST: `resume`, `corrupt` or `watchdog`"
+        );
+        ResetTest::Resume
+    }
 }
 
 const fn same(mut a: &[u8], mut b: &[u8]) -> bool {

@@ -166,11 +166,16 @@ pub const fn reset_gap_samples() -> u32 {
 /// [`scenario::GAP_FILL`], docs/physics.md §4.10); otherwise the gap and the first sample
 /// after it (refused until the next confirms the count, §4.9).
 pub const fn expected_lost_samples() -> u32 {
-    let gap = reset_gap_samples();
+    lost_samples_for_gap(reset_gap_samples())
+}
+
+/// Sample periods a reset gap of `gap` samples costs the loop's clock (see
+/// [`expected_lost_samples`]); the watchdog test's gap is known only at its warm boot.
+pub const fn lost_samples_for_gap(gap: u32) -> u32 {
     if gap <= scenario::GAP_FILL as u32 {
         0
     } else {
-        gap + 1
+        gap.saturating_add(1)
     }
 }
 
@@ -186,7 +191,14 @@ pub fn check(
         .iter()
         .filter(|(_, f)| *f == crate::sim::imu::ImuFault::BitFlip)
         .count();
-    let injected_faults = scenario::IMU_FAULTS.len() - injected_crc;
+    let injected = |kind| {
+        scenario::IMU_FAULTS
+            .iter()
+            .filter(|(_, f)| *f == kind)
+            .count()
+    };
+    let injected_faults = injected(crate::sim::imu::ImuFault::GyroFault);
+    let injected_hangs = injected(crate::sim::imu::ImuFault::BusHang);
     let expected_updates = u64::from(
         (scenario::TOTAL_SAMPLES - lost_samples) / u32::from(scenario::SAMPLES_PER_UPDATE),
     );
@@ -201,7 +213,7 @@ pub fn check(
     }
     if st.imu_crc_errors as usize != injected_crc
         || st.imu_faults as usize != injected_faults
-        || st.imu_spi_errors != 0
+        || st.imu_spi_errors as usize != injected_hangs
     {
         return Err(CheckFailure::ImuFaults);
     }

@@ -138,6 +138,8 @@ pub struct BootReport {
     pub resumed_seq: Option<u32>,
     /// Why no checkpoint was resumed from.
     pub refused: Option<ResumeRefusal>,
+    /// Samples between the checkpoint resumed from and the plant's clock at the warm boot.
+    pub gap_samples: Option<u32>,
 }
 
 /// Checkpoints written and skipped (the checkpoint task).

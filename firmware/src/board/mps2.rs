@@ -6,12 +6,14 @@
 //! | TIMER1 | 0x4000_1000 | 9 | table control tick |
 //! | DUALTIMER (timer 1) | 0x4000_2000 | (10, not enabled) | [`WarpGuard`], no interrupt |
 //! | UART0 | 0x4000_4000 | 0/1 | telemetry (QEMU `-serial`) |
+//! | WATCHDOG (CMSDK APB) | 0x4000_8000 | NMI | [`ApbWatchdog`]: reset when not fed |
 //!
 //! All timers and the SysTick run from the 25 MHz system clock.
 
 use core::sync::atomic::{AtomicBool, Ordering};
 
 use super::Reg;
+use crate::drivers::wait::{self, Timeout};
 
 /// System (and timer) clock (Hz).
 pub const SYSCLK_HZ: u32 = 25_000_000;
@@ -20,6 +22,56 @@ const TIMER0: usize = 0x4000_0000;
 const TIMER1: usize = 0x4000_1000;
 const DUALTIMER: usize = 0x4000_2000;
 const UART0: usize = 0x4000_4000;
+const WATCHDOG: usize = 0x4000_8000;
+
+/// The CMSDK APB watchdog (ARM DDI0479C §4.3, present in QEMU's mps2 machines at 25 MHz,
+/// its interrupt on NMI and its reset on the system reset). It counts WDOGLOAD down; at
+/// zero it raises its interrupt and reloads; at zero again with the interrupt still raised
+/// it resets the system. [`ApbWatchdog::feed`] clears the interrupt and reloads, so an
+/// unfed watchdog resets `2 × load` ticks after the last feed.
+#[derive(Debug)]
+pub struct ApbWatchdog {
+    base: usize,
+    load: u32,
+}
+
+impl ApbWatchdog {
+    /// WDOGLOCK's unlock key.
+    const UNLOCK: u32 = 0x1ACC_E551;
+
+    fn unlocked(&mut self, f: impl FnOnce(usize)) {
+        Reg(self.base + 0xC00).write(Self::UNLOCK);
+        f(self.base);
+        Reg(self.base + 0xC00).write(0);
+    }
+
+    /// Starts it: interrupt and reset enabled, `load` ticks (25 MHz) per half-period.
+    pub fn start(&mut self, load: u32) {
+        self.load = load;
+        self.unlocked(|b| {
+            Reg(b).write(load);
+            Reg(b + 0x0C).write(1);
+            Reg(b + 0x08).write(0b11); // INTEN | RESEN
+        });
+    }
+
+    /// Clears the interrupt and reloads the counter.
+    pub fn feed(&mut self) {
+        self.unlocked(|b| Reg(b + 0x0C).write(1));
+    }
+
+    /// Ticks until the reset if never fed again: the counter, plus one more `load` unless
+    /// the interrupt is already raised.
+    pub fn ticks_to_reset(&self) -> u32 {
+        let value = Reg(self.base + 0x04).read();
+        let raised = Reg(self.base + 0x10).read() & 1 != 0;
+        if raised {
+            value
+        } else {
+            value.saturating_add(self.load)
+        }
+    }
+}
 
 /// A CMSDK APB timer: counts down from RELOAD at SYSCLK, interrupts at zero and reloads.
 #[derive(Debug)]
@@ -155,21 +207,32 @@ impl UartRx {
 }
 
 impl embedded_io::ErrorType for Uart {
-    type Error = core::convert::Infallible;
+    type Error = Timeout;
 }
 
+/// Polls of the TX-full flag before [`Timeout`] (QEMU's UART never holds it long).
+pub const UART_POLLS: u32 = 100_000;
+
 impl embedded_io::Write for Uart {
+    /// Each byte waits for room at most [`UART_POLLS`] polls (STATE bit 0, TX buffer full).
     fn write(&mut self, buf: &[u8]) -> Result<usize, Self::Error> {
+        self.write_all(buf).map(|()| buf.len())
+    }
+
+    /// As `write` (every byte or a timeout). Overridden: the provided one panics on a
+    /// zero-length `write`, which links that panic.
+    fn write_all(&mut self, buf: &[u8]) -> Result<(), Self::Error> {
+        let state = Reg(self.base + 0x04);
         for &b in buf {
-            while Reg(self.base + 0x04).read() & 1 != 0 {}
+            wait::until(UART_POLLS, "UART0 TX full", || state.read() & 1 == 0)?;
             Reg(self.base).write(u32::from(b));
         }
-        Ok(buf.len())
+        Ok(())
     }
 
     fn flush(&mut self) -> Result<(), Self::Error> {
-        while Reg(self.base + 0x04).read() & 1 != 0 {}
-        Ok(())
+        let state = Reg(self.base + 0x04);
+        wait::until(UART_POLLS, "UART0 TX full", || state.read() & 1 == 0)
     }
 }
 
@@ -186,6 +249,8 @@ pub struct Peripherals {
     pub uart0: Uart,
     /// The uplink (UART0's receive side).
     pub uart0_rx: UartRx,
+    /// The watchdog (stopped until started).
+    pub watchdog: ApbWatchdog,
 }
 
 static TAKEN: AtomicBool = AtomicBool::new(false);
@@ -204,6 +269,10 @@ impl Peripherals {
             warp_guard: WarpGuard { base: DUALTIMER },
             uart0,
             uart0_rx: UartRx { base: UART0 },
+            watchdog: ApbWatchdog {
+                base: WATCHDOG,
+                load: 0,
+            },
         })
     }
 }

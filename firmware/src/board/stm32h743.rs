@@ -17,10 +17,18 @@
 use core::convert::Infallible;
 use core::sync::atomic::{AtomicBool, Ordering};
 use embedded_hal::digital::{ErrorType as PinErrorType, InputPin, OutputPin};
-use embedded_hal::spi::{ErrorKind, ErrorType, Operation, SpiDevice};
+use embedded_hal::spi::{ErrorType, Operation, SpiDevice};
 
 use super::Reg;
 use crate::drivers::motor::StepClock;
+use crate::drivers::wait::{self, Timeout};
+
+/// Polls of an SPI flag before [`Timeout`]: one byte takes 1 µs at 8 MHz (64 cycles of the
+/// 64 MHz core) and a poll at least a few cycles, so 10,000 polls are ≥ 100 byte times.
+pub const SPI_POLLS: u32 = 10_000;
+/// Polls of a USART flag before [`Timeout`]: one byte takes 11 µs at 921,600 Bd; 100,000
+/// polls are ≥ 25 byte times.
+pub const UART_POLLS: u32 = 100_000;
 
 /// Bus and timer clock (Hz): HSI at reset.
 pub const CLOCK_HZ: u32 = 64_000_000;
@@ -134,12 +142,46 @@ impl SpiDev {
         Self { base, cs }
     }
 
-    fn byte(&mut self, out: u8) -> u8 {
+    /// One byte out and one in, each flag waited for at most [`SPI_POLLS`] polls.
+    fn byte(&mut self, out: u8) -> Result<u8, Timeout> {
         let sr = Reg(self.base + 0x14);
-        while sr.read() & (1 << 1) == 0 {} // TXP
+        wait::until(SPI_POLLS, "SPI TXP", || sr.read() & (1 << 1) != 0)?;
         Reg8(self.base + 0x20).write(out);
-        while sr.read() & 1 == 0 {} // RXP
-        Reg8(self.base + 0x30).read()
+        wait::until(SPI_POLLS, "SPI RXP", || sr.read() & 1 != 0)?;
+        Ok(Reg8(self.base + 0x30).read())
+    }
+
+    /// The operations of one transaction, stopping at the first timeout.
+    fn run(&mut self, ops: &mut [Operation<'_, u8>]) -> Result<(), Timeout> {
+        for op in ops.iter_mut() {
+            match op {
+                Operation::Write(w) => {
+                    for &b in w.iter() {
+                        self.byte(b)?;
+                    }
+                }
+                Operation::Read(r) => {
+                    for b in r.iter_mut() {
+                        *b = self.byte(0)?;
+                    }
+                }
+                Operation::Transfer(r, w) => {
+                    for i in 0..r.len().max(w.len()) {
+                        let got = self.byte(w.get(i).copied().unwrap_or(0))?;
+                        if let Some(d) = r.get_mut(i) {
+                            *d = got;
+                        }
+                    }
+                }
+                Operation::TransferInPlace(b) => {
+                    for x in b.iter_mut() {
+                        *x = self.byte(*x)?;
+                    }
+                }
+                Operation::DelayNs(ns) => cortex_m::asm::delay(*ns / 15 + 1),
+            }
+        }
+        Ok(())
     }
 }
 
@@ -161,32 +203,18 @@ impl Reg8 {
 }
 
 impl ErrorType for SpiDev {
-    type Error = ErrorKind;
+    type Error = Timeout;
 }
 
 impl SpiDevice for SpiDev {
-    fn transaction(&mut self, ops: &mut [Operation<'_, u8>]) -> Result<(), ErrorKind> {
+    /// The operations in order under CS; a flag that never comes ends the transaction with
+    /// its [`Timeout`] (CS released either way), which the IMU and encoder drivers pass up as
+    /// their `Spi` error.
+    fn transaction(&mut self, ops: &mut [Operation<'_, u8>]) -> Result<(), Timeout> {
         let _ = self.cs.set_low();
-        for op in ops.iter_mut() {
-            match op {
-                Operation::Write(w) => w.iter().for_each(|&b| {
-                    self.byte(b);
-                }),
-                Operation::Read(r) => r.iter_mut().for_each(|b| *b = self.byte(0)),
-                Operation::Transfer(r, w) => {
-                    for i in 0..r.len().max(w.len()) {
-                        let got = self.byte(w.get(i).copied().unwrap_or(0));
-                        if let Some(d) = r.get_mut(i) {
-                            *d = got;
-                        }
-                    }
-                }
-                Operation::TransferInPlace(b) => b.iter_mut().for_each(|x| *x = self.byte(*x)),
-                Operation::DelayNs(ns) => cortex_m::asm::delay(*ns / 15 + 1),
-            }
-        }
+        let result = self.run(ops);
         let _ = self.cs.set_high();
-        Ok(())
+        result
     }
 }
 
@@ -251,20 +279,70 @@ impl DataReady {
 pub struct Usart3;
 
 impl embedded_io::ErrorType for Usart3 {
-    type Error = Infallible;
+    type Error = Timeout;
 }
 
 impl embedded_io::Write for Usart3 {
-    fn write(&mut self, buf: &[u8]) -> Result<usize, Infallible> {
+    /// Each byte waits for TXE at most [`UART_POLLS`] polls; a timeout ends the write (the
+    /// telemetry frame is then cut short and counted by the receiver as truncated).
+    fn write(&mut self, buf: &[u8]) -> Result<usize, Timeout> {
+        self.write_all(buf).map(|()| buf.len())
+    }
+    /// As `write` (every byte or a timeout). Overridden: the provided one panics on a
+    /// zero-length `write`, which links that panic.
+    fn write_all(&mut self, buf: &[u8]) -> Result<(), Timeout> {
         for &b in buf {
-            while Reg(USART3 + 0x1C).read() & (1 << 7) == 0 {} // TXE
+            wait::until(UART_POLLS, "USART3 TXE", || {
+                Reg(USART3 + 0x1C).read() & (1 << 7) != 0
+            })?;
             Reg(USART3 + 0x28).write(u32::from(b));
         }
-        Ok(buf.len())
-    }
-    fn flush(&mut self) -> Result<(), Infallible> {
-        while Reg(USART3 + 0x1C).read() & (1 << 6) == 0 {} // TC
         Ok(())
+    }
+    fn flush(&mut self) -> Result<(), Timeout> {
+        wait::until(UART_POLLS, "USART3 TC", || {
+            Reg(USART3 + 0x1C).read() & (1 << 6) != 0
+        })
+    }
+}
+
+/// IWDG1 (RM0433 §45), clocked by the 32 kHz LSI: once started it cannot be stopped, and
+/// it resets the MCU when its down-counter reaches 0 without a refresh.
+#[derive(Debug)]
+pub struct Iwdg;
+
+const IWDG1: usize = 0x5800_4800;
+
+impl Iwdg {
+    /// The LSI (Hz, nominal; RM0433 gives 29–34 kHz over temperature and supply).
+    pub const LSI_HZ: u32 = 32_000;
+    /// Prescaler /64 (PR = 4): 500 Hz, 2 ms a count.
+    const PR_DIV64: u32 = 4;
+
+    /// Starts it with a timeout of `ms` (2 … 8,190 ms at /64, rounded down to 2 ms). The
+    /// prescaler and reload registers are written through their update flags, each waited
+    /// for at most [`UART_POLLS`] polls.
+    pub fn start(&mut self, ms: u32) -> Result<(), Timeout> {
+        // Not `clamp`: its bounds assert would stay linked (scripts/panic-check.py).
+        let reload = match ms / 2 {
+            0 => 1,
+            r if r > 0xFFF => 0xFFF,
+            r => r,
+        };
+        Reg(IWDG1).write(0xCCCC); // start (the LSI starts with it)
+        Reg(IWDG1).write(0x5555); // PR and RLR writable
+        Reg(IWDG1 + 0x04).write(Self::PR_DIV64);
+        Reg(IWDG1 + 0x08).write(reload);
+        wait::until(UART_POLLS, "IWDG SR (PVU, RVU)", || {
+            Reg(IWDG1 + 0x0C).read() & 0b11 == 0
+        })?;
+        self.feed();
+        Ok(())
+    }
+
+    /// Reloads the counter.
+    pub fn feed(&mut self) {
+        Reg(IWDG1).write(0xAAAA);
     }
 }
 
@@ -289,6 +367,8 @@ pub struct Board {
     pub drdy: DataReady,
     /// Telemetry UART.
     pub uart: Usart3,
+    /// The independent watchdog (not started).
+    pub watchdog: Iwdg,
 }
 
 static TAKEN: AtomicBool = AtomicBool::new(false);
@@ -334,6 +414,7 @@ impl Board {
             tick: Tim6,
             drdy: DataReady,
             uart: Usart3,
+            watchdog: Iwdg,
         })
     }
 }

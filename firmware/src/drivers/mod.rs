@@ -8,6 +8,7 @@ pub mod encoder;
 pub mod imu;
 pub mod motor;
 pub mod tick;
+pub mod wait;
 
 /// CRC-16/IBM-3740 (often called CCITT-FALSE: poly 0x1021, init 0xFFFF), the IMU frame's CRC.
 pub(crate) const CRC16: crc::Crc<u16> = crc::Crc::<u16>::new(&crc::CRC_16_IBM_3740);

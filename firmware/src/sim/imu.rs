@@ -1,12 +1,16 @@
 //! The RN-IMU as an `SpiDevice`, fed by [`super::truth::StaticSpin`].
 
-use core::convert::Infallible;
 use embedded_hal::spi::{ErrorType, Operation, SpiDevice};
 
 use super::log::{LogFeed, LogFile};
 use super::truth::StaticSpin;
 use super::SimClock;
 use crate::drivers::imu::{encode_burst, regs};
+use crate::drivers::wait::{self, Timeout};
+
+/// Polls of the simulated bus's receive flag before a hung transfer times out (as many as
+/// the H743's SPI bound, `board::stm32h743::SPI_POLLS`).
+pub const SIM_SPI_POLLS: u32 = 10_000;
 
 /// A fault to put into one sample's frame.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -15,6 +19,10 @@ pub enum ImuFault {
     BitFlip,
     /// The part reports a gyro fault in the status word.
     GyroFault,
+    /// The bus hangs during the burst read: the receive flag never comes, and the bounded
+    /// wait ends the transfer with a [`Timeout`] (the sample is lost; the part's clock
+    /// goes on).
+    BusHang,
 }
 
 /// The simulated part.
@@ -132,11 +140,11 @@ impl<'c> SimImu<'c> {
 }
 
 impl ErrorType for SimImu<'_> {
-    type Error = Infallible;
+    type Error = Timeout;
 }
 
 impl SpiDevice for SimImu<'_> {
-    fn transaction(&mut self, ops: &mut [Operation<'_, u8>]) -> Result<(), Infallible> {
+    fn transaction(&mut self, ops: &mut [Operation<'_, u8>]) -> Result<(), Timeout> {
         let mut cmd = None;
         for op in ops.iter_mut() {
             match op {
@@ -147,7 +155,16 @@ impl SpiDevice for SimImu<'_> {
                 },
                 Operation::Read(buf) => {
                     if cmd == Some(regs::READ | regs::BURST) {
+                        let k = self.clock.samples();
+                        let hung = self
+                            .faults
+                            .iter()
+                            .any(|(at, f)| *at == k && *f == ImuFault::BusHang);
                         let f = self.next_frame();
+                        if hung {
+                            // The receive flag of a hung bus: it never comes.
+                            wait::until(SIM_SPI_POLLS, "SIM SPI RXP", || false)?;
+                        }
                         for (d, s) in buf.iter_mut().zip(f.iter()) {
                             *d = *s;
                         }
