@@ -220,7 +220,10 @@ impl SpiDevice for SpiDev {
 
 /// TIM2 channel 1 in toggle mode on PA0: the STEP pulse train.
 #[derive(Debug)]
-pub struct Tim2Step;
+pub struct Tim2Step {
+    /// Private: only [`Board::take`] makes one, once (the register block's one owner).
+    _owned: Owned,
+}
 
 impl StepClock for Tim2Step {
     fn set_frequency_hz(&mut self, hz: f64) {
@@ -236,7 +239,10 @@ impl StepClock for Tim2Step {
 
 /// TIM6: the control tick.
 #[derive(Debug)]
-pub struct Tim6;
+pub struct Tim6 {
+    /// Private: only [`Board::take`] makes one, once (the register block's one owner).
+    _owned: Owned,
+}
 
 impl Tim6 {
     /// The timer's count rate after its prescaler.
@@ -261,7 +267,10 @@ impl Tim6 {
 
 /// EXTI line 0 (PE0): the IMU data-ready.
 #[derive(Debug)]
-pub struct DataReady;
+pub struct DataReady {
+    /// Private: only [`Board::take`] makes one, once (the register block's one owner).
+    _owned: Owned,
+}
 
 impl DataReady {
     /// Clears the pending flag.
@@ -276,7 +285,10 @@ impl DataReady {
 
 /// USART3, transmit only, polled.
 #[derive(Debug)]
-pub struct Usart3;
+pub struct Usart3 {
+    /// Private: only [`Board::take`] makes one, once (the register block's one owner).
+    _owned: Owned,
+}
 
 impl embedded_io::ErrorType for Usart3 {
     type Error = Timeout;
@@ -309,7 +321,10 @@ impl embedded_io::Write for Usart3 {
 /// IWDG1 (RM0433 §45), clocked by the 32 kHz LSI: once started it cannot be stopped, and
 /// it resets the MCU when its down-counter reaches 0 without a refresh.
 #[derive(Debug)]
-pub struct Iwdg;
+pub struct Iwdg {
+    /// Private: only [`Board::take`] makes one, once (the register block's one owner).
+    _owned: Owned,
+}
 
 const IWDG1: usize = 0x5800_4800;
 
@@ -345,6 +360,11 @@ impl Iwdg {
         Reg(IWDG1).write(0xAAAA);
     }
 }
+
+/// The proof of ownership inside each peripheral value: not constructible outside this
+/// module, so a peripheral exists only as [`Board::take`] handed it out (once, `TAKEN`).
+#[derive(Debug)]
+struct Owned;
 
 /// Everything the application uses, configured.
 #[derive(Debug)]
@@ -410,11 +430,11 @@ impl Board {
             dir: Pin::new(Port::E, 2).output(),
             en: Pin::new(Port::E, 3).output(),
             fault: Pin::new(Port::E, 4).input_pull_up(),
-            step: Tim2Step,
-            tick: Tim6,
-            drdy: DataReady,
-            uart: Usart3,
-            watchdog: Iwdg,
+            step: Tim2Step { _owned: Owned },
+            tick: Tim6 { _owned: Owned },
+            drdy: DataReady { _owned: Owned },
+            uart: Usart3 { _owned: Owned },
+            watchdog: Iwdg { _owned: Owned },
         })
     }
 }
