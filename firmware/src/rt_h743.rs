@@ -71,11 +71,13 @@ mod app {
         ) else {
             halt("board or configuration refused");
         };
-        let mut imu = Imu::new(b.imu_spi, scenario::imu_config());
-        if let Err(e) = imu.init(scenario::imu_config()) {
-            defmt::error!("IMU init: {}", e);
-            halt("IMU init failed");
-        }
+        let imu = match Imu::new(b.imu_spi).init(scenario::imu_config()) {
+            Ok(imu) => imu,
+            Err((e, _)) => {
+                defmt::error!("IMU init: {}", e);
+                halt("IMU init failed")
+            }
+        };
         let drive = StepDir::new(b.dir, b.en, b.fault, b.step, StepDirConfig::default());
         let mut tick = b.tick;
         // Checked at compile time: a rate the timer cannot make does not build.

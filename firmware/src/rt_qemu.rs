@@ -169,10 +169,9 @@ mod app {
             sim.restore_remainders(pl.remainders);
             let _ = noinit::with_plant(|r| r.invalidate());
         }
-        let mut imu = Imu::new(sim, scenario::imu_config());
-        if imu.init(scenario::imu_config()).is_err() {
-            fail("IMU init");
-        }
+        let Ok(mut imu) = Imu::new(sim).init(scenario::imu_config()) else {
+            fail("IMU init")
+        };
         let sim_encoder = match scenario::REPLAY_LOG {
             None => SimEncoder::new(truth, &CLOCK),
             Some(_) => SimEncoder::from_log(truth, &CLOCK, &LOG_ANGLE),

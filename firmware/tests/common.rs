@@ -47,12 +47,14 @@ pub fn scenario_parts() -> (
     use rins_firmware::app::scenario;
     let clock: &'static _ = Box::leak(Box::new(rins_firmware::sim::SimClock::new()));
     let truth = scenario::truth();
-    let mut imu = rins_firmware::drivers::imu::Imu::new(
-        rins_firmware::sim::imu::SimImu::new(truth.clone(), clock, &[]),
-        scenario::imu_config(),
-    );
-    imu.init(scenario::imu_config())
-        .expect("the simulated IMU initialises");
+    let imu = rins_firmware::drivers::imu::Imu::new(rins_firmware::sim::imu::SimImu::new(
+        truth.clone(),
+        clock,
+        &[],
+    ))
+    .init(scenario::imu_config())
+    .map_err(|(e, _)| e)
+    .expect("the simulated IMU initialises");
     let encoder = rins_firmware::drivers::encoder::Encoder::new(
         rins_firmware::sim::encoder::SimEncoder::new(truth, clock),
         scenario::encoder_config(),

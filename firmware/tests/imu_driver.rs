@@ -32,6 +32,21 @@ fn init_transactions(div: u8) -> Vec<Spi<u8>> {
     ]
 }
 
+/// `tx` after the init transactions (200 Hz: divider 9).
+fn with_init(tx: Vec<Spi<u8>>) -> Vec<Spi<u8>> {
+    let mut all = init_transactions(9);
+    all.extend(tx);
+    all
+}
+
+/// The driver initialised at 200 Hz (its bus must expect [`init_transactions`] first).
+fn ready<S: embedded_hal::spi::SpiDevice>(spi: S) -> Imu<S> {
+    match Imu::new(spi).init(ImuConfig { rate_hz: 200 }) {
+        Ok(imu) => imu,
+        Err((e, _)) => panic!("init: {e:?}"),
+    }
+}
+
 const DT: [i32; 3] = [1 << 20, -3, 123_456];
 const DV: [i32; 3] = [-(1 << 24), 7, 365_000_000];
 
@@ -40,8 +55,7 @@ fn init_sets_the_rate_and_a_burst_decodes_exactly() {
     let mut tx = init_transactions(9);
     tx.extend(burst(encode_burst(41, 0, DT, DV)));
     let mut spi = SpiMock::new(&tx);
-    let mut imu = Imu::new(spi.clone(), ImuConfig::default());
-    imu.init(ImuConfig { rate_hz: 200 }).unwrap();
+    let mut imu = ready(spi.clone());
     let s = imu.read_sample().unwrap();
     assert_eq!(s.seq, 41);
     assert_eq!(s.status, ImuStatus::OK);
@@ -62,15 +76,15 @@ fn a_wrong_device_and_a_bad_rate_are_refused() {
         Spi::transaction_end(),
     ];
     let mut spi = SpiMock::new(&tx);
-    let mut imu = Imu::new(spi.clone(), ImuConfig::default());
-    assert_eq!(
-        imu.init(ImuConfig { rate_hz: 300 }),
-        Err(ImuError::BadRate(300))
-    );
-    assert_eq!(
-        imu.init(ImuConfig { rate_hz: 1000 }),
-        Err(ImuError::WrongDevice(0x3C))
-    );
+    // A refused init hands the uninitialised driver back (typestate): it can be retried,
+    // and it cannot read.
+    let (e, imu) = Imu::new(spi.clone())
+        .init(ImuConfig { rate_hz: 300 })
+        .unwrap_err();
+    assert_eq!(e, ImuError::BadRate(300));
+    let (e, imu) = imu.init(ImuConfig { rate_hz: 1000 }).unwrap_err();
+    assert_eq!(e, ImuError::WrongDevice(0x3C));
+    let _bus = imu.release();
     spi.done();
 }
 
@@ -81,8 +95,8 @@ fn crc_error_then_the_next_sample_is_read_and_shows_the_gap() {
     let mut tx = burst(encode_burst(0, 0, DT, DV));
     tx.extend(burst(bad));
     tx.extend(burst(encode_burst(2, 0, DT, DV)));
-    let mut spi = SpiMock::new(&tx);
-    let mut imu = Imu::new(spi.clone(), ImuConfig::default());
+    let mut spi = SpiMock::new(&with_init(tx));
+    let mut imu = ready(spi.clone());
     assert_eq!(imu.read_burst().unwrap().seq, 0);
     match imu.read_burst() {
         Err(ImuError::Crc { received, computed }) => assert_ne!(received, computed),
@@ -97,8 +111,8 @@ fn a_status_fault_is_its_own_error_and_the_counter_moves_on() {
     let mut tx = burst(encode_burst(10, regs::status::GYRO_FAULT, DT, DV));
     tx.extend(burst(encode_burst(11, regs::status::BIST_FAILED, DT, DV)));
     tx.extend(burst(encode_burst(12, 0, DT, DV)));
-    let mut spi = SpiMock::new(&tx);
-    let mut imu = Imu::new(spi.clone(), ImuConfig::default());
+    let mut spi = SpiMock::new(&with_init(tx));
+    let mut imu = ready(spi.clone());
     assert_eq!(
         imu.read_burst(),
         Err(ImuError::DeviceFault(ImuStatus(regs::status::GYRO_FAULT)))
@@ -114,8 +128,9 @@ fn a_status_fault_is_its_own_error_and_the_counter_moves_on() {
 #[test]
 fn an_spi_error_is_its_own_error_and_the_next_read_works() {
     let tx = burst(encode_burst(5, 0, DT, DV));
-    let mut spi = SpiMock::new(&tx);
-    let mut imu = Imu::new(Flaky::new(spi.clone(), &[0]), ImuConfig::default());
+    let mut spi = SpiMock::new(&with_init(tx));
+    // Transactions 0–2 are the init; 3 is the first burst read.
+    let mut imu = ready(Flaky::new(spi.clone(), &[3]));
     assert_eq!(imu.read_burst(), Err(ImuError::Spi(ErrorKind::ModeFault)));
     assert_eq!(imu.read_burst().unwrap().seq, 5);
     spi.done();
@@ -127,8 +142,8 @@ fn the_16_bit_counter_extends_across_its_wrap() {
     for raw in [65_534u16, 65_535, 0, 1] {
         tx.extend(burst(encode_burst(raw, 0, DT, DV)));
     }
-    let mut spi = SpiMock::new(&tx);
-    let mut imu = Imu::new(spi.clone(), ImuConfig::default());
+    let mut spi = SpiMock::new(&with_init(tx));
+    let mut imu = ready(spi.clone());
     let seqs: Vec<u32> = (0..4).map(|_| imu.read_burst().unwrap().seq).collect();
     assert_eq!(seqs, [65_534, 65_535, 65_536, 65_537]);
     spi.done();
@@ -149,8 +164,8 @@ fn a_restarted_part_counter_is_rejoined_by_the_loop_with_no_time_lost() {
     for raw in &raws {
         tx.extend(burst(encode_burst(*raw, 0, [1000, -3, 12], [5, 7, 9_000])));
     }
-    let mut spi = SpiMock::new(&tx);
-    let mut imu = Imu::new(spi.clone(), ImuConfig::default());
+    let mut spi = SpiMock::new(&with_init(tx));
+    let mut imu = ready(spi.clone());
     let init = InitialState {
         lat_rad: 0.7,
         ..InitialState::default()
@@ -179,4 +194,48 @@ fn a_restarted_part_counter_is_rejoined_by_the_loop_with_no_time_lost() {
         "{}",
         ins.time_s()
     );
+}
+
+#[test]
+fn the_rate_register_follows_its_table() {
+    // (rate Hz, the ODR_DIV written: BASE_RATE_HZ / rate − 1, or the refusal). 2 kHz base:
+    // the rate must divide it and the divider must fit 8 bits.
+    let table: [(u32, Result<u8, ImuError<ErrorKind>>); 12] = [
+        (2000, Ok(0)),
+        (1000, Ok(1)),
+        (400, Ok(4)),
+        (250, Ok(7)),
+        (200, Ok(9)),
+        (100, Ok(19)),
+        (10, Ok(199)),
+        (8, Ok(249)),
+        (5, Err(ImuError::BadRate(5))),
+        (300, Err(ImuError::BadRate(300))),
+        (0, Err(ImuError::BadRate(0))),
+        (4000, Err(ImuError::BadRate(4000))),
+    ];
+    for (rate, want) in table {
+        let tx = match want {
+            Ok(div) => init_transactions(div),
+            // A divider that does not fit is found after WHO_AM_I; a rate that does not
+            // divide, before any transaction.
+            Err(_) if rate != 0 && rate <= regs::BASE_RATE_HZ && regs::BASE_RATE_HZ % rate == 0 => {
+                init_transactions(0).into_iter().take(4).collect()
+            }
+            Err(_) => Vec::new(),
+        };
+        let mut spi = SpiMock::new(&tx);
+        match (
+            Imu::new(spi.clone()).init(ImuConfig { rate_hz: rate }),
+            want,
+        ) {
+            (Ok(imu), Ok(_)) => assert_eq!(imu.dt_s(), 1.0 / f64::from(rate), "{rate} Hz"),
+            (Err((e, _)), Err(w)) => assert_eq!(e, w, "{rate} Hz"),
+            (got, w) => panic!(
+                "{rate} Hz: got {:?}, want {w:?}",
+                got.map(|_| ()).map_err(|e| e.0)
+            ),
+        }
+        spi.done();
+    }
 }

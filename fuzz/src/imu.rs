@@ -102,8 +102,6 @@ pub fn check(data: &[u8]) -> Counts {
     let spi = Answer::default();
     let bus = spi.0.clone();
     bus.borrow_mut().answer = vec![head[2]];
-    let mut imu = Imu::new(spi, ImuConfig { rate_hz: rate });
-    let dt = 1.0 / f64::from(rate.max(1));
     // init: the rate must divide the base rate (checked first), the part must answer
     // WHO_AM_I, and the divider must fit its 8 bits (so 1, 2, 4 and 5 Hz are refused,
     // after the WHO_AM_I read, although `ImuConfig` documents 1 … 2000).
@@ -111,15 +109,12 @@ pub fn check(data: &[u8]) -> Counts {
     let div = divides
         .then(|| u8::try_from(regs::BASE_RATE_HZ / rate - 1).ok())
         .flatten();
-    let init = imu.init(ImuConfig { rate_hz: rate });
-    match div {
-        _ if !divides => assert_eq!(init, Err(ImuError::BadRate(rate))),
-        _ if head[2] != regs::WHO_AM_I_VALUE => {
-            assert_eq!(init, Err(ImuError::WrongDevice(head[2])));
-        }
-        None => assert_eq!(init, Err(ImuError::BadRate(rate))),
-        Some(d) => {
-            assert_eq!(init, Ok(()));
+    let (mut imu, dt) = match Imu::new(spi).init(ImuConfig { rate_hz: rate }) {
+        Ok(imu) => {
+            let d = match div {
+                Some(d) if head[2] == regs::WHO_AM_I_VALUE => d,
+                _ => panic!("init accepted {rate} Hz with WHO_AM_I {:#04x}", head[2]),
+            };
             counts.init_ok = true;
             let want = [
                 vec![regs::READ | regs::WHO_AM_I],
@@ -127,8 +122,26 @@ pub fn check(data: &[u8]) -> Counts {
                 vec![regs::CTRL, regs::CTRL_DRDY_EN],
             ];
             assert_eq!(bus.borrow().written, want);
+            (imu, 1.0 / f64::from(rate))
         }
-    }
+        Err((e, uninit)) => {
+            let want = if !divides {
+                ImuError::BadRate(rate)
+            } else if head[2] != regs::WHO_AM_I_VALUE {
+                ImuError::WrongDevice(head[2])
+            } else {
+                ImuError::BadRate(rate)
+            };
+            assert_eq!(e, want);
+            // The refused driver comes back uninitialised (it cannot read: typestate).
+            // Initialised again at 200 Hz with a part that answers, it decodes the rest.
+            bus.borrow_mut().answer = vec![regs::WHO_AM_I_VALUE];
+            match uninit.init(ImuConfig { rate_hz: 200 }) {
+                Ok(imu) => (imu, 1.0 / 200.0),
+                Err((e, _)) => panic!("the retry at 200 Hz was refused: {e:?}"),
+            }
+        }
+    };
     assert_eq!(imu.dt_s(), dt);
     // The model of the 32-bit sample counter: the first valid frame's raw value, then +
     // the wrapping 16-bit step per valid frame (faulty ones included) while the step is

@@ -96,8 +96,7 @@ fn run_plant(
         if let Some(r) = rem {
             sim.restore_remainders(r);
         }
-        let mut imu = Imu::new(sim, scenario::imu_config());
-        imu.init(scenario::imu_config()).ok().map(|()| imu)
+        Imu::new(sim).init(scenario::imu_config()).ok()
     };
     let mut imu = new_imu(None)?;
     let mut encoder = Encoder::new(new_encoder(&clock), scenario::encoder_config());

@@ -172,10 +172,11 @@ mod bench {
         report("instructions_per_systick_x1000", per_unit_x1000);
 
         // Representative samples: the scenario's IMU through its driver.
-        let mut imu = Imu::new(
-            SimImu::new(scenario::truth(), &CLOCK, &[]),
-            scenario::imu_config(),
-        );
+        let Ok(mut imu) =
+            Imu::new(SimImu::new(scenario::truth(), &CLOCK, &[])).init(scenario::imu_config())
+        else {
+            fail("imu_init", 0)
+        };
         let mut pair = [ImuSample {
             dtheta_rad: [0.0; 3],
             dvel_m_per_s: [0.0; 3],

@@ -2,7 +2,8 @@
 
 pub mod regs;
 
-use embedded_hal::spi::{Operation, SpiDevice};
+use core::marker::PhantomData;
+use embedded_hal::spi::{ErrorType as SpiErrorType, Operation, SpiDevice};
 use rins_core::sensors::{ImuSample, ImuSensor, ImuStatus};
 
 use super::CRC16;
@@ -97,12 +98,28 @@ impl SeqExtender {
     }
 }
 
-/// The RN-IMU driver.
+/// The driver's state before [`Imu::init`]: only `init` and `release` exist.
 #[derive(Debug)]
-pub struct Imu<SPI> {
+pub struct Uninit;
+/// The driver's state after a successful [`Imu::init`]: the part is checked and configured,
+/// and samples can be read.
+#[derive(Debug)]
+pub struct Ready;
+
+/// What [`Imu::init`] gives: the ready driver, or the error and the driver back, still
+/// uninitialised.
+pub type InitResult<SPI> =
+    Result<Imu<SPI, Ready>, (ImuError<<SPI as SpiErrorType>::Error>, Imu<SPI, Uninit>)>;
+
+/// The RN-IMU driver, in its typestate: `Imu<SPI, Uninit>` from [`Imu::new`], and
+/// `Imu<SPI>` (= `Imu<SPI, Ready>`) from [`Imu::init`], the only way to one that reads. The
+/// configuration is given once, to `init`.
+#[derive(Debug)]
+pub struct Imu<SPI, STATE = Ready> {
     spi: SPI,
     dt_s: f64,
     seq: SeqExtender,
+    _state: PhantomData<STATE>,
 }
 
 fn be_u16(b: &[u8; regs::BURST_LEN], at: usize) -> u16 {
@@ -123,18 +140,39 @@ fn be_i32x3(b: &[u8; regs::BURST_LEN], at: usize, lsb: f64) -> [f64; 3] {
     out
 }
 
-impl<SPI: SpiDevice> Imu<SPI> {
-    /// Takes the bus; call [`Imu::init`] before reading.
-    pub fn new(spi: SPI, cfg: ImuConfig) -> Self {
+impl<SPI: SpiDevice> Imu<SPI, Uninit> {
+    /// Takes the bus; [`Imu::init`] makes it a driver that reads.
+    pub fn new(spi: SPI) -> Self {
         Self {
             spi,
-            dt_s: 1.0 / f64::from(cfg.rate_hz.max(1)),
+            dt_s: 0.0,
             seq: SeqExtender::default(),
+            _state: PhantomData,
         }
     }
 
-    /// Checks WHO_AM_I, sets the output rate and enables the data-ready line.
-    pub fn init(&mut self, cfg: ImuConfig) -> Result<(), ImuError<SPI::Error>> {
+    /// Checks WHO_AM_I, sets the output rate and enables the data-ready line: the ready
+    /// driver, or the error with the uninitialised driver back (to retry or release).
+    #[allow(clippy::result_large_err)]
+    pub fn init(mut self, cfg: ImuConfig) -> InitResult<SPI> {
+        match self.configure(cfg) {
+            Ok(dt_s) => Ok(Imu {
+                spi: self.spi,
+                dt_s,
+                seq: self.seq,
+                _state: PhantomData,
+            }),
+            Err(e) => Err((e, self)),
+        }
+    }
+
+    /// Hands the bus back.
+    pub fn release(self) -> SPI {
+        self.spi
+    }
+
+    /// The set-up transactions; the sample period (s) on success.
+    fn configure(&mut self, cfg: ImuConfig) -> Result<f64, ImuError<SPI::Error>> {
         let r = cfg.rate_hz;
         if r == 0 || r > regs::BASE_RATE_HZ || regs::BASE_RATE_HZ % r != 0 {
             return Err(ImuError::BadRate(r));
@@ -156,10 +194,11 @@ impl<SPI: SpiDevice> Imu<SPI> {
         self.spi
             .write(&[regs::CTRL, regs::CTRL_DRDY_EN])
             .map_err(ImuError::Spi)?;
-        self.dt_s = 1.0 / f64::from(r);
-        Ok(())
+        Ok(1.0 / f64::from(r))
     }
+}
 
+impl<SPI: SpiDevice> Imu<SPI, Ready> {
     /// One burst read: the sample, or the reason it is unusable.
     pub fn read_burst(&mut self) -> Result<ImuSample, ImuError<SPI::Error>> {
         let mut b = [0u8; regs::BURST_LEN];
