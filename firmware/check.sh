@@ -74,18 +74,18 @@ grep -qx 'RINS-CHECK pass' "$OUT/qemu-corrupt.log"
 
 echo "== QEMU watchdog reset (RINS_RESET_TEST=watchdog: the IMU task hangs at 500.5 s)"
 # No reset is requested: the hung IMU task starves the others, nobody feeds the CMSDK
-# watchdog (app::liveness), and it resets the board 2 x 1.5 s after its last feed. The warm
-# boot resumes from the checkpoint, holds through the 2.8 s gap (on the clock, not bridged)
-# and passes the same self-check as the default run.
+# watchdog (app::liveness), its NMI comes 2.5 s after its last feed and its reset 2.5 s
+# later. The warm boot resumes from the checkpoint, holds through the 4.8 s gap (on the
+# clock, not bridged) and passes the same self-check as the default run.
 RINS_RESET_TEST=watchdog cargo build --release --bin rins-firmware --target-dir target/reset-watchdog
 RINS_TELEMETRY_OUT="$OUT/telemetry-watchdog.bin" \
   scripts/qemu-run.sh target/reset-watchdog/thumbv7em-none-eabihf/release/rins-firmware \
   >/dev/null 2>"$OUT/qemu-watchdog.log" || {
   rc=$?; cat "$OUT/qemu-watchdog.log"; echo "the watchdog run failed (exit $rc)"; exit 1; }
 grep -E '^RINS-(HANG|BOOT|WARM|ERRORS|CHECK)' "$OUT/qemu-watchdog.log"
-grep -qx 'RINS-HANG sample=100100 the IMU task stops; watchdog reset due in 503 samples' \
+grep -qx 'RINS-HANG sample=100100 the IMU task stops; watchdog reset due in 903 samples' \
   "$OUT/qemu-watchdog.log"
-grep -qx 'RINS-BOOT warm resumed_seq=501 checkpoint_sample=100050 plant_sample=100613' \
+grep -qx 'RINS-BOOT warm resumed_seq=501 checkpoint_sample=100050 plant_sample=101013' \
   "$OUT/qemu-watchdog.log" || { echo "the watchdog reset did not resume from the checkpoint"; exit 1; }
 grep -qx 'RINS-CHECK pass' "$OUT/qemu-watchdog.log"
 

@@ -3,8 +3,10 @@
 
     scripts/panic-check.py ELF [ELF ...]
 
-Every call and address reference in `.text` is read from the relocations that the firmware's
-build keeps in the ELF (`--emit-relocs`, build.rs), and charged to the function that holds it.
+Every call and address reference is read from the relocations that the firmware's build
+keeps in the ELF (`--emit-relocs`, build.rs): those in `.text` are charged to the function
+that holds them, those in data sections (vtables) to the section. A reference through a
+section symbol, whose target this script cannot decode, fails the image.
 The image fails when
   - a function outside core's panic machinery refers to a panicking function (core::panicking,
     `Option`/`Result` unwrap and expect failures, slice and str index failures, RefCell borrow
@@ -33,7 +35,7 @@ FLOAT_FORMATTING = re.compile(
 # (caller, callee, reason): regular expressions on demangled names, hashes removed.
 ALLOWED = [
     (
-        r".*",
+        r"^(UART4|UART5|UART4RX|UART4TX)$|::app::[A-Za-z0-9_]+::_\{\{closure\}\}$",
         r"^core::panicking::panic_const::panic_const_async_fn_resumed$",
         "an RTIC software task is an async fn; the compiler makes polling it again after it "
         "returned panic. RTIC's executor never polls a finished task (rtic/src/export/"
@@ -88,19 +90,24 @@ def check(elf):
             functions.append((start, start + int(parts[1], 16), parts[3]))
     functions.sort()
     starts = [f[0] for f in functions]
-    relocs = []  # (offset, target mangled)
+    relocs = []  # (section, offset, target mangled)
     section = None
     for line in run("llvm-readelf", "-r", "-W", elf).splitlines():
         if line.startswith("Relocation section"):
             section = line.split("'")[1]
             continue
         parts = line.split()
-        if section == ".rel.text" and len(parts) >= 5 and parts[2].startswith("R_ARM_"):
-            relocs.append((int(parts[0], 16), parts[4]))
+        if (
+            section
+            and not section.startswith(".rel.debug")
+            and len(parts) >= 5
+            and parts[2].startswith("R_ARM_")
+        ):
+            relocs.append((section, int(parts[0], 16), parts[4]))
     if not relocs:
         print(f"{elf}: no relocations (build without --emit-relocs?)")
         return False
-    names = demangle(sorted({n for _, n in relocs} | {f[2] for f in functions}))
+    names = demangle(sorted({n for _, _, n in relocs} | {f[2] for f in functions}))
     ok = True
     floats = sorted({names[f[2]] for f in functions if FLOAT_FORMATTING.search(names[f[2]])})
     if floats:
@@ -109,9 +116,21 @@ def check(elf):
         for n in floats[:5]:
             print(f"    {n}")
     edges = {}
-    for off, target in relocs:
+    for section, off, target in relocs:
+        if target.startswith(".text"):
+            # A reference through the section symbol: its target is in the instruction's
+            # addend, which this script does not decode. None is emitted today; refuse to
+            # pass an image it cannot read.
+            ok = False
+            print(f"{elf}: UNRESOLVED reference at {off:#x} through section symbol {target}")
+            continue
         callee = names.get(target, target)
         if not PANICKING.search(callee):
+            continue
+        if section != ".rel.text":
+            # A panicking function's address stored in data (a vtable, a table of handlers).
+            key = (f"data in {section[4:]}", callee)
+            edges[key] = edges.get(key, 0) + 1
             continue
         i = bisect.bisect_right(starts, off) - 1
         caller = "?"

@@ -38,8 +38,10 @@ mod app {
 
     type Drive = StepDir<Pin, Pin, Pin, Tim2Step>;
 
-    /// The IWDG's timeout (ms): twice the feed interval.
-    const WATCHDOG_MS: u32 = 2_000;
+    /// The IWDG's timeout (ms): four feed intervals at the nominal LSI, 3.8 at its fastest
+    /// (34 kHz), so a late or dropped telemetry frame, and the first feed about a second
+    /// after start, stay well inside it.
+    const WATCHDOG_MS: u32 = 4_000;
 
     #[shared]
     struct Shared {
@@ -90,7 +92,7 @@ mod app {
                 Err(_) => panic!("CONTROL_RATE_HZ: the 16-bit TIM6 at 1 MHz cannot tick at it"),
             };
         tick.start(TICK);
-        // The watchdog last, once every task can run: 2 s, against a feed about once a
+        // The watchdog last, once every task can run: 4 s, against a feed about once a
         // second (the telemetry task's rate, `app::liveness`).
         let mut watchdog = b.watchdog;
         if let Err(e) = watchdog.start(WATCHDOG_MS) {

@@ -95,9 +95,12 @@ mod app {
     /// The boot window: at most this many TIMER1 periods of 100 µs (5 s) listening to the
     /// uplink; it closes at once when a `SetPosition` arrives.
     const BOOT_UPLINK_WAKES: u32 = 25_000;
-    /// The watchdog's half-period (25 MHz ticks, 1.5 s): fed about once a second (the
-    /// telemetry task's rate, `app::liveness`), it resets 3 s after the last feed.
-    const WATCHDOG_LOAD_TICKS: u32 = SYSCLK_HZ / 2 * 3;
+    /// The watchdog's half-period (25 MHz ticks, 2.5 s). Its first expiry is the deadline:
+    /// it raises NMI, whose handler (cortex-m-rt's default) spins, so no feed can come after
+    /// it and the reset follows at the second expiry, 5 s after the last feed. Fed about once
+    /// a second (the telemetry task's rate, `app::liveness`), it tolerates one late or
+    /// dropped telemetry frame.
+    const WATCHDOG_LOAD_TICKS: u32 = SYSCLK_HZ / 2 * 5;
 
     #[shared]
     struct Shared {

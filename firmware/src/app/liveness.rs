@@ -48,7 +48,7 @@ impl Liveness {
             .is_ok()
     }
 
-    /// The tasks not seen since the last feed (bits of [`Task`]), for the report.
+    /// The tasks not seen since the last feed (bits of [`Task`]), for diagnostics.
     pub fn missing(&self) -> u8 {
         ALL & !self.seen.load(Ordering::Acquire)
     }

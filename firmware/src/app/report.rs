@@ -125,7 +125,9 @@ pub const SIG: u8 = 6;
 /// f64 stops holding every integer, divided by nothing.
 const FIXED_MAX: f64 = 9_007_199_254_740_992.0;
 
-/// An f64 with `digits` (≤ 15) after the point, rounded half away from zero: `-12.500`.
+/// An f64 with `digits` (≤ 15) after the point, rounded half away from zero: `-12.500`. A
+/// value that rounds to zero is written without its sign (`0.000` for −0.0004), unlike
+/// std's `-0.000`.
 /// Non-finite values are `NaN`, `inf` and `-inf`; a magnitude whose scaled value passes 2⁵³
 /// falls back to [`Sci`]. Integer arithmetic only (see the module doc).
 #[derive(Clone, Copy, Debug)]
@@ -189,8 +191,19 @@ impl fmt::Display for Sci {
         let top = pow10(sig);
         let mut exp = libm::floor(libm::log10(a)) as i32;
         // Mantissa digits m with 10^(sig−1) ≤ m < 10^sig: m = round(a·10^(sig−1−exp)).
-        let mantissa =
-            |exp: i32| libm::round(a * libm::pow(10.0, f64::from(i32::from(sig) - 1 - exp)));
+        // a·10^p in two steps where 10^p alone would overflow (|v| below ~1e-292, and the
+        // subnormals) or underflow.
+        let mantissa = |exp: i32| {
+            let p = i32::from(sig) - 1 - exp;
+            let scaled = if p > 300 {
+                a * 1e300 * libm::pow(10.0, f64::from(p - 300))
+            } else if p < -300 {
+                a * 1e-300 * libm::pow(10.0, f64::from(p + 300))
+            } else {
+                a * libm::pow(10.0, f64::from(p))
+            };
+            libm::round(scaled)
+        };
         let mut m = mantissa(exp);
         if m >= top as f64 {
             exp += 1;

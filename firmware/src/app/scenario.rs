@@ -91,8 +91,8 @@ pub enum ResetTest {
     Corrupt,
     /// `watchdog`: at [`RESET_AT_SAMPLE`] the IMU task hangs (a stuck task, no reset
     /// requested). The other tasks starve, nobody feeds the watchdog, and it resets the
-    /// board; the checkpoint is then seconds old, beyond the bridge, and the controller
-    /// aligns again.
+    /// board. The checkpoint is then seconds old: beyond the bridge but within
+    /// `app::nav::MAX_RESUME_GAP_SAMPLES`, so navigation resumes and holds through the gap.
     Watchdog,
 }
 

@@ -210,8 +210,11 @@ impl embedded_io::ErrorType for Uart {
     type Error = Timeout;
 }
 
-/// Polls of the TX-full flag before [`Timeout`] (QEMU's UART never holds it long).
-pub const UART_POLLS: u32 = 100_000;
+/// Polls of the TX-full flag before [`Timeout`]. QEMU's UART holds it while its host
+/// backend (a file, or the live monitor's TCP socket) takes the byte, which is host time;
+/// under `-icount` the polls run in virtual time, so the bound is wide: 25 million polls,
+/// about a tenth of a second of virtual time, and far longer on the host.
+pub const UART_POLLS: u32 = 25_000_000;
 
 impl embedded_io::Write for Uart {
     /// Each byte waits for room at most [`UART_POLLS`] polls (STATE bit 0, TX buffer full).

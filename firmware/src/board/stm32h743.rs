@@ -29,6 +29,9 @@ pub const SPI_POLLS: u32 = 10_000;
 /// Polls of a USART flag before [`Timeout`]: one byte takes 11 µs at 921,600 Bd; 100,000
 /// polls are ≥ 25 byte times.
 pub const UART_POLLS: u32 = 100_000;
+/// Polls of the IWDG's update flags before [`Timeout`]: an update takes a few LSI periods
+/// (some 100 µs); 100,000 polls of a 64 MHz core are several times that.
+pub const IWDG_POLLS: u32 = 100_000;
 
 /// Bus and timer clock (Hz): HSI at reset.
 pub const CLOCK_HZ: u32 = 64_000_000;
@@ -151,6 +154,17 @@ impl SpiDev {
         Ok(Reg8(self.base + 0x30).read())
     }
 
+    /// After a timeout: a late byte may sit in the RX FIFO (shifting every later frame by
+    /// one) and an overrun or suspend may be latched. Disabling the SPI flushes the FIFOs
+    /// (RM0433 §50.4.14); the flags are cleared through IFCR, and the endless transfer is
+    /// started again.
+    fn recover(&mut self) {
+        Reg(self.base).modify(|v| v & !1); // SPE off
+        Reg(self.base + 0x18).write(0xFF8); // IFCR: clear EOT … SUSP
+        Reg(self.base).modify(|v| v | 1); // SPE
+        Reg(self.base).modify(|v| v | (1 << 9)); // CSTART
+    }
+
     /// The operations of one transaction, stopping at the first timeout.
     fn run(&mut self, ops: &mut [Operation<'_, u8>]) -> Result<(), Timeout> {
         for op in ops.iter_mut() {
@@ -214,6 +228,9 @@ impl SpiDevice for SpiDev {
         let _ = self.cs.set_low();
         let result = self.run(ops);
         let _ = self.cs.set_high();
+        if result.is_err() {
+            self.recover();
+        }
         result
     }
 }
@@ -336,7 +353,7 @@ impl Iwdg {
 
     /// Starts it with a timeout of `ms` (2 … 8,190 ms at /64, rounded down to 2 ms). The
     /// prescaler and reload registers are written through their update flags, each waited
-    /// for at most [`UART_POLLS`] polls.
+    /// for at most [`IWDG_POLLS`] polls.
     pub fn start(&mut self, ms: u32) -> Result<(), Timeout> {
         // Not `clamp`: its bounds assert would stay linked (scripts/panic-check.py).
         let reload = match ms / 2 {
@@ -348,7 +365,7 @@ impl Iwdg {
         Reg(IWDG1).write(0x5555); // PR and RLR writable
         Reg(IWDG1 + 0x04).write(Self::PR_DIV64);
         Reg(IWDG1 + 0x08).write(reload);
-        wait::until(UART_POLLS, "IWDG SR (PVU, RVU)", || {
+        wait::until(IWDG_POLLS, "IWDG SR (PVU, RVU)", || {
             Reg(IWDG1 + 0x0C).read() & 0b11 == 0
         })?;
         self.feed();

@@ -163,7 +163,10 @@ impl SpiDevice for SimImu<'_> {
                         let f = self.next_frame();
                         if hung {
                             // The receive flag of a hung bus: it never comes.
-                            wait::until(SIM_SPI_POLLS, "SIM SPI RXP", || false)?;
+                            // black_box: the polls run as they would on a real flag.
+                            wait::until(SIM_SPI_POLLS, "SIM SPI RXP", || {
+                                core::hint::black_box(false)
+                            })?;
                         }
                         for (d, s) in buf.iter_mut().zip(f.iter()) {
                             *d = *s;

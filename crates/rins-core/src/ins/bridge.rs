@@ -138,8 +138,6 @@ impl Noise {
     }
 }
 
-/// The 1-component fit of the least expected error (bias by the change to one more term, the
-/// last extrapolated; noise `σ·gain`), and its gain on the gap's integral over [0, m].
 /// The first `N` items of `items`. heapless's `collect` panics past its capacity (and links
 /// that panic into the target image even where, as here, the count cannot exceed it).
 fn bounded<T, const N: usize>(items: impl Iterator<Item = T>) -> heapless::Vec<T, N> {
@@ -150,6 +148,8 @@ fn bounded<T, const N: usize>(items: impl Iterator<Item = T>) -> heapless::Vec<T
     v
 }
 
+/// The 1-component fit of the least expected error (bias by the change to one more term, the
+/// last extrapolated; noise `σ·gain`), and its gain on the gap's integral over [0, m].
 fn select_1(
     cons: &[Constraint<1>],
     centre: f64,
