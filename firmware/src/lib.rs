@@ -32,6 +32,7 @@
 
 pub mod app;
 pub mod drivers;
+#[cfg(feature = "plant")]
 pub mod sim;
 
 #[cfg(target_os = "none")]

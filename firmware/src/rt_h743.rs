@@ -1,6 +1,7 @@
 //! The RTIC application on the hypothetical STM32H743 board: the same tasks as on QEMU, with
-//! the real drivers on the board's buses. Initial state and schedule are the scenario's until
-//! an alignment step exists (not part of this issue).
+//! the real drivers on the board's buses. It boots from `app::config` (the site, the rates,
+//! the schedule) and aligns itself; the QEMU plant, scenario and self-check are not even
+//! compiled for it (they are under the `qemu` feature).
 //!
 //! | task | bound to | priority | rate |
 //! |---|---|---|---|
@@ -24,7 +25,7 @@ static LIVENESS: rins_firmware::app::liveness::Liveness =
 mod app {
     use super::LIVENESS;
     use rins_firmware::app::liveness::Task;
-    use rins_firmware::app::{control as table, downlink, nav::NavLoop, scenario};
+    use rins_firmware::app::{config, control as table, downlink, nav::NavLoop};
     use rins_firmware::board::stm32h743::{
         Board, DataReady, Iwdg, Pin, SpiDev, Tim2Step, Tim6, Usart3,
     };
@@ -68,12 +69,12 @@ mod app {
         // The navigator is told the position (the configuration), never the attitude.
         let (Some(b), Ok((nav, stage)), Some(ctl)) = (
             Board::take(921_600),
-            NavLoop::new(scenario::navigator_config()),
-            scenario::controller(),
+            NavLoop::new(config::navigator_config()),
+            config::controller(),
         ) else {
             halt("board or configuration refused");
         };
-        let imu = match Imu::new(b.imu_spi).init(scenario::imu_config()) {
+        let imu = match Imu::new(b.imu_spi).init(config::imu_config()) {
             Ok(imu) => imu,
             Err((e, _)) => {
                 defmt::error!("IMU init: {}", e);
@@ -86,7 +87,7 @@ mod app {
         const TICK: rins_firmware::drivers::tick::TickRate =
             match rins_firmware::drivers::tick::TickRate::new(
                 rins_firmware::board::stm32h743::Tim6::COUNT_HZ,
-                scenario::CONTROL_RATE_HZ,
+                config::CONTROL_RATE_HZ,
             ) {
                 Ok(r) => r,
                 Err(_) => panic!("CONTROL_RATE_HZ: the 16-bit TIM6 at 1 MHz cannot tick at it"),
@@ -101,11 +102,11 @@ mod app {
         }
         defmt::info!(
             "rins-firmware on STM32H743: IMU {=u32} Hz",
-            scenario::IMU_RATE_HZ
+            config::IMU_RATE_HZ
         );
         (
             Shared {
-                encoder: Encoder::new(b.encoder_spi, scenario::encoder_config()),
+                encoder: Encoder::new(b.encoder_spi, config::encoder_config()),
                 health: StatusReport {
                     table_mode: Some(TableMode::Running),
                     ..StatusReport::default()
@@ -170,7 +171,7 @@ mod app {
             }
             nav.counters().into_report(*h)
         });
-        if *sample % scenario::TELEMETRY_EVERY_SAMPLES == 0
+        if *sample % config::TELEMETRY_EVERY_SAMPLES == 0
             && telemetry::spawn(*sample, nav.solution(), report, nav.alignment_report()).is_err()
         {
             health.lock(|h| h.telemetry_dropped = h.telemetry_dropped.saturating_add(1));

@@ -4,13 +4,18 @@
 //! target's numbers bit for bit.
 
 pub mod checkpoint;
+pub mod config;
 pub mod control;
 pub mod downlink;
 pub mod liveness;
 pub mod nav;
+#[cfg(feature = "plant")]
 pub mod replay;
+#[cfg(feature = "plant")]
 pub mod report;
+#[cfg(feature = "plant")]
 pub mod scenario;
+#[cfg(feature = "plant")]
 pub mod selfcheck;
 pub mod uplink;
 pub mod warm;

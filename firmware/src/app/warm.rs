@@ -17,8 +17,8 @@ use rins_telemetry::StatusReport;
 use serde::{Deserialize, Serialize};
 
 use super::checkpoint::{fingerprint_of, CheckpointError, Refusal, Slots};
+use super::config::IMU_RATE_HZ;
 use super::nav::NavLoop;
-use super::scenario::IMU_RATE_HZ;
 use super::uplink::UplinkRxCounters;
 
 /// Samples between checkpoints: one second.
