@@ -214,6 +214,13 @@ fn non_finite_or_out_of_range_input_is_typed_and_changes_nothing() {
             "start {start}"
         );
     }
+    // The last block that fits, states 12..15 (the accelerometer biases), is taken.
+    let mut last = f.clone();
+    assert!(
+        last.update_block::<3>(12, rins_core::Vec3::zeros(), Vec3::new(1.0, 1.0, 1.0))
+            .is_ok(),
+        "the block ending at the 15th state was refused"
+    );
     let mut p = *f.covariance();
     p[(0, 1)] += 1.0;
     assert_eq!(
@@ -331,5 +338,49 @@ fn configuration_errors_name_the_field() {
             .err()
             .map(|e| e.field),
         Some(FilterConfigField::Latitude)
+    );
+}
+
+#[test]
+fn two_updates_in_turn_equal_one_of_their_mean() {
+    // Two independent measurements z1, z2 of the velocity block (states 3..6, H = I), each
+    // of variance r, carry the same information as one of their mean with variance r/2:
+    // the linear-Gaussian update is the same done in turn or at once (the second's
+    // innovation is taken against the state the first left). Round-off only: 1e-12
+    // relative; a second innovation taken against the wrong states or without x would
+    // differ by the first update's correction itself.
+    let mut seq = filter();
+    seq.propagate(&step()).unwrap();
+    let mut batch = seq.clone();
+    let (z1, z2) = (
+        Vec3::new(0.003, -0.002, 0.001),
+        Vec3::new(0.001, 0.002, -0.003),
+    );
+    let r = 1e-4;
+    for z in [z1, z2] {
+        let u = seq.update_block::<3>(3, z, Vec3::new(r, r, r)).unwrap();
+        assert!(matches!(u, Update::Accepted { .. }), "{u:?}");
+    }
+    let h = r / 2.0;
+    let u = batch
+        .update_block::<3>(3, (z1 + z2) / 2.0, Vec3::new(h, h, h))
+        .unwrap();
+    assert!(matches!(u, Update::Accepted { .. }), "{u:?}");
+    let (xs, xb) = (seq.state(), batch.state());
+    let scale = xb.norm();
+    assert!(scale > 1e-6, "the updates moved nothing: {xb:?}");
+    assert!((xs - xb).norm() <= 1e-12 * scale, "{xs:?} vs {xb:?}");
+    let (ps, pb) = (seq.covariance(), batch.covariance());
+    assert!(
+        (ps - pb).norm() <= 1e-12 * pb.norm(),
+        "P differs by {}",
+        (ps - pb).norm()
+    );
+    // And a zero variance is refused, not divided by.
+    assert_eq!(
+        seq.update_block::<3>(3, z1, Vec3::new(r, 0.0, r)),
+        Err(FilterError::OutOfRange {
+            field: FilterField::Sigma
+        })
     );
 }

@@ -165,11 +165,14 @@ fn a_lost_span_reports_the_rotation_the_hold_left_out() {
 fn a_quantised_encoder_costs_its_resolution_not_more() {
     // A 24-bit encoder (3.7e-7 rad a count), declared in the configuration, on a static body
     // on the turning table: the table's turn over a gap is a difference of two readings, so
-    // its error (σ ≈ LSB/√6 = 1.5e-7 rad, about U) is in any gap that uses the encoder, the
-    // hold's included. The bridge sees no body rotation about U above that noise and holds
-    // it (docs/physics.md §4.10). Measured 7.5e-8 rad for 10 samples and 4.5e-7 rad for 50,
-    // with σ reported 9.7e-7 and 4.6e-6 (conservative). Bound 1e-6 rad, and σ above the error.
-    // Undeclared, the fit took the encoder's noise for motion: 1.6e-4 and 5e-2 rad.
+    // its error (σ ≈ LSB/√6 = 1.5e-7 rad, about U) is in any gap that takes the turn from the
+    // encoder. The bridge sees no body rotation about U above that noise and holds it, and
+    // where the gyro's own fit of the whole U rotation agrees with the encoder's turn within
+    // that noise it takes the gyro's (docs/physics.md §4.10): measured 1.6e-13 rad for 10
+    // samples and 6.7e-12 rad for 50, σ reported 1.0e-6 and 5.0e-6 (conservative). Without
+    // the gyro's total (the encoder's turn) it is 5.3e-8 and 1.5e-7 rad; undeclared, the fit
+    // took the encoder's noise for motion: 1.6e-4 and 5e-2 rad. Bound 1e-9 rad, between the
+    // two, and σ above the error.
     let still = Truth {
         pitch: Angle::fixed(0.0),
         roll: Angle::fixed(0.0),
@@ -208,7 +211,7 @@ fn a_quantised_encoder_costs_its_resolution_not_more() {
             "24-bit encoder, gap of {gap}: {phi:.2e} rad, σ {:.2e}",
             sol.gap.attitude_sigma_rad
         );
-        assert!(phi < 1e-6, "gap of {gap}: {phi}");
+        assert!(phi < 1e-9, "gap of {gap}: {phi}");
         assert!(sol.gap.attitude_sigma_rad > phi, "{:?}", sol.gap);
     }
 }

@@ -193,6 +193,33 @@ fn row(x0: f64, x1: f64, half: f64, terms: usize) -> SVector<f64, MAX_TERMS> {
 mod tests {
     use super::*;
 
+    #[test]
+    fn solve_pivots_solves_and_refuses_a_singular_system() {
+        // A known solution: exact to round-off (1e-14 for entries of order 1).
+        let a = SMatrix::<f64, 3, 3>::new(2.0, 1.0, 0.0, 1.0, 3.0, 1.0, 0.0, 1.0, 4.0);
+        let x = SMatrix::<f64, 3, 1>::new(1.0, -2.0, 0.5);
+        let got = solve(&a, &(a * x)).unwrap();
+        assert!((got - x).norm() < 1e-14, "{got:?}");
+        // A tiny first pivot: without the row swap the elimination loses every digit
+        // (1 − 1e20 for the second row); with it, x = (1, 1) to round-off.
+        let a = SMatrix::<f64, 2, 2>::new(1e-20, 1.0, 1.0, 1.0);
+        let got = solve(&a, &SMatrix::<f64, 2, 1>::new(1.0, 2.0)).unwrap();
+        assert!(
+            (got - SMatrix::<f64, 2, 1>::new(1.0, 1.0)).norm() < 1e-14,
+            "{got:?}"
+        );
+        // Singular: a zero first column, and a zero last pivot (the third column zero);
+        // a non-finite entry. None, never NaN or inf.
+        let b = SMatrix::<f64, 3, 1>::new(1.0, 2.0, 3.0);
+        for a in [
+            SMatrix::<f64, 3, 3>::new(0.0, 1.0, 2.0, 0.0, 3.0, 4.0, 0.0, 5.0, 6.0),
+            SMatrix::<f64, 3, 3>::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 0.0),
+            SMatrix::<f64, 3, 3>::new(f64::INFINITY, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0),
+        ] {
+            assert!(solve(&a, &b).is_none(), "{a:?}");
+        }
+    }
+
     fn c1(t0: f64, t1: f64, y: f64) -> Constraint<1> {
         Constraint {
             t0,
