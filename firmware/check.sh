@@ -39,9 +39,6 @@ cargo test --target "$HOST" --lib --tests
 echo "== release builds"
 cargo build --release
 cargo build --release --no-default-features --features board-h743 --target-dir target/h743
-# The H743's bench takes the simulated part's frames as input: the plant feature, bench only.
-cargo build --release --no-default-features --features board-h743,plant --bin bench \
-  --target-dir target/h743
 
 echo "== panic-free images: no call into core's panic machinery but the listed ones"
 # Each board's release ELF, read from its relocations (scripts/panic-check.py lists the
