@@ -1,7 +1,8 @@
 //! Covariance prediction against Monte Carlo (issue 14 item 3, docs/physics.md §11 (11.4)):
 //! the σ envelopes of position and heading that the core's error model (§10) propagates
 //! along the nominal trajectory agree with a 200-run campaign's, at every row time, for no
-//! rotation, continuous rotation about z and the optimal axis.
+//! rotation, continuous rotation about z and the optimal axis, and with every scale factor
+//! and misalignment drawn ((11.5)) about z and the optimal axis.
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use std::path::Path;
@@ -11,13 +12,24 @@ use rins_sim::campaign::{self, predict::predict};
 /// Runs `base` as a 200-run campaign (σ drift 0.005 °/h, σ bias 30 µg per axis, 4 h, rows
 /// every 20 min) and compares its σ's with the prediction.
 fn compare(base: &str, seed: u64) {
+    compare_with(
+        base,
+        seed,
+        4.0,
+        "drift_deg_per_h = [0.005, 0.005, 0.005]\nbias_ug = [30.0, 30.0, 30.0]\n",
+    );
+}
+
+/// Runs `base` as a 200-run campaign of `duration_h` (rows every 20 min) with the `[sigma]`
+/// lines `sigma` and compares its σ's with the prediction.
+fn compare_with(base: &str, seed: u64, duration_h: f64, sigma: &str) {
     const RUNS: f64 = 200.0;
     let text = format!(
-        "base = \"{base}\"\nduration_h = 4.0\nruns = 200\nseed = {seed}\ncsv_interval_s = 1200.0\n\
-         [sigma]\ndrift_deg_per_h = [0.005, 0.005, 0.005]\nbias_ug = [30.0, 30.0, 30.0]\n"
+        "base = \"{base}\"\nduration_h = {duration_h}\nruns = 200\nseed = {seed}\n\
+         csv_interval_s = 1200.0\n[sigma]\n{sigma}"
     );
     let c = campaign::parse(&text, "cov.toml", Path::new(".")).unwrap();
-    let dir = std::env::temp_dir().join(format!("rins-cov-{}-{base}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("rins-cov-{}-{base}-{seed}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let j = campaign::run(&c, &dir, None, true).unwrap().merged.unwrap();
     let o = j.points[0].over_time.as_ref().unwrap();
@@ -91,6 +103,30 @@ fn z_axis_rotation_sigmas_match_the_prediction() {
 #[test]
 fn optimal_axis_sigmas_match_the_prediction() {
     compare("paper-3.3-optimal-axis", 7);
+}
+
+/// The §3 sensors with every scale factor and misalignment drawn (issue 14 item 3): σ 5 ppm
+/// and 5″ on the gyros, 100 ppm and 20″ on the accelerometers, no drift or bias spread, 2 h
+/// about z and about the optimal axis. These are the terms the paper's closed form and the
+/// 15-state model leave out; at 5 °/s the z gyro's scale factor alone turns the heading by
+/// σ_K·θ̇·t = 648″ in 2 h, and the misalignments tie the table's rate into the level axes. A
+/// prediction without them predicts nothing for these campaigns (σ 0), one that took ω in b
+/// instead of s, or dropped the table's rate θ̇U from ω_is^s, misses the heading by far
+/// more than 3 standard errors.
+const MATRIX_SIGMAS: &str = "drift_deg_per_h = [0.0, 0.0, 0.0]\nbias_ug = [0.0, 0.0, 0.0]\n\
+    gyro_scale_factor_ppm = [5.0, 5.0, 5.0]\n\
+    gyro_misalignment_arcsec = [5.0, 5.0, 5.0, 5.0, 5.0, 5.0]\n\
+    accel_scale_factor_ppm = [100.0, 100.0, 100.0]\n\
+    accel_misalignment_arcsec = [20.0, 20.0, 20.0, 20.0, 20.0, 20.0]\n";
+
+#[test]
+fn scale_factor_and_misalignment_sigmas_match_the_prediction_about_z() {
+    compare_with("paper-3.2-z-axis", 11, 2.0, MATRIX_SIGMAS);
+}
+
+#[test]
+fn scale_factor_and_misalignment_sigmas_match_the_prediction_about_the_optimal_axis() {
+    compare_with("paper-3.3-optimal-axis", 12, 2.0, MATRIX_SIGMAS);
 }
 
 #[test]

@@ -1,5 +1,5 @@
 //! `rins-sim design-axis --budget CAMPAIGN.toml`: every point of a campaign's grid ranked by
-//! its predicted CEP95 at the end ([`super::predict`], docs/physics.md §11 (11.4)), with
+//! its predicted CEP95 at the end ([`super::predict`], docs/physics.md §11 (11.4)–(11.5)), with
 //! no Monte Carlo: the fast axis and scheme sweep for a whole error specification (the
 //! campaign's base constants and `[sigma]`, and its noise).
 
@@ -80,8 +80,10 @@ pub fn budget(c: &Campaign, step_s: f64) -> Result<Budget, String> {
 /// The ranking as text.
 pub fn table(b: &Budget) -> String {
     let mut s = format!(
-        "Predicted error budget of `{}` over {} h (covariance of docs/physics.md (11.4), no \
-         Monte Carlo; the base's scale factors and misalignments are not in it):\n\n\
+        "Predicted error budget of `{}` over {} h (covariance of docs/physics.md (11.4), \
+         scale factors and misalignments by (11.5), no Monte Carlo; a continuous scheme's \
+         end can fall near a zero of its 24 h swing, where the linear model is least sure: \
+         see the README):\n\n\
          rank  CEP95 (m)   mean E, N (m)        σ δL (′)  σ δλ (′)  σ heading (″)  point\n",
         b.label, b.duration_h
     );

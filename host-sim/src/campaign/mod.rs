@@ -27,6 +27,7 @@ mod file;
 pub mod grid;
 mod locate;
 mod manifest;
+pub mod matrix_terms;
 mod merge;
 pub mod over_time;
 mod plots;

@@ -8,11 +8,11 @@
 //! instability.
 //!
 //! The base's own drift and bias are the same in every run: they move the mean, which is
-//! propagated as the filter's x (its response is linear too). What it leaves out: the base's
-//! scale factors and misalignments and the campaign's σ's of them (not states of §10's
-//! model; their response is in the Monte Carlo, not here), and alignment: a base with
-//! `[align]` starts from its own alignment errors, which the prediction does not model, so
-//! [`ensure`] predicts none for it. A Gauss–Markov bias is taken with its largest axis' σ and the gyro's τ for all
+//! propagated as the filter's x (its response is linear too). Scale factors and
+//! misalignments (the base's, and the campaign's σ's of them) are not states of §10's model;
+//! [`super::matrix_terms`] adds their responses to P and to the mean ((11.5)). Alignment is
+//! left out: a base with `[align]` starts from its own alignment errors, which the prediction
+//! does not model, so [`ensure`] predicts none for it. A Gauss–Markov bias is taken with its largest axis' σ and the gyro's τ for all
 //! three axes (the core's model has one of each).
 
 use nalgebra::Matrix3;
@@ -24,6 +24,7 @@ use rins_core::turntable::profile::Profile;
 use serde::{Deserialize, Serialize};
 
 use super::file::Sigma;
+use super::matrix_terms::{Forcing, MatrixTerms};
 use crate::imu::errors::TriadErrors;
 use crate::scenario::Scenario;
 use crate::units::{DEG_PER_H, UG};
@@ -42,7 +43,8 @@ pub struct Predicted {
     /// The horizontal position covariance (m²): east–east, east–north, north–north.
     pub p_en_m2: Vec<[f64; 3]>,
     /// The mean horizontal position error (m, east and north): the response to the base's
-    /// own drift and bias, propagated as the filter's x.
+    /// own drift and bias, propagated as the filter's x, and to its own scale factors and
+    /// misalignments ((11.5)).
     pub mean_en_m: Vec<[f64; 2]>,
     /// CEP95 (m) of the Gaussian horizontal error of that mean and covariance ([`cep`]).
     pub cep95_m: Vec<f64>,
@@ -110,12 +112,36 @@ fn model(sc: &Scenario) -> FilterConfig {
     }
 }
 
-/// The nominal `C_s^n` at `t_s`: the truth's `C_b^n` times `C_s^b = R(U, θ)` with θ the
-/// table's start angle plus its schedule's angle (the servo's lag of a few ms is left out).
-fn c_sn(sc: &Scenario, profile: &Profile, u: &rins_core::Vec3, t_s: f64) -> Matrix3<f64> {
-    let b = sc.trajectory.at(t_s);
-    let theta = sc.table.start_angle_rad + profile.at(t_s).angle_rad;
-    b.c_bn * rodrigues(u, theta)
+/// The nominal sensor frame at `t_s`: `C_s^n`, `ω_is^s` and `f^s`. `C_s^n` is the truth's
+/// `C_b^n` times `C_s^b = R(U, θ)`, with θ the table's start angle plus its schedule's angle
+/// (the servo's lag of a few ms is left out); `ω_is^s = R(U, θ)ᵀω_ib^b + θ̇U`, `f^s = R(U, θ)ᵀf^b`.
+fn sensor_frame(
+    b: &crate::truth::BodyTruth,
+    sc: &Scenario,
+    profile: &Profile,
+    u: &rins_core::Vec3,
+    t_s: f64,
+) -> (Matrix3<f64>, rins_core::Vec3, rins_core::Vec3) {
+    let set = profile.at(t_s);
+    let c_sb = rodrigues(u, sc.table.start_angle_rad + set.angle_rad);
+    let c_bs = c_sb.transpose();
+    (
+        b.c_bn * c_sb,
+        c_bs * b.omega_ib_b + u * set.rate_rad_per_s,
+        c_bs * b.f_b,
+    )
+}
+
+/// σ per entry of the gyro's and the accelerometer's matrices, as the campaign draws them.
+fn sigma_matrices(sigma: &Sigma) -> [Matrix3<f64>; 2] {
+    use crate::scenario::resolve::triad_matrix;
+    [
+        triad_matrix(sigma.gyro_scale_factor_ppm, sigma.gyro_misalignment_arcsec),
+        triad_matrix(
+            sigma.accel_scale_factor_ppm,
+            sigma.accel_misalignment_arcsec,
+        ),
+    ]
 }
 
 /// Predicts the σ's of `sc` with constants drawn from `sigma` at `row_times` (s, ascending,
@@ -150,6 +176,11 @@ pub fn predict(
     eskf.set_state(&x0).map_err(|e| format!("{e:?}"))?;
     let profile = Profile::new(&sc.table.schedule);
     let u = sc.table.schedule.axis_b();
+    let mut matrices = MatrixTerms::new(
+        sigma_matrices(sigma),
+        [sc.errors.gyro.matrix, sc.errors.accel.matrix],
+        cfg.vertical_hold,
+    );
     let mut out = Predicted {
         t_s: Vec::with_capacity(row_times.len()),
         sigma_dlat_arcmin: Vec::with_capacity(row_times.len()),
@@ -166,11 +197,16 @@ pub fn predict(
             let h = (row - t).min(step_s);
             const NODES: u32 = 20;
             let (mut c, mut f) = (Matrix3::zeros(), rins_core::Vec3::zeros());
+            let mut forcing = Forcing::default();
             for j in 0..NODES {
                 let tj = t + h * (f64::from(j) + 0.5) / f64::from(NODES);
-                c += c_sn(sc, &profile, &u, tj);
                 let b = sc.trajectory.at(tj);
+                let (c_sn, omega_s, f_s) = sensor_frame(&b, sc, &profile, &u, tj);
+                c += c_sn;
                 f += b.c_bn * b.f_b;
+                if matrices.is_some() {
+                    forcing.add(&c_sn, &omega_s, &f_s);
+                }
             }
             let end = sc.trajectory.at(t + h);
             let step = Propagation {
@@ -182,9 +218,18 @@ pub fn predict(
                 height_m: end.height_m,
             };
             eskf.propagate(&step).map_err(|e| format!("{e:?}"))?;
+            if let Some(m) = matrices.as_mut() {
+                m.propagate(&step, &forcing);
+            }
             t += h;
         }
-        let p = eskf.covariance();
+        let (mut p, mut x) = (*eskf.covariance(), *eskf.state());
+        if let Some(m) = &matrices {
+            let mut nav = p.fixed_view_mut::<9, 9>(0, 0);
+            nav += m.covariance();
+            let mut xn = x.fixed_rows_mut::<9>(0);
+            xn += m.mean();
+        }
         let b = sc.trajectory.at(t);
         let r = radii_m(b.lat_rad.sin());
         let (rm, rn_cos) = (
@@ -204,7 +249,6 @@ pub fn predict(
             p[(6, 7)] * rm * rn_cos,
             p[(6, 6)] * rm * rm,
         ];
-        let x = eskf.state();
         let mean = [x[7] * rn_cos, x[6] * rm];
         out.p_en_m2.push(p_en);
         out.mean_en_m.push(mean);
@@ -216,6 +260,28 @@ pub fn predict(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_prediction_of_an_older_model_is_not_read() {
+        // predicted.json from before the (11.5) terms has no `model` field: it must not be
+        // taken for this campaign's, or a campaign with scale-factor σ's would keep σ's
+        // that leave them out.
+        let dir = std::env::temp_dir().join(format!("rins-pred-model-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let f = PredictedFile {
+            fingerprint: 7,
+            model: MODEL,
+            points: Vec::new(),
+        };
+        let mut v = serde_json::to_value(&f).unwrap();
+        std::fs::write(dir.join("predicted.json"), v.to_string()).unwrap();
+        assert_eq!(read(&dir, 7), Some(f));
+        assert_eq!(read(&dir, 8), None);
+        v.as_object_mut().unwrap().remove("model");
+        std::fs::write(dir.join("predicted.json"), v.to_string()).unwrap();
+        assert_eq!(read(&dir, 7), None);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 
     #[test]
     fn cep_of_a_circular_gaussian_is_the_rayleigh_quantile() {
@@ -239,9 +305,16 @@ mod tests {
 pub struct PredictedFile {
     /// The campaign's fingerprint.
     pub fingerprint: u64,
+    /// The prediction's model ([`MODEL`]): a file of an older model is predicted again.
+    #[serde(default)]
+    pub model: u32,
     /// One per grid point, in the grid's order.
     pub points: Vec<Predicted>,
 }
+
+/// The prediction's model: 1 for the 15 states alone (files without the field), 2 with the
+/// scale-factor and misalignment terms of (11.5).
+pub const MODEL: u32 = 2;
 
 /// Most grid points predicted with every campaign run (about 0.5 s each per 72 h).
 pub const MOST_POINTS: usize = 200;
@@ -266,7 +339,7 @@ pub fn ensure(dir: &std::path::Path, c: &super::Campaign) -> Result<(), super::C
     let p = dir.join("predicted.json");
     if let Ok(text) = std::fs::read_to_string(&p) {
         if serde_json::from_str::<PredictedFile>(&text)
-            .is_ok_and(|f| f.fingerprint == c.fingerprint)
+            .is_ok_and(|f| f.fingerprint == c.fingerprint && f.model == MODEL)
         {
             return Ok(());
         }
@@ -294,6 +367,7 @@ pub fn ensure(dir: &std::path::Path, c: &super::Campaign) -> Result<(), super::C
     };
     let f = PredictedFile {
         fingerprint: c.fingerprint,
+        model: MODEL,
         points,
     };
     let json = serde_json::to_string(&f).map_err(|e| super::CampaignError::Io {
@@ -308,5 +382,5 @@ pub fn read(dir: &std::path::Path, fingerprint: u64) -> Option<PredictedFile> {
     let text = std::fs::read_to_string(dir.join("predicted.json")).ok()?;
     serde_json::from_str::<PredictedFile>(&text)
         .ok()
-        .filter(|f| f.fingerprint == fingerprint)
+        .filter(|f| f.fingerprint == fingerprint && f.model == MODEL)
 }
