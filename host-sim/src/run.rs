@@ -4,13 +4,14 @@
 use std::time::Instant;
 
 use rins_core::attitude::Euler;
-use rins_core::earth::radii_m;
 use rins_core::ins::{InitialState, Ins, InsConfig, Solution};
 use rins_core::motor::MotorDriver;
 use rins_core::sensors::ImuSample;
 use rins_core::strapdown::NavState;
 use rins_core::strapdown::Vertical;
 use rins_core::turntable::{ControllerConfig, TableController, TableFault, TableMode};
+
+use crate::truth::follow::Follower;
 use serde::Serialize;
 
 use crate::alignment::{AlignRow, Aligned, AlignmentSummary};
@@ -175,9 +176,21 @@ pub(crate) fn position_errors(
     rm: f64,
     rn_cos: f64,
 ) -> PositionErrors {
-    let dlat = nav.lat_rad - t.lat_rad;
+    position_errors_at(nav, t.lat_rad, t.lon_rad, rm, rn_cos)
+}
+
+/// [`position_errors`] against a true latitude and longitude (rad).
+#[inline]
+fn position_errors_at(
+    nav: &NavState,
+    lat_rad: f64,
+    lon_rad: f64,
+    rm: f64,
+    rn_cos: f64,
+) -> PositionErrors {
+    let dlat = nav.lat_rad - lat_rad;
     let tau = core::f64::consts::TAU;
-    let mut dlon = nav.lon_rad - t.lon_rad;
+    let mut dlon = nav.lon_rad - lon_rad;
     if dlon.abs() > core::f64::consts::PI {
         dlon -= tau * (dlon / tau).round();
     }
@@ -225,11 +238,7 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
         mut rig,
         mut delivery,
     } = setup(sc)?;
-    let moving = !sc.trajectory.is_static();
     let needs_height = !matches!(sc.vertical, Vertical::Free);
-    // Radii at the true latitude for the position error (re-evaluated when moving).
-    let r0 = radii_m(truth0.lat_rad.sin());
-    let (rm, rn_cos) = (r0.meridian_m, r0.prime_vertical_m * truth0.lat_rad.cos());
     let mut counters = Counters::default();
     let mut rows = Vec::new();
     let mut next_row_s = 0.0;
@@ -238,14 +247,12 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
     let mut last: Option<(u64, PositionErrors)> = None;
     next_row_s += f.csv_interval_s;
     let mut rec = Recorder {
-        sc,
-        moving,
         needs_height,
-        truth0,
-        truth_now: truth0,
-        time_offset_s: 0.0,
-        rm,
-        rn_cos,
+        truth: Follower::new(
+            &sc.trajectory,
+            0.0,
+            f64::from(f.samples_per_update) / f.imu_rate_hz,
+        ),
         dt,
         csv_interval_s: f.csv_interval_s,
         next_row_s,
@@ -484,17 +491,9 @@ impl Parts<'_> {
 /// What the loop does with each sample it hands to `Ins`: the error of every update against
 /// the truth, the CSV rows, the refusals.
 pub(crate) struct Recorder<'a> {
-    sc: &'a Scenario,
-    moving: bool,
     needs_height: bool,
-    truth0: BodyTruth,
-    /// The truth at the last update (a static body's: `truth0`).
-    truth_now: BodyTruth,
-    /// The truth's time at the loop's time 0 (s): 0 for a run, a replay's window start.
-    time_offset_s: f64,
-    /// Radii at the true latitude for the position error (re-evaluated when moving).
-    rm: f64,
-    rn_cos: f64,
+    /// The truth at each update.
+    truth: Follower,
     dt: f64,
     csv_interval_s: f64,
     next_row_s: f64,
@@ -524,20 +523,8 @@ impl Recorder<'_> {
     /// The truth at `time_s` (the radii follow a moving body).
     #[inline]
     pub(crate) fn truth_at(&mut self, time_s: f64) -> BodyTruth {
-        self.move_truth_to(time_s);
-        self.truth_now
-    }
-
-    /// Brings `truth_now` (and the radii) to `time_s`: a static body's stays the truth at 0.
-    #[inline]
-    fn move_truth_to(&mut self, time_s: f64) {
-        if self.moving {
-            let t = self.sc.trajectory.at(time_s + self.time_offset_s);
-            let r = radii_m(t.lat_rad.sin());
-            self.rm = r.meridian_m;
-            self.rn_cos = r.prime_vertical_m * t.lat_rad.cos();
-            self.truth_now = t;
-        }
+        self.truth.move_to(time_s);
+        *self.truth.truth()
     }
 
     /// Records the update `ins` just ran; returns the height reference to give the loop
@@ -545,10 +532,10 @@ impl Recorder<'_> {
     #[inline]
     pub(crate) fn updated(&mut self, ins: &Ins, is_last: bool) -> Option<f64> {
         let time_s = ins.time_s();
-        // Read in place, not copied out: a static body's truth is the same every update.
-        self.move_truth_to(time_s);
-        let truth = &self.truth_now;
-        let e = position_errors(ins.nav(), truth, self.rm, self.rn_cos);
+        // The place alone: the whole truth waits for a row.
+        self.truth.move_to(time_s);
+        let (p, (rm, rn_cos)) = (*self.truth.place(), self.truth.radii_m());
+        let e = position_errors_at(ins.nav(), p.lat_rad, p.lon_rad, rm, rn_cos);
         if self.track_max {
             let m = &mut *self.max_abs;
             m.dlat_arcmin = m.dlat_arcmin.max(e.dlat_arcmin.abs());
@@ -556,18 +543,19 @@ impl Recorder<'_> {
             m.dpos_m = m.dpos_m.max(e.dpos_m);
         }
         if time_s >= self.next_row_s - 0.5 * self.dt || is_last {
-            self.rows.push(row(&ins.solution(), truth, &e));
+            let truth = *self.truth.truth();
+            self.rows.push(row(&ins.solution(), &truth, &e));
             self.next_row_s += self.csv_interval_s;
         }
         *self.last = Some((ins.updates(), e));
-        (self.moving && self.needs_height).then_some(truth.height_m)
+        (self.truth.moving() && self.needs_height).then_some(p.height_m)
     }
 
     /// The first row (the state the loop starts from).
     pub(crate) fn first_row(&mut self, ins: &Ins) {
         self.rows.push(row(
             &ins.solution(),
-            &self.truth0,
+            self.truth.truth0(),
             &PositionErrors::default(),
         ));
     }
@@ -629,17 +617,10 @@ impl<'a> Recorder<'a> {
         csv_interval_s: f64,
         out: RecorderOutputs<'a>,
     ) -> Self {
-        let truth0 = sc.trajectory.at(time_offset_s);
-        let r0 = radii_m(truth0.lat_rad.sin());
+        let update_s = f64::from(sc.file.samples_per_update) / sc.file.imu_rate_hz;
         Self {
-            sc,
-            moving: !sc.trajectory.is_static(),
             needs_height: !matches!(sc.vertical, Vertical::Free),
-            truth0,
-            truth_now: truth0,
-            time_offset_s,
-            rm: r0.meridian_m,
-            rn_cos: r0.prime_vertical_m * truth0.lat_rad.cos(),
+            truth: Follower::new(&sc.trajectory, time_offset_s, update_s),
             dt: dt_s,
             csv_interval_s,
             next_row_s: csv_interval_s,
@@ -653,7 +634,7 @@ impl<'a> Recorder<'a> {
 
     /// The truth at the loop's time 0.
     pub(crate) fn truth0(&self) -> BodyTruth {
-        self.truth0
+        *self.truth.truth0()
     }
 }
 

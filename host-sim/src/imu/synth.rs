@@ -4,18 +4,32 @@
 //! tick of constant acceleration). With `C_b^s = R(U, −θ)`:
 //! `Δθ = ∫C_b^s·ω_ib^b dt + (θ(h) − θ0)·U`, `Δv = ∫C_b^s·f^b dt + Δv_lever`, where
 //! `Δv_lever = θ̈h·U×r + (∫θ̇²dτ)·U×(U×r)` is the size effect of accelerometers at r (in s).
-//! The integrals use 4-point Gauss–Legendre quadrature about the mid-sample angle
-//! `θm`: `θ(τ) = θm + φ(u)`, `φ = θ̇m·u + ½θ̈u²`, with cos φ, sin φ from their Taylor series
-//! while |φ| ≤ 0.05 rad (truncation below 1e-18). The quadrature is exact for polynomials of
-//! degree 7: for the table term its error is `(θ̇h)⁸/8!`-small (1e-28 at 5 °/s and 100 Hz),
-//! and for ship motion of period ≥ 2 s `(2πh/T)⁸/8!`-small. A static body evaluates the truth
-//! once, not at the nodes, and its increments depend only on the table's motion over the
-//! sample: a table at rest repeats the last sample's bits, which are kept and reused.
+//! The table's angle is taken about the mid-sample angle `θm`: `θ(τ) = θm + φ(u)`,
+//! `φ = θ̇m·u + ½θ̈u²`, with cos φ, sin φ from their Taylor series while |φ| ≤ 0.05 rad
+//! (truncation below 1e-18).
+//!
+//! A static body evaluates the truth once, not at the nodes. Its integrals use 4-point
+//! Gauss–Legendre quadrature, exact for polynomials of degree 7, so the table term's error is
+//! `(θ̇h)⁸/8!`-small (1e-28 at 5 °/s and 100 Hz). Its increments depend only on the table's
+//! motion over the sample: a table at rest repeats the last sample's bits, which are kept and
+//! reused.
+//!
+//! A moving body (the ship) has its truth evaluated at the sample's start, middle and end
+//! only. The end is kept as the next sample's start, so that is two evaluations per sample,
+//! not four. Its ω_ib^b and f^b are the quadratics through those three nodes, and the product
+//! with the table's exact turning is integrated by 3-point Gauss–Legendre. That rule is exact
+//! to degree 5, so its own error is `(θ̇h/2)⁴/500`, 1e-13 at 30 °/s. With the table
+//! still this is Simpson's rule, whose error is `(2πh/T)⁴/2880` of the increment of a motion
+//! of period T: 2.3e-12 at T = 7 s and 100 Hz, 3.4e-10 at the shortest period allowed
+//! (2 s). It acts as a scale factor of that size on an oscillation, which rectifies to nothing
+//! at first order. A turning table adds `(πh/T)³·θ̇h/90` (the odd interpolation error weighted
+//! by the turn), 5.3e-12 at T = 7 s and 30 °/s. The zero-error floor of the moored ship is
+//! unchanged (`zero_error_floors_over_72_hours` in `tests/tests/scenarios.rs`).
 
 use nalgebra::Vector3;
 
 use crate::table::TickMotion;
-use crate::truth::ship::Phases;
+use crate::truth::phases::{follows, rotate, PhaseCarry, Phases};
 use crate::truth::Trajectory;
 
 type Vec3 = Vector3<f64>;
@@ -26,6 +40,13 @@ const GL4: [(f64, f64); 4] = [
     (-0.339_981_043_584_856_3, 0.652_145_154_862_546_1),
     (0.339_981_043_584_856_3, 0.652_145_154_862_546_1),
     (0.861_136_311_594_052_6, 0.347_854_845_137_453_9),
+];
+
+/// Gauss–Legendre, 3 points on [−1, 1]: ±√(3/5) and 0, weights 5/9 and 8/9.
+const GL3: [(f64, f64); 3] = [
+    (-0.774_596_669_241_483_4, 5.0 / 9.0),
+    (0.0, 8.0 / 9.0),
+    (0.774_596_669_241_483_4, 5.0 / 9.0),
 ];
 
 // Reciprocals of the series' denominators (multiplying is exact enough and much faster
@@ -76,56 +97,24 @@ pub struct Synth {
     trig: TrigCarry,
     /// A ship's motion phases at the last sample's start, carried to the next one.
     phases: PhaseCarry,
+    /// A ship's truth at the last sample's end: the next sample's first node.
+    end: EndNode,
 }
 
-/// A ship's six motion phases `(sin ωt, cos ωt)` at the start of the last sample, carried to
-/// the next sample's start and to the quadrature nodes by angle addition with the constant
-/// rotations `ω·h` and `ω·τ_i` (kept for one sample length h), re-anchored on libm every
-/// [`TRIG_REANCHOR`] samples and whenever a sample does not start where the last one ended
-/// (within 1e-9 of h, or a few ulps of t: `k·dt` is itself rounded). Each addition rounds a
-/// few times at 1e-16; sixteen of them add at most 5e-15 (the bound of [`TRIG_REANCHOR`]) to
-/// the anchor's own error, which is libm's: its argument ω·t is rounded to ulp(ω·t),
-/// 2.9e-11 rad at 72 h (ω·t ≈ 2.3e5 rad), so the carried phases are as good as libm's.
-#[derive(Clone, Debug, Default)]
-struct PhaseCarry {
+/// The body's rate and specific force (in b) at the end of the last sample, and when that was.
+#[derive(Clone, Copy, Debug, Default)]
+struct EndNode {
     valid: bool,
+    t_s: f64,
     h_bits: u64,
-    t0_s: f64,
-    at: Phases,
-    step: Phases,
-    nodes: [Phases; 4],
-    left: u8,
+    omega_ib_b: Vec3,
+    f_b: Vec3,
 }
 
-fn rotate(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
-    (a.0 * b.1 + a.1 * b.0, a.1 * b.1 - a.0 * b.0)
-}
-
-impl PhaseCarry {
-    /// The phases at `t0_s` (and the node rotations for `h_s`).
-    fn start(&mut self, traj: &Trajectory, t0_s: f64, h_s: f64) -> Phases {
-        let follows = self.valid
-            && self.h_bits == h_s.to_bits()
-            && self.left > 0
-            && (t0_s - (self.t0_s + h_s)).abs() <= 1e-9 * h_s + 4.0 * f64::EPSILON * t0_s.abs();
-        if follows {
-            self.at = core::array::from_fn(|m| rotate(self.at[m], self.step[m]));
-            self.left -= 1;
-        } else {
-            if !(self.valid && self.h_bits == h_s.to_bits()) {
-                let w = traj.omegas();
-                let half = 0.5 * h_s;
-                self.step = w.map(|w| (w * h_s).sin_cos());
-                self.nodes =
-                    core::array::from_fn(|i| w.map(|w| (w * half * (1.0 + GL4[i].0)).sin_cos()));
-                self.h_bits = h_s.to_bits();
-            }
-            self.at = traj.phases(t0_s);
-            self.left = TRIG_REANCHOR - 1;
-            self.valid = true;
-        }
-        self.t0_s = t0_s;
-        self.at
+impl EndNode {
+    /// Whether a sample of `h_s` starting at `t0_s` starts where the last one ended.
+    fn starts(&self, t0_s: f64, h_s: f64) -> bool {
+        self.valid && self.h_bits == h_s.to_bits() && follows(self.t_s, t0_s, h_s)
     }
 }
 
@@ -173,6 +162,7 @@ impl Synth {
             memo_out: (Vec3::zeros(), Vec3::zeros()),
             trig: TrigCarry::default(),
             phases: PhaseCarry::default(),
+            end: EndNode::default(),
         }
     }
 
@@ -276,16 +266,39 @@ impl Synth {
             dth = int(w);
             dv = int(f);
         } else {
+            // Three nodes (module doc), the first kept from the last sample's end.
+            let at0 = self.phases.start(traj, t0_s, h_s);
+            let (w0, f0) = if self.end.starts(t0_s, h_s) {
+                (self.end.omega_ib_b, self.end.f_b)
+            } else {
+                let b = traj.at_phases(t0_s, &at0);
+                (b.omega_ib_b, b.f_b)
+            };
+            let moved = |r: &Phases| -> Phases { core::array::from_fn(|m| rotate(at0[m], r[m])) };
+            let mid = traj.at_phases(t0_s + half, &moved(self.phases.mid()));
+            let t_end = t0_s + h_s;
+            let end = traj.at_phases(t_end, &moved(self.phases.step()));
+            let (w1, f1) = (end.omega_ib_b, end.f_b);
+            self.end = EndNode {
+                valid: true,
+                t_s: t_end,
+                h_bits: h_s.to_bits(),
+                omega_ib_b: w1,
+                f_b: f1,
+            };
+            // The body's ω and f through the three nodes as quadratics in u ∈ [−1, 1], the
+            // table's turning applied at the 3-point Gauss–Legendre nodes (exact to degree 5).
+            let quad = |x0: &Vec3, xm: &Vec3, x1: &Vec3| {
+                (*xm, (x1 - x0) * 0.5, (x0 + x1 - xm * 2.0) * 0.5)
+            };
+            let (wa, wb, wc) = quad(&w0, &mid.omega_ib_b, &w1);
+            let (fa, fb, fc) = quad(&f0, &mid.f_b, &f1);
             dth = Vec3::zeros();
             dv = Vec3::zeros();
-            let at0 = self.phases.start(traj, t0_s, h_s);
-            for (i, (x, w)) in GL4.into_iter().enumerate() {
-                let (c, s) = node(x);
-                let nodes = &self.phases.nodes[i];
-                let ph: Phases = core::array::from_fn(|m| rotate(at0[m], nodes[m]));
-                let b = traj.at_phases(t0_s + half * (1.0 + x), &ph);
-                dth += c_bs_times(u, c, s, &b.omega_ib_b) * w;
-                dv += c_bs_times(u, c, s, &b.f_b) * w;
+            for (x, w) in GL3 {
+                let (c, s) = if x == 0.0 { (cm, sm) } else { node(x) };
+                dth += c_bs_times(u, c, s, &(wa + (wb + wc * x) * x)) * w;
+                dv += c_bs_times(u, c, s, &(fa + (fb + fc * x) * x)) * w;
             }
             dth *= half;
             dv *= half;
@@ -388,53 +401,65 @@ mod tests {
     }
 
     #[test]
-    fn carried_ship_phases_stay_on_libm() {
-        // A ship's six phases carried over 3000 samples at 100 Hz (re-anchored every 16),
-        // at the sample starts and the four nodes, against libm at the same times: within
-        // PhaseCarry's bound, 5e-15 plus the rounding of libm's own argument ω·t (its ulp,
-        // 1e-14 at ω·t = 46 rad here: libm is not exact either). A rotation in the wrong sense
-        // or a node offset off by one would be off by ~1e-2. A sample that does not follow
-        // re-anchors.
-        use crate::truth::{Motion, ShipMotion};
-        let m = |amplitude, period_s| Motion {
-            amplitude,
-            period_s,
+    fn ship_increments_match_a_fine_quadrature() {
+        // The moored ship's motion under a table accelerating to 30 °/s, 3000 samples at
+        // 100 Hz in turn (the kept end node and the carried phases at work, re-anchoring
+        // included), against 4-point Gauss–Legendre on 16 panels of each sample with the truth
+        // from libm (error (h/16)⁸-small). Bound (module doc): Simpson's (2πh/T)⁴/2880 at the
+        // shortest period, 7 s (2.3e-12), plus the turning table's 5.3e-12 at 30 °/s: 9e-12
+        // of each increment, here of the whole one (table and gravity included), so about 10×
+        // looser than of the motion's own; rounding is 1e-16 of it. A dropped weight, a stale
+        // first node (one sample late: ~1e-3 of the motion's increment) or a node at the wrong
+        // time is far outside. Samples that do not follow (a jump in time) and a change of
+        // sample length must not take the kept end node.
+        let ship = crate::truth::ship::test_ship_motion(0.0);
+        let att = Euler {
+            pitch_rad: 0.01,
+            roll_rad: -0.02,
+            yaw_rad: 0.6,
         };
-        let ship = ShipMotion {
-            roll: m(5.0, 9.0),
-            pitch: m(2.0, 7.0),
-            yaw: m(1.5, 13.0),
-            heave: m(0.8, 8.0),
-            sway: m(0.6, 11.0),
-            surge: m(0.4, 15.0),
-            speed_m_per_s: 0.0,
-        };
-        let traj = Trajectory::ship(0.7, 0.0, 0.0, Euler::default(), ship);
-        let mut c = PhaseCarry::default();
+        let traj = Trajectory::ship(0.7, 0.0, 0.0, att, ship);
+        let u = Vec3::new(-1.0, 0.0, 1.0).normalize();
+        let mut synth = Synth::new(u, Vec3::zeros(), &traj);
         let h = 0.01;
-        let mut worst = 0.0f64;
-        let mut carried = 0;
-        for k in (0..3000).chain(5000..5100) {
-            let t0 = f64::from(k) * h;
-            let left = c.left;
-            let at = c.start(&traj, t0, h);
-            if c.valid && c.left + 1 == left {
-                carried += 1;
-            }
-            let nodes = GL4.iter().zip(&c.nodes).map(|((x, _), rot)| {
-                let ph: Phases = core::array::from_fn(|j| rotate(at[j], rot[j]));
-                (t0 + 0.5 * h * (1.0 + x), ph)
-            });
-            for (t, ph) in nodes.chain([(t0, at)]) {
-                for (a, b) in ph.iter().zip(traj.phases(t)) {
-                    worst = worst.max((a.0 - b.0).abs()).max((a.1 - b.1).abs());
+        let bound = 4.0 * (core::f64::consts::TAU * h / 7.0).powi(4) / 2880.0;
+        let (mut worst_th, mut worst_v) = (0.0f64, 0.0f64);
+        // 3000 samples in turn, a jump of 2000 samples, then 100 samples of half the length.
+        let samples = (0..3000)
+            .map(|k| (f64::from(k) * h, h))
+            .chain((5000..5100).map(|k| (f64::from(k) * h, h)))
+            .chain((0..100).map(|k| (51.0 + f64::from(k) * 0.5 * h, 0.5 * h)));
+        for (t0, h) in samples {
+            // 0 to 30 °/s (0.52 rad/s) over the 30 s.
+            let a = 0.52 / 30.0;
+            let mo = TickMotion {
+                theta0_rad: 0.4 + 0.5 * a * t0 * t0,
+                rate0_rad_per_s: a * t0,
+                accel_rad_per_s2: a,
+            };
+            let (dth, dv) = *synth.increments(&traj, t0, h, &mo);
+            let (mut rth, mut rv) = (Vec3::zeros(), Vec3::zeros());
+            let panel = h / 16.0;
+            for p in 0..16 {
+                for (x, w) in GL4 {
+                    let tau = panel * (f64::from(p) + 0.5 * (1.0 + x));
+                    let th = mo.theta0_rad
+                        + tau * (mo.rate0_rad_per_s + 0.5 * mo.accel_rad_per_s2 * tau);
+                    let b = traj.at(t0 + tau);
+                    let r = rodrigues(&u, -th);
+                    rth += r * b.omega_ib_b * (w * 0.5 * panel);
+                    rv += r * b.f_b * (w * 0.5 * panel);
                 }
             }
+            rth += u * (h * (mo.rate0_rad_per_s + 0.5 * mo.accel_rad_per_s2 * h));
+            worst_th = worst_th.max((dth - rth).norm() / rth.norm());
+            worst_v = worst_v.max((dv - rv).norm() / rv.norm());
         }
-        let arg = traj.omegas().iter().fold(0.0f64, |a, w| a.max(*w)) * 51.0;
-        let bound = 5e-15 + arg * f64::EPSILON;
-        assert!(worst < bound, "worst {worst:e}, bound {bound:e}");
-        assert!(carried > 2700, "carried {carried}");
+        eprintln!("relative: Δθ {worst_th:e}, Δv {worst_v:e}, bound {bound:e}");
+        assert!(
+            worst_th < bound && worst_v < bound,
+            "{worst_th:e} {worst_v:e} {bound:e}"
+        );
     }
 
     /// `∫₀^h R(U, −θ(t))·f dt` by Simpson's rule on 2000 panels (error ~ (h/2000)⁴·θ̇⁴:

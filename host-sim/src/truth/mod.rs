@@ -3,8 +3,12 @@
 //!
 //! - [`ship`]: a static body or a ship moored / under way with sinusoidal roll, pitch, yaw,
 //!   heave, sway and surge;
+//! - [`phases`]: the motions' phases carried from step to step;
+//! - [`follow`]: the truth along the loop's updates;
 //! - [`BodyTruth`]: position, velocity, attitude, `ω_ib^b` and `f^b` at one instant.
 
+pub mod follow;
+pub mod phases;
 pub mod ship;
 
 pub use ship::{Motion, ShipMotion, Trajectory};

@@ -14,11 +14,44 @@ use core::f64::consts::TAU;
 
 use nalgebra::{Matrix3, Vector3};
 use rins_core::attitude::{dcm_from_sines, Euler};
-use rins_core::earth::{normal_gravity_m_per_s2, omega_ie_n, radii_m, WGS84_A_M, WGS84_E2};
+use rins_core::earth::{gravity_with_inv_w, omega_ie_n, radii_m, WGS84_A_M, WGS84_E2};
 
 use super::BodyTruth;
 
 type Vec3 = Vector3<f64>;
+
+/// `(sin(a + p), cos(a + p))` from `(sin a, cos a)`: by angle addition with p's Taylor series
+/// while |p| ≤ 0.1 rad (the first dropped terms, p¹³/13! and p¹⁴/14!, are below 2e-23),
+/// otherwise from libm. A ship's angles and latitude stay near their means, and this costs a
+/// fifth of libm's sin_cos.
+#[inline]
+fn sin_cos_near((sa, ca): (f64, f64), a: f64, p: f64) -> (f64, f64) {
+    if p.abs() > 0.1 {
+        return (a + p).sin_cos();
+    }
+    // Reciprocals of the denominators: a product each, not a division (within an ulp).
+    const S: [f64; 5] = [1.0 / 6.0, 1.0 / 20.0, 1.0 / 42.0, 1.0 / 72.0, 1.0 / 110.0];
+    const C: [f64; 6] = [
+        0.5,
+        1.0 / 12.0,
+        1.0 / 30.0,
+        1.0 / 56.0,
+        1.0 / 90.0,
+        1.0 / 132.0,
+    ];
+    let p2 = p * p;
+    let sp = p
+        * (1.0
+            - p2 * S[0]
+                * (1.0 - p2 * S[1] * (1.0 - p2 * S[2] * (1.0 - p2 * S[3] * (1.0 - p2 * S[4])))));
+    let cp = 1.0
+        - p2 * C[0]
+            * (1.0
+                - p2 * C[1]
+                    * (1.0
+                        - p2 * C[2] * (1.0 - p2 * C[3] * (1.0 - p2 * C[4] * (1.0 - p2 * C[5])))));
+    (sa * cp + ca * sp, ca * cp - sa * sp)
+}
 
 /// One sinusoid `A·sin(2πt/T)`: value, first and second derivative.
 #[derive(Clone, Copy, Debug, PartialEq, Default, serde::Serialize, serde::Deserialize)]
@@ -39,15 +72,23 @@ impl Motion {
         }
     }
 
-    /// Value, rate and acceleration, given `(sin ωt, cos ωt)`.
-    fn eval_sc(&self, (s, c): (f64, f64), scale: f64) -> (f64, f64, f64) {
+    /// The factors of value, rate and acceleration: `(a, aω, −aω²)` with `a` the amplitude
+    /// times `scale` (all 0 for no motion).
+    fn factors(&self, scale: f64) -> [f64; 3] {
         let w = self.omega();
         if w == 0.0 {
-            return (0.0, 0.0, 0.0);
+            return [0.0; 3];
         }
         let a = self.amplitude * scale;
-        (a * s, a * w * c, -a * w * w * s)
+        [a, a * w, -a * w * w]
     }
+}
+
+/// Value, rate and acceleration of a motion with [`Motion::factors`] `k`, given
+/// `(sin ωt, cos ωt)`.
+#[inline]
+fn eval_sc(k: &[f64; 3], (s, c): (f64, f64)) -> (f64, f64, f64) {
+    (k[0] * s, k[1] * c, k[2] * s)
 }
 
 /// `(sin ωt, cos ωt)` of each motion at one time, in the order roll, pitch, yaw, heave,
@@ -74,6 +115,19 @@ pub struct ShipMotion {
     pub speed_m_per_s: f64,
 }
 
+/// Where the body is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Place {
+    /// Latitude (rad).
+    pub lat_rad: f64,
+    /// Longitude (rad).
+    pub lon_rad: f64,
+    /// Height (m).
+    pub height_m: f64,
+    /// sin and cos of the latitude.
+    pub sin_cos_lat: (f64, f64),
+}
+
 /// A truth trajectory.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Trajectory {
@@ -82,11 +136,18 @@ pub struct Trajectory {
     h0_m: f64,
     attitude0: Euler,
     ship: Option<ShipMotion>,
-    rm0_m: f64,
-    rn0_cos_m: f64,
+    /// `1/(R_M0 + h0)` and `1/((R_N0 + h0)·cos L0)` (m⁻¹): displacement to latitude and longitude.
+    inv_rm0_m: f64,
+    inv_rn0_cos_m: f64,
     /// sin and cos of the mean heading (the track's direction).
     sin_psi0: f64,
     cos_psi0: f64,
+    /// sin and cos of the mean roll, pitch and latitude.
+    sc_roll0: (f64, f64),
+    sc_pitch0: (f64, f64),
+    sc_lat0: (f64, f64),
+    /// [`Motion::factors`] of roll, pitch, yaw (rad) and heave, sway, surge (m).
+    factors: [[f64; 3]; 6],
     fixed: BodyTruth,
 }
 
@@ -121,10 +182,25 @@ impl Trajectory {
             h0_m,
             attitude0,
             ship,
-            rm0_m: r.meridian_m + h0_m,
-            rn0_cos_m: (r.prime_vertical_m + h0_m) * lat_rad.cos(),
+            inv_rm0_m: 1.0 / (r.meridian_m + h0_m),
+            inv_rn0_cos_m: 1.0 / ((r.prime_vertical_m + h0_m) * lat_rad.cos()),
             sin_psi0: attitude0.yaw_rad.sin(),
             cos_psi0: attitude0.yaw_rad.cos(),
+            sc_roll0: attitude0.roll_rad.sin_cos(),
+            sc_pitch0: attitude0.pitch_rad.sin_cos(),
+            sc_lat0: lat_rad.sin_cos(),
+            factors: {
+                let m = ship.unwrap_or_default();
+                let deg = core::f64::consts::PI / 180.0;
+                [
+                    m.roll.factors(deg),
+                    m.pitch.factors(deg),
+                    m.yaw.factors(deg),
+                    m.heave.factors(1.0),
+                    m.sway.factors(1.0),
+                    m.surge.factors(1.0),
+                ]
+            },
             fixed: BodyTruth {
                 lat_rad,
                 lon_rad,
@@ -173,13 +249,39 @@ impl Trajectory {
         self.eval(t_s, ph)
     }
 
+    /// Where the body is at `t_s`, given the motions' phases there: the part of
+    /// [`Self::at_phases`] that a position error needs, with the same bits.
+    pub fn place_at_phases(&self, t_s: f64, ph: &Phases) -> Place {
+        if self.ship.is_none() {
+            let b = &self.fixed;
+            return Place {
+                lat_rad: b.lat_rad,
+                lon_rad: b.lon_rad,
+                height_m: b.height_m,
+                sin_cos_lat: self.sc_lat0,
+            };
+        }
+        let speed = self.ship.map_or(0.0, |m| m.speed_m_per_s);
+        let k = &self.factors;
+        let (sp, cp) = (self.sin_psi0, self.cos_psi0);
+        let (fwd, sw) = (speed * t_s + k[5][0] * ph[5].0, k[4][0] * ph[4].0);
+        let (de, dn) = (-sp * fwd + cp * sw, cp * fwd + sp * sw);
+        let dlat = dn * self.inv_rm0_m;
+        Place {
+            lat_rad: self.lat0_rad + dlat,
+            lon_rad: self.lon0_rad + de * self.inv_rn0_cos_m,
+            height_m: self.h0_m + k[3][0] * ph[3].0,
+            sin_cos_lat: sin_cos_near(self.sc_lat0, self.lat0_rad, dlat),
+        }
+    }
+
     fn eval(&self, t: f64, ph: &Phases) -> BodyTruth {
-        let m = self.ship.unwrap_or_default();
-        let deg = core::f64::consts::PI / 180.0;
+        let speed = self.ship.map_or(0.0, |m| m.speed_m_per_s);
         // Attitude and its rates.
-        let (r, rd, _) = m.roll.eval_sc(ph[0], deg);
-        let (p, pd, _) = m.pitch.eval_sc(ph[1], deg);
-        let (y, yd, _) = m.yaw.eval_sc(ph[2], deg);
+        let k = &self.factors;
+        let (r, rd, _) = eval_sc(&k[0], ph[0]);
+        let (p, pd, _) = eval_sc(&k[1], ph[1]);
+        let (y, yd, _) = eval_sc(&k[2], ph[2]);
         let att = Euler {
             pitch_rad: self.attitude0.pitch_rad + p,
             roll_rad: self.attitude0.roll_rad + r,
@@ -187,10 +289,10 @@ impl Trajectory {
         };
         // Displacement in the level heading frame, then E/N.
         let (sp, cp) = (self.sin_psi0, self.cos_psi0);
-        let (hv, hvd, hvdd) = m.heave.eval_sc(ph[3], 1.0);
-        let (sw, swd, swdd) = m.sway.eval_sc(ph[4], 1.0);
-        let (su, sud, sudd) = m.surge.eval_sc(ph[5], 1.0);
-        let (fwd, fwdd, fwddd) = (m.speed_m_per_s * t + su, m.speed_m_per_s + sud, sudd);
+        let (hv, hvd, hvdd) = eval_sc(&k[3], ph[3]);
+        let (sw, swd, swdd) = eval_sc(&k[4], ph[4]);
+        let (su, sud, sudd) = eval_sc(&k[5], ph[5]);
+        let (fwd, fwdd, fwddd) = (speed * t + su, speed + sud, sudd);
         // forward = (−sinψ0, cosψ0), right = (cosψ0, sinψ0) in (E, N).
         let de = [
             -sp * fwd + cp * sw,
@@ -202,20 +304,25 @@ impl Trajectory {
             cp * fwdd + sp * swd,
             cp * fwddd + sp * swdd,
         ];
-        let lat = self.lat0_rad + dn[0] / self.rm0_m;
-        let (lat_d, lat_dd) = (dn[1] / self.rm0_m, dn[2] / self.rm0_m);
-        let lon = self.lon0_rad + de[0] / self.rn0_cos_m;
-        let (lon_d, lon_dd) = (de[1] / self.rn0_cos_m, de[2] / self.rn0_cos_m);
+        let (inv_rm0, inv_rn0_cos) = (self.inv_rm0_m, self.inv_rn0_cos_m);
+        let dlat = dn[0] * inv_rm0;
+        let lat = self.lat0_rad + dlat;
+        let (lat_d, lat_dd) = (dn[1] * inv_rm0, dn[2] * inv_rm0);
+        let lon = self.lon0_rad + de[0] * inv_rn0_cos;
+        let (lon_d, lon_dd) = (de[1] * inv_rn0_cos, de[2] * inv_rn0_cos);
         let h = self.h0_m + hv;
         let (h_d, h_dd) = (hvd, hvdd);
         // Radii and their latitude derivatives.
-        let (sl, cl) = lat.sin_cos();
+        let (sl, cl) = sin_cos_near(self.sc_lat0, self.lat0_rad, dlat);
+        // One square root and one division for the radii, their derivatives and gravity.
         let w2 = 1.0 - WGS84_E2 * sl * sl;
-        let w = w2.sqrt();
-        let rn = WGS84_A_M / w;
-        let rm = WGS84_A_M * (1.0 - WGS84_E2) / (w2 * w);
-        let drn = WGS84_A_M * WGS84_E2 * sl * cl / (w2 * w);
-        let drm = 3.0 * WGS84_A_M * (1.0 - WGS84_E2) * WGS84_E2 * sl * cl / (w2 * w2 * w);
+        let inv_w = 1.0 / w2.sqrt();
+        let inv_w2 = inv_w * inv_w;
+        let inv_w3 = inv_w2 * inv_w;
+        let rn = WGS84_A_M * inv_w;
+        let rm = WGS84_A_M * (1.0 - WGS84_E2) * inv_w3;
+        let drn = WGS84_A_M * WGS84_E2 * sl * cl * inv_w3;
+        let drm = 3.0 * WGS84_A_M * (1.0 - WGS84_E2) * WGS84_E2 * sl * cl * (inv_w3 * inv_w2);
         let v = Vec3::new(lon_d * (rn + h) * cl, lat_d * (rm + h), h_d);
         let v_dot = Vec3::new(
             lon_dd * (rn + h) * cl + lon_d * ((drn * lat_d + h_d) * cl - (rn + h) * sl * lat_d),
@@ -223,12 +330,13 @@ impl Trajectory {
             h_dd,
         );
         let w_ie = omega_ie_n(sl, cl);
-        let w_en = Vec3::new(-v.y / (rm + h), v.x / (rn + h), v.x * sl / (cl * (rn + h)));
-        let g = normal_gravity_m_per_s2(sl, h);
+        // ω_en = (−v_N/(R_M + h), v_E/(R_N + h), v_E tanL/(R_N + h)) with v as above.
+        let w_en = Vec3::new(-lat_d, lon_d * cl, lon_d * sl);
+        let g = gravity_with_inv_w(sl, inv_w, h);
         let f_n = v_dot + (2.0 * w_ie + w_en).cross(&v) + Vec3::new(0.0, 0.0, g);
         // ω_nb^b from the Euler rates, C_b^n = Rz(ψ)·Rx(θ)·Ry(γ).
-        let (sg, cg) = att.roll_rad.sin_cos();
-        let (st, ct) = att.pitch_rad.sin_cos();
+        let (sg, cg) = sin_cos_near(self.sc_roll0, self.attitude0.roll_rad, r);
+        let (st, ct) = sin_cos_near(self.sc_pitch0, self.attitude0.pitch_rad, p);
         // Ry(γ)ᵀ·x and Rx(θ)ᵀ·x.
         let ry_t = |x: Vec3| Vec3::new(cg * x.x - sg * x.z, x.y, sg * x.x + cg * x.z);
         let rx_t = |x: Vec3| Vec3::new(x.x, ct * x.y + st * x.z, -st * x.y + ct * x.z);
@@ -236,7 +344,7 @@ impl Trajectory {
             + ry_t(Vec3::new(pd, 0.0, 0.0))
             + Vec3::new(0.0, rd, 0.0);
         // C_b^n of `dcm_from_euler`, from the sines and cosines above (one more for yaw).
-        let (sy, cy) = att.yaw_rad.sin_cos();
+        let (sy, cy) = sin_cos_near((self.sin_psi0, self.cos_psi0), self.attitude0.yaw_rad, y);
         let c_bn = dcm_from_sines([st, ct], [sg, cg], [sy, cy]);
         let c_nb = c_bn.transpose();
         BodyTruth {
@@ -252,34 +360,37 @@ impl Trajectory {
     }
 }
 
+/// The moored ship's motion of `scenarios/ship-moored.toml` (roll 5° at 9 s, pitch 2° at 7 s,
+/// yaw 1.5° at 13 s, heave 0.8 m at 8 s, sway 0.6 m at 11 s, surge 0.4 m at 15 s) under way at
+/// `speed_m_per_s`: the tests' ship.
+#[cfg(test)]
+pub(crate) fn test_ship_motion(speed_m_per_s: f64) -> ShipMotion {
+    let m = |amplitude, period_s| Motion {
+        amplitude,
+        period_s,
+    };
+    ShipMotion {
+        roll: m(5.0, 9.0),
+        pitch: m(2.0, 7.0),
+        yaw: m(1.5, 13.0),
+        heave: m(0.8, 8.0),
+        sway: m(0.6, 11.0),
+        surge: m(0.4, 15.0),
+        speed_m_per_s,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     fn ship() -> Trajectory {
-        let m = |amplitude, period_s| Motion {
-            amplitude,
-            period_s,
+        let att = Euler {
+            pitch_rad: 0.01,
+            roll_rad: -0.02,
+            yaw_rad: 0.6,
         };
-        Trajectory::ship(
-            0.7,
-            2.4,
-            5.0,
-            Euler {
-                pitch_rad: 0.01,
-                roll_rad: -0.02,
-                yaw_rad: 0.6,
-            },
-            ShipMotion {
-                roll: m(5.0, 9.0),
-                pitch: m(2.0, 7.0),
-                yaw: m(1.5, 13.0),
-                heave: m(0.8, 8.0),
-                sway: m(0.6, 11.0),
-                surge: m(0.4, 15.0),
-                speed_m_per_s: 6.0,
-            },
-        )
+        Trajectory::ship(0.7, 2.4, 5.0, att, test_ship_motion(6.0))
     }
 
     #[test]
@@ -325,6 +436,42 @@ mod tests {
     }
 
     #[test]
+    fn sines_near_a_mean_are_libms() {
+        // Angle addition with the series against libm at a + p: within 4e-16 (two ulps of 1;
+        // libm itself is within one) over the series' range and across its edge, where libm
+        // takes over. A wrong term (p⁵/120 is 8e-8 at 0.1) or sign is far outside.
+        let mut worst = 0.0f64;
+        for a in [-1.2, -0.3, 0.0, 0.6981, 1.5] {
+            let sc = f64::sin_cos(a);
+            for k in -1200..=1200 {
+                let p = f64::from(k) * 1e-4;
+                let (s, c) = sin_cos_near(sc, a, p);
+                let (ws, wc) = (a + p).sin_cos();
+                worst = worst.max((s - ws).abs()).max((c - wc).abs());
+            }
+        }
+        assert!(worst < 4e-16, "worst {worst:e}");
+    }
+
+    #[test]
+    fn the_place_is_the_truths_to_the_bit() {
+        // The recorder measures the position error against the place alone: it must be the
+        // whole truth's latitude, longitude and height, bit for bit, and the sines of that
+        // latitude to two ulps.
+        for tr in [ship(), Trajectory::fixed(0.7, 2.4, 5.0, Euler::default())] {
+            for t in [0.0, 3.3, 77.7, 1234.5, 2.5e5] {
+                let (b, p) = (tr.at(t), tr.place_at_phases(t, &tr.phases(t)));
+                assert_eq!(
+                    (p.lat_rad, p.lon_rad, p.height_m),
+                    (b.lat_rad, b.lon_rad, b.height_m)
+                );
+                let (s, c) = p.sin_cos_lat;
+                assert!((s - b.lat_rad.sin()).abs() < 4e-16 && (c - b.lat_rad.cos()).abs() < 4e-16);
+            }
+        }
+    }
+
+    #[test]
     fn the_attitude_matrix_is_the_cores() {
         // C_b^n built from the sines the body rate needs must be the core's dcm_from_euler of
         // the same angles, to rounding (a swapped sine or sign would be off by ~1e-2).
@@ -340,7 +487,7 @@ mod tests {
     fn static_body_feels_gravity_and_earth_rate() {
         let tr = Trajectory::fixed(0.7, 0.0, 0.0, Euler::default());
         let b = tr.at(1e5);
-        let g = normal_gravity_m_per_s2(0.7f64.sin(), 0.0);
+        let g = rins_core::earth::normal_gravity_m_per_s2(0.7f64.sin(), 0.0);
         assert!((b.f_b - Vec3::new(0.0, 0.0, g)).norm() < 1e-15);
         assert!((b.omega_ib_b - omega_ie_n(0.7f64.sin(), 0.7f64.cos())).norm() < 1e-20);
     }

@@ -23,7 +23,7 @@ pub fn normal_gravity_m_per_s2(sin_lat: f64, height_m: f64) -> f64 {
 /// Somigliana with `inv_w = 1/sqrt(1 − e² sin²L)` already known (it is shared with the
 /// radii of curvature, so the update takes one square root for both).
 #[inline]
-pub(crate) fn gravity_with_inv_w(sin_lat: f64, inv_w: f64, height_m: f64) -> f64 {
+pub fn gravity_with_inv_w(sin_lat: f64, inv_w: f64, height_m: f64) -> f64 {
     GAMMA_E_M_PER_S2 * (1.0 + SOMIGLIANA_K * sin_lat * sin_lat) * inv_w
         + FREE_AIR_GRADIENT_PER_S2 * height_m
 }

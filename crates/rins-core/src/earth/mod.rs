@@ -9,7 +9,7 @@ mod rates;
 mod sincos;
 mod wgs84;
 
-pub use gravity::{normal_gravity_m_per_s2, FREE_AIR_GRADIENT_PER_S2};
+pub use gravity::{gravity_with_inv_w, normal_gravity_m_per_s2, FREE_AIR_GRADIENT_PER_S2};
 pub use radii::{radii_m, Radii};
 pub use rates::{omega_en_n, omega_en_n_with_inv, omega_ie_n};
 pub use sincos::{rotate_sin_cos, SinCos};
