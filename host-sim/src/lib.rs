@@ -29,6 +29,7 @@ pub mod run;
 pub mod scenario;
 pub mod static_run;
 pub mod table;
+pub mod table_trace;
 pub mod telemetry;
 pub mod truth;
 pub mod units;

@@ -65,6 +65,10 @@ pub fn write_run(dir: &Path, out: &RunOutput) -> io::Result<()> {
     fs::create_dir_all(dir)?;
     write_atomic(&dir.join("errors.csv"), csv(&out.rows).as_bytes())?;
     crate::plot::run_plots(dir, &out.summary.name, &out.rows).map_err(io::Error::other)?;
+    if !out.table_trace.is_empty() {
+        crate::plot::table_plot(dir, &out.summary.name, &out.table_trace)
+            .map_err(io::Error::other)?;
+    }
     if !out.align_rows.is_empty() {
         write_atomic(
             &dir.join("alignment.csv"),

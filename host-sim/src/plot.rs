@@ -283,6 +283,23 @@ pub fn run_plots(dir: &Path, name: &str, rows: &[Row]) -> Result<(), String> {
     )
 }
 
+/// `table.png`: the table's scheduled angle (unwrapped, deg) against time in minutes, over
+/// the trace of [`crate::table_trace::scheduled`].
+pub fn table_plot(dir: &Path, name: &str, trace: &[(f64, f64)]) -> Result<(), String> {
+    draw_x(
+        &dir.join("table.png"),
+        &format!("{name}: table angle, first two cycles"),
+        "time (min)",
+        &[Panel {
+            y_label: "scheduled table angle θ (deg, unwrapped)".to_string(),
+            series: vec![Series {
+                label: "θ".to_string(),
+                points: trace.iter().map(|&(t, a)| (t / 60.0, a)).collect(),
+            }],
+        }],
+    )
+}
+
 /// The horizontal position error panel: in km when it exceeds 10 km, else in m.
 pub fn position_panel(points: impl Iterator<Item = (f64, f64)> + Clone, label: &str) -> Panel {
     let km = points.clone().any(|(_, m)| m > 1e4);

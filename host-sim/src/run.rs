@@ -153,6 +153,9 @@ pub struct RunOutput {
     pub rows: Vec<Row>,
     /// The alignment trace (every second until navigation starts); empty without `[align]`.
     pub align_rows: Vec<AlignRow>,
+    /// The table's scheduled angle over its first two cycles ([`crate::table_trace`]):
+    /// `(t_s, angle_deg)`; empty for a table that never turns.
+    pub table_trace: Vec<(f64, f64)>,
 }
 
 /// Why a run could not start.
@@ -317,6 +320,11 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
         },
         rows,
         align_rows,
+        table_trace: crate::table_trace::scheduled(
+            &sc.table.schedule,
+            sc.table.start_angle_rad,
+            sc.duration_s,
+        ),
     })
 }
 

@@ -111,6 +111,7 @@ fn a_short_run_writes_every_output() {
         "position.png",
         "attitude.png",
         "velocity.png",
+        "table.png",
     ] {
         assert!(out.join(f).exists(), "{f}");
     }
