@@ -42,8 +42,9 @@ fn zero_error_floors_over_72_hours() {
     // A position of exactly 0 cannot fail its bound, so velocity (horizontal) and body
     // attitude (largest of pitch, roll, yaw) are bounded too, over the errors.csv rows (one a
     // minute). Measured (m/s; arcsec): static 9.4e-17; 1.9e-16 (rounding), reversing
-    // 7.2e-9; 4.0e-6, tilted 2.6e-8; 5.3e-6, ship 1.57e-6; 7.1e-4 (within 2 % of the
-    // truth evaluated at four nodes a sample instead of two). Bounds about 3× measured
+    // 7.2e-9; 4.0e-6, tilted 2.6e-8; 5.3e-6, ship 1.58e-6; 7.2e-4 (the same within 2 %
+    // whether the truth is evaluated at four Gauss nodes a sample, at three nodes, or at the
+    // ends with its slopes). Bounds about 3× measured
     // (the runs are deterministic; the margin is for rounding changes in the mechanisation,
     // which move these floors far less); for the static case, whose floor is a few ulps,
     // the static_run bounds 1e-12 m/s and 1e-9″ (README "Error floors").

@@ -14,22 +14,26 @@
 //! motion over the sample: a table at rest repeats the last sample's bits, which are kept and
 //! reused.
 //!
-//! A moving body (the ship) has its truth evaluated at the sample's start, middle and end
-//! only. The end is kept as the next sample's start, so that is two evaluations per sample,
-//! not four. Its ω_ib^b and f^b are the quadratics through those three nodes, and the product
-//! with the table's exact turning is integrated by 3-point Gauss–Legendre. That rule is exact
-//! to degree 5, so its own error is `(θ̇h/2)⁴/500`, 1e-13 at 30 °/s. With the table
-//! still this is Simpson's rule, whose error is `(2πh/T)⁴/2880` of the increment of a motion
-//! of period T: 2.3e-12 at T = 7 s and 100 Hz, 3.4e-10 at the shortest period allowed
+//! A moving body (the ship) has its truth evaluated at the sample's ends only, with the time
+//! derivatives of ω_ib^b and f^b ([`Trajectory::rates_at_phases`]). The end is kept as the
+//! next sample's start, so that is one evaluation per sample. ω_ib^b and f^b are the cubic
+//! Hermite interpolants through the ends' values and slopes, and their product with the
+//! table's exact turning is integrated by 3-point Gauss–Legendre. That rule is exact to
+//! degree 5: a cubic times the turning's expansion leaves `(θ̇h/2)⁴/500`, 1e-13 at 30 °/s.
+//! With the table still, the Hermite rule's error is `(2πh/T)⁴/720` of the increment of a
+//! motion of period T: 9.0e-12 at T = 7 s and 100 Hz, 1.4e-9 at the shortest period allowed
 //! (2 s). It acts as a scale factor of that size on an oscillation, which rectifies to nothing
-//! at first order. A turning table adds `(πh/T)³·θ̇h/90` (the odd interpolation error weighted
-//! by the turn), 5.3e-12 at T = 7 s and 30 °/s. The zero-error floor of the moored ship is
-//! unchanged (`zero_error_floors_over_72_hours` in `tests/tests/scenarios.rs`).
+//! at first order. The interpolation error is even about the sample's middle, so a turning
+//! table, whose angle is odd there, adds nothing at the next order either. Truth at the ends
+//! and the middle with Simpson's rule (the previous scheme: a quarter of this error, twice the
+//! evaluations) gave the same zero-error floor of the moored ship
+//! (`zero_error_floors_over_72_hours` in `tests/tests/scenarios.rs`).
 
 use nalgebra::Vector3;
 
 use crate::table::TickMotion;
-use crate::truth::phases::{follows, rotate, PhaseCarry, Phases};
+use crate::truth::phases::{follows, PhaseCarry};
+use crate::truth::ship::Rates;
 use crate::truth::Trajectory;
 
 type Vec3 = Vector3<f64>;
@@ -76,10 +80,18 @@ fn cos_sin_small(phi: f64) -> (f64, f64) {
     (c, s)
 }
 
-/// `C_b^s(θ)·x = cos θ·x + (1 − cos θ)·U(U·x) − sin θ·U×x`.
+/// `Σ_k M_k p_k` for the cubic `p(u) = Σ_k p_k u^k` on [−1, 1] through `x₀ = p(−1)`,
+/// `x₁ = p(1)` with slopes `p'(∓1) = H·ẋ₀,₁`, as weights on `(x₀, x₁, ẋ₀, ẋ₁)`: with the
+/// moments `M_k = ∫ m(u) u^k du` of a weight m, `∫ m·p du`. From `p₂ = H(ẋ₁ − ẋ₀)/4`,
+/// `p₃ = (H(ẋ₀ + ẋ₁) − (x₁ − x₀))/4`, `p₀ = (x₀ + x₁)/2 − p₂`, `p₁ = (x₁ − x₀)/2 − p₃`.
 #[inline]
-fn c_bs_times(u: &Vec3, c: f64, s: f64, x: &Vec3) -> Vec3 {
-    x * c + u * ((1.0 - c) * u.dot(x)) - u.cross(x) * s
+fn hermite_weights(m: [f64; 4], half: f64) -> [f64; 4] {
+    [
+        0.5 * m[0] - 0.75 * m[1] + 0.25 * m[3],
+        0.5 * m[0] + 0.75 * m[1] - 0.25 * m[3],
+        0.25 * half * (m[0] - m[1] - m[2] + m[3]),
+        0.25 * half * (-m[0] - m[1] + m[2] + m[3]),
+    ]
 }
 
 /// Exact-to-rounding increments over one sample.
@@ -101,14 +113,14 @@ pub struct Synth {
     end: EndNode,
 }
 
-/// The body's rate and specific force (in b) at the end of the last sample, and when that was.
+/// The body's rate and specific force (in b) and their derivatives at the end of the last
+/// sample, and when that was.
 #[derive(Clone, Copy, Debug, Default)]
 struct EndNode {
     valid: bool,
     t_s: f64,
     h_bits: u64,
-    omega_ib_b: Vec3,
-    f_b: Vec3,
+    rates: Rates,
 }
 
 impl EndNode {
@@ -266,40 +278,56 @@ impl Synth {
             dth = int(w);
             dv = int(f);
         } else {
-            // Three nodes (module doc), the first kept from the last sample's end.
+            // The sample's two ends (module doc), the first kept from the last sample's end.
             let at0 = self.phases.start(traj, t0_s, h_s);
-            let (w0, f0) = if self.end.starts(t0_s, h_s) {
-                (self.end.omega_ib_b, self.end.f_b)
+            let r0 = if self.end.starts(t0_s, h_s) {
+                self.end.rates
             } else {
-                let b = traj.at_phases(t0_s, &at0);
-                (b.omega_ib_b, b.f_b)
+                traj.rates_at_phases(t0_s, &at0)
             };
-            let moved = |r: &Phases| -> Phases { core::array::from_fn(|m| rotate(at0[m], r[m])) };
-            let mid = traj.at_phases(t0_s + half, &moved(self.phases.mid()));
             let t_end = t0_s + h_s;
-            let end = traj.at_phases(t_end, &moved(self.phases.step()));
-            let (w1, f1) = (end.omega_ib_b, end.f_b);
+            let at1 = self.phases.end();
+            let r1 = traj.rates_at_phases(t_end, &at1);
             self.end = EndNode {
                 valid: true,
                 t_s: t_end,
                 h_bits: h_s.to_bits(),
-                omega_ib_b: w1,
-                f_b: f1,
+                rates: r1,
             };
-            // The body's ω and f through the three nodes as quadratics in u ∈ [−1, 1], the
-            // table's turning applied at the 3-point Gauss–Legendre nodes (exact to degree 5).
-            let quad = |x0: &Vec3, xm: &Vec3, x1: &Vec3| {
-                (*xm, (x1 - x0) * 0.5, (x0 + x1 - xm * 2.0) * 0.5)
+            // The body's ω and f as the cubic Hermite interpolants in u ∈ [−1, 1] (values and
+            // derivatives at both ends; d/du = H·d/dt), the table's turning applied at the
+            // 3-point Gauss–Legendre nodes (exact to degree 5). With C_b^s(θ)x = cos θ·x +
+            // (1 − cos θ)·U(U·x) − sin θ·U×x the integral is A + U(U·(P − A)) − U×S, where A,
+            // S and P are the cubic's moments against cos θ(u), sin θ(u) and 1: weights on the
+            // ends' values and slopes ([`hermite_weights`]), shared by ω and f.
+            let (cn, sn) = node(-GL3[2].0);
+            let (cp, sp) = node(GL3[2].0);
+            let (w_end, w_mid) = (GL3[2].1, GL3[1].1);
+            let moments = |lo: f64, mid: f64, hi: f64| {
+                let (even, odd) = (w_end * (lo + hi), w_end * (hi - lo));
+                let r = GL3[2].0;
+                [
+                    even + w_mid * mid,
+                    odd * r,
+                    even * (r * r),
+                    odd * (r * r * r),
+                ]
             };
-            let (wa, wb, wc) = quad(&w0, &mid.omega_ib_b, &w1);
-            let (fa, fb, fc) = quad(&f0, &mid.f_b, &f1);
-            dth = Vec3::zeros();
-            dv = Vec3::zeros();
-            for (x, w) in GL3 {
-                let (c, s) = if x == 0.0 { (cm, sm) } else { node(x) };
-                dth += c_bs_times(u, c, s, &(wa + (wb + wc * x) * x)) * w;
-                dv += c_bs_times(u, c, s, &(fa + (fb + fc * x) * x)) * w;
-            }
+            let wc = hermite_weights(moments(cn, cm, cp), half);
+            let ws = hermite_weights(moments(sn, sm, sp), half);
+            let wp = hermite_weights([2.0, 0.0, 2.0 / 3.0, 0.0], half);
+            let integral = |x0: &Vec3, d0: &Vec3, x1: &Vec3, d1: &Vec3| {
+                let dot = |w: &[f64; 4]| x0 * w[0] + x1 * w[1] + d0 * w[2] + d1 * w[3];
+                let (a, s, p) = (dot(&wc), dot(&ws), dot(&wp));
+                a + u * u.dot(&(p - a)) - u.cross(&s)
+            };
+            dth = integral(
+                &r0.omega_ib_b,
+                &r0.omega_dot_ib_b,
+                &r1.omega_ib_b,
+                &r1.omega_dot_ib_b,
+            );
+            dv = integral(&r0.f_b, &r0.f_dot_b, &r1.f_b, &r1.f_dot_b);
             dth *= half;
             dv *= half;
         }
@@ -405,13 +433,13 @@ mod tests {
         // The moored ship's motion under a table accelerating to 30 °/s, 3000 samples at
         // 100 Hz in turn (the kept end node and the carried phases at work, re-anchoring
         // included), against 4-point Gauss–Legendre on 16 panels of each sample with the truth
-        // from libm (error (h/16)⁸-small). Bound (module doc): Simpson's (2πh/T)⁴/2880 at the
-        // shortest period, 7 s (2.3e-12), plus the turning table's 5.3e-12 at 30 °/s: 9e-12
-        // of each increment, here of the whole one (table and gravity included), so about 10×
-        // looser than of the motion's own; rounding is 1e-16 of it. A dropped weight, a stale
-        // first node (one sample late: ~1e-3 of the motion's increment) or a node at the wrong
-        // time is far outside. Samples that do not follow (a jump in time) and a change of
-        // sample length must not take the kept end node.
+        // from libm (error (h/16)⁸-small). Bound (module doc): the Hermite rule's
+        // (2πh/T)⁴/720 at the shortest period, 7 s: 9.0e-12 of the motion's increment, here of
+        // the whole one (table and gravity included), so looser than of the motion's own;
+        // rounding is 1e-16 of it. Measured 5.2e-12 (Δθ) and 5.5e-13 (Δv). A dropped weight or
+        // slope (the slopes' term is (ωh)²/12 ≈ 7e-6 of it), a stale first node (one sample
+        // late: ~1e-3) or a node at the wrong time is far outside. Samples that do not follow
+        // (a jump in time) and a change of sample length must not take the kept end node.
         let ship = crate::truth::ship::test_ship_motion(0.0);
         let att = Euler {
             pitch_rad: 0.01,
@@ -422,7 +450,7 @@ mod tests {
         let u = Vec3::new(-1.0, 0.0, 1.0).normalize();
         let mut synth = Synth::new(u, Vec3::zeros(), &traj);
         let h = 0.01;
-        let bound = 4.0 * (core::f64::consts::TAU * h / 7.0).powi(4) / 2880.0;
+        let bound = (core::f64::consts::TAU * h / 7.0).powi(4) / 720.0;
         let (mut worst_th, mut worst_v) = (0.0f64, 0.0f64);
         // 3000 samples in turn, a jump of 2000 samples, then 100 samples of half the length.
         let samples = (0..3000)

@@ -8,8 +8,8 @@ use super::ship::Trajectory;
 const REANCHOR: u8 = 16;
 
 /// A ship's six motion phases `(sin ωt, cos ωt)` at the start of the last step, carried to
-/// the next step's start and to its middle by angle addition with the constant rotations
-/// `ω·h` and `ω·h/2` (kept for one step length h), re-anchored on libm every
+/// the next step's start by angle addition with the constant rotations `ω·h` (kept for one
+/// step length h), re-anchored on libm every
 /// [`REANCHOR`] steps and whenever a step does not start where the last one ended
 /// (within 1e-9 of h, or a few ulps of t: `k·dt` is itself rounded). Each addition rounds a
 /// few times at 1e-16; sixteen of them add at most 5e-15 to
@@ -22,7 +22,8 @@ pub struct PhaseCarry {
     t0_s: f64,
     at: Phases,
     step: Phases,
-    mid: Phases,
+    /// `rotate(at, step)`, when [`Self::end`] has computed it since the last start.
+    next: Option<Phases>,
     left: u8,
 }
 
@@ -46,13 +47,15 @@ impl PhaseCarry {
             && self.left > 0
             && follows(self.t0_s + h_s, t0_s, h_s);
         if follows {
-            self.at = core::array::from_fn(|m| rotate(self.at[m], self.step[m]));
+            self.at = match self.next {
+                Some(next) => next,
+                None => core::array::from_fn(|m| rotate(self.at[m], self.step[m])),
+            };
             self.left -= 1;
         } else {
             if !(self.valid && self.h_bits == h_s.to_bits()) {
                 let w = traj.omegas();
                 self.step = w.map(|w| (w * h_s).sin_cos());
-                self.mid = w.map(|w| (w * (0.5 * h_s)).sin_cos());
                 self.h_bits = h_s.to_bits();
             }
             self.at = traj.phases(t0_s);
@@ -60,17 +63,16 @@ impl PhaseCarry {
             self.valid = true;
         }
         self.t0_s = t0_s;
+        self.next = None;
         self.at
     }
 
-    /// The rotations by `ω·h/2`: the phases at the step's middle are `rotate(at, mid)`.
-    pub fn mid(&self) -> &Phases {
-        &self.mid
-    }
-
-    /// The rotations by `ω·h`: the phases at the step's end are `rotate(at, step)`.
-    pub fn step(&self) -> &Phases {
-        &self.step
+    /// The phases at the end of the step that [`Self::start`] began: `rotate(at, step)`, kept
+    /// for the next start that follows (the same bits it would compute).
+    pub fn end(&mut self) -> Phases {
+        let next = core::array::from_fn(|m| rotate(self.at[m], self.step[m]));
+        self.next = Some(next);
+        next
     }
 }
 
@@ -82,7 +84,7 @@ mod tests {
     #[test]
     fn carried_ship_phases_stay_on_libm() {
         // A ship's six phases carried over 3000 samples at 100 Hz (re-anchored every 16),
-        // at the step starts, middles and ends, against libm at the same times: within
+        // at the step starts and ends, against libm at the same times: within
         // PhaseCarry's bound, 5e-15 plus the rounding of libm's own argument ω·t (its ulp,
         // 1e-14 at ω·t = 46 rad here: libm is not exact either). A rotation in the wrong sense
         // or a node offset off by one would be off by ~1e-2. A step that does not follow
@@ -100,11 +102,13 @@ mod tests {
             if c.valid && c.left + 1 == left {
                 carried += 1;
             }
-            let nodes = [(0.5, &c.mid), (1.0, &c.step)].map(|(x, rot)| {
-                let ph: Phases = core::array::from_fn(|j| rotate(at[j], rot[j]));
-                (t0 + h * x, ph)
-            });
-            for (t, ph) in nodes.into_iter().chain([(t0, at)]) {
+            // The end as the carry gives it (every other step, so that both ways of
+            // reaching the next start are taken) must be rotate(at, step) to the bit.
+            let end: Phases = core::array::from_fn(|j| rotate(at[j], c.step[j]));
+            if k % 2 == 0 {
+                assert_eq!(c.end(), end);
+            }
+            for (t, ph) in [(t0 + h, end), (t0, at)] {
                 for (a, b) in ph.iter().zip(traj.phases(t)) {
                     worst = worst.max((a.0 - b.0).abs()).max((a.1 - b.1).abs());
                 }

@@ -14,7 +14,10 @@ use core::f64::consts::TAU;
 
 use nalgebra::{Matrix3, Vector3};
 use rins_core::attitude::{dcm_from_sines, Euler};
-use rins_core::earth::{gravity_with_inv_w, omega_ie_n, radii_m, WGS84_A_M, WGS84_E2};
+use rins_core::earth::{
+    gravity_with_inv_w, omega_ie_n, radii_m, FREE_AIR_GRADIENT_PER_S2, WGS84_A_M, WGS84_E2,
+    WGS84_OMEGA_IE_RAD_PER_S,
+};
 
 use super::BodyTruth;
 
@@ -23,11 +26,18 @@ type Vec3 = Vector3<f64>;
 /// `(sin(a + p), cos(a + p))` from `(sin a, cos a)`: by angle addition with p's Taylor series
 /// while |p| ≤ 0.1 rad (the first dropped terms, p¹³/13! and p¹⁴/14!, are below 2e-23),
 /// otherwise from libm. A ship's angles and latitude stay near their means, and this costs a
-/// fifth of libm's sin_cos.
+/// fifth of libm's sin_cos. Within 1e-3 rad (a latitude within 6 km of its mean) three terms
+/// each do: the first dropped, p⁷/7! and p⁸/8!, are below 2e-25.
 #[inline]
 fn sin_cos_near((sa, ca): (f64, f64), a: f64, p: f64) -> (f64, f64) {
     if p.abs() > 0.1 {
         return (a + p).sin_cos();
+    }
+    if p.abs() <= 1e-3 {
+        let p2 = p * p;
+        let sp = p * (1.0 - p2 * (1.0 / 6.0) * (1.0 - p2 * (1.0 / 20.0)));
+        let cp = 1.0 - p2 * 0.5 * (1.0 - p2 * (1.0 / 12.0) * (1.0 - p2 * (1.0 / 30.0)));
+        return (sa * cp + ca * sp, ca * cp - sa * sp);
     }
     // Reciprocals of the denominators: a product each, not a division (within an ulp).
     const S: [f64; 5] = [1.0 / 6.0, 1.0 / 20.0, 1.0 / 42.0, 1.0 / 72.0, 1.0 / 110.0];
@@ -72,23 +82,37 @@ impl Motion {
         }
     }
 
-    /// The factors of value, rate and acceleration: `(a, aω, −aω²)` with `a` the amplitude
-    /// times `scale` (all 0 for no motion).
-    fn factors(&self, scale: f64) -> [f64; 3] {
+    /// The factors of value, rate, acceleration and jerk: `(a, aω, −aω², −aω³)` with `a` the
+    /// amplitude times `scale` (all 0 for no motion).
+    fn factors(&self, scale: f64) -> [f64; 4] {
         let w = self.omega();
         if w == 0.0 {
-            return [0.0; 3];
+            return [0.0; 4];
         }
         let a = self.amplitude * scale;
-        [a, a * w, -a * w * w]
+        [a, a * w, -a * w * w, -a * w * w * w]
     }
 }
 
 /// Value, rate and acceleration of a motion with [`Motion::factors`] `k`, given
 /// `(sin ωt, cos ωt)`.
 #[inline]
-fn eval_sc(k: &[f64; 3], (s, c): (f64, f64)) -> (f64, f64, f64) {
+fn eval_sc(k: &[f64; 4], (s, c): (f64, f64)) -> (f64, f64, f64) {
     (k[0] * s, k[1] * c, k[2] * s)
+}
+
+/// The body's rate and specific force (in b) at one instant, with their time derivatives:
+/// what the IMU synthesis interpolates between the ends of a sample (docs/physics.md §5).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Rates {
+    /// ω_ib^b (rad/s).
+    pub omega_ib_b: Vec3,
+    /// f^b (m/s²).
+    pub f_b: Vec3,
+    /// dω_ib^b/dt (rad/s²).
+    pub omega_dot_ib_b: Vec3,
+    /// df^b/dt (m/s³).
+    pub f_dot_b: Vec3,
 }
 
 /// `(sin ωt, cos ωt)` of each motion at one time, in the order roll, pitch, yaw, heave,
@@ -147,7 +171,13 @@ pub struct Trajectory {
     sc_pitch0: (f64, f64),
     sc_lat0: (f64, f64),
     /// [`Motion::factors`] of roll, pitch, yaw (rad) and heave, sway, surge (m).
-    factors: [[f64; 3]; 6],
+    factors: [[f64; 4]; 6],
+    /// Each motion's ω (rad/s), in the order of [`Phases`].
+    omegas: [f64; 6],
+    /// Somigliana's `γ_e` and `γ_e·k` (m/s²), read off the core's gravity: its rate with
+    /// latitude.
+    gamma_e: f64,
+    gamma_e_k: f64,
     fixed: BodyTruth,
 }
 
@@ -189,6 +219,10 @@ impl Trajectory {
             sc_roll0: attitude0.roll_rad.sin_cos(),
             sc_pitch0: attitude0.pitch_rad.sin_cos(),
             sc_lat0: lat_rad.sin_cos(),
+            omegas: {
+                let m = ship.unwrap_or_default();
+                [m.roll, m.pitch, m.yaw, m.heave, m.sway, m.surge].map(|x| x.omega())
+            },
             factors: {
                 let m = ship.unwrap_or_default();
                 let deg = core::f64::consts::PI / 180.0;
@@ -201,6 +235,8 @@ impl Trajectory {
                     m.surge.factors(1.0),
                 ]
             },
+            gamma_e: gravity_with_inv_w(0.0, 1.0, 0.0),
+            gamma_e_k: gravity_with_inv_w(1.0, 1.0, 0.0) - gravity_with_inv_w(0.0, 1.0, 0.0),
             fixed: BodyTruth {
                 lat_rad,
                 lon_rad,
@@ -212,7 +248,7 @@ impl Trajectory {
                 f_b: Vec3::zeros(),
             },
         };
-        t.fixed = t.eval(0.0, &t.phases(0.0));
+        t.fixed = t.eval::<false>(0.0, &t.phases(0.0)).0;
         t
     }
 
@@ -226,13 +262,12 @@ impl Trajectory {
         if self.ship.is_none() {
             return self.fixed;
         }
-        self.eval(t_s, &self.phases(t_s))
+        self.eval::<false>(t_s, &self.phases(t_s)).0
     }
 
     /// Each motion's ω (rad/s, 0 where there is none), in the order of [`Phases`].
     pub fn omegas(&self) -> [f64; 6] {
-        let m = self.ship.unwrap_or_default();
-        [m.roll, m.pitch, m.yaw, m.heave, m.sway, m.surge].map(|x| x.omega())
+        self.omegas
     }
 
     /// The motions' phases at `t_s`, from libm.
@@ -246,7 +281,20 @@ impl Trajectory {
         if self.ship.is_none() {
             return self.fixed;
         }
-        self.eval(t_s, ph)
+        self.eval::<false>(t_s, ph).0
+    }
+
+    /// ω_ib^b, f^b and their derivatives at `t_s`, given the motions' phases there (a static
+    /// body's derivatives are 0). ω and f are [`Self::at_phases`]'s, to the bit.
+    pub fn rates_at_phases(&self, t_s: f64, ph: &Phases) -> Rates {
+        if self.ship.is_none() {
+            return Rates {
+                omega_ib_b: self.fixed.omega_ib_b,
+                f_b: self.fixed.f_b,
+                ..Rates::default()
+            };
+        }
+        self.eval::<true>(t_s, ph).1
     }
 
     /// Where the body is at `t_s`, given the motions' phases there: the part of
@@ -275,13 +323,22 @@ impl Trajectory {
         }
     }
 
-    fn eval(&self, t: f64, ph: &Phases) -> BodyTruth {
+    /// The truth at `t` with phases `ph`, and with `D` also the derivatives of ω_ib^b and f^b
+    /// (otherwise [`Rates`] holds ω and f alone).
+    ///
+    /// The derivatives differentiate the expressions below term by term, with
+    /// `Ċ_n^b x = −ω_nb^b × C_n^b x`. Left out are the second derivatives of the radii: their
+    /// terms (`R'' L̇²` beside `R L⃛`) are below 1e-16 of those kept. An error δ in the
+    /// derivatives at a sample's ends changes its increment by h²(δ₀ − δ₁)/12 (the Hermite
+    /// rule), ≈ h³δ̇/12: below 1e-22 of the increment for these.
+    #[inline]
+    fn eval<const D: bool>(&self, t: f64, ph: &Phases) -> (BodyTruth, Rates) {
         let speed = self.ship.map_or(0.0, |m| m.speed_m_per_s);
         // Attitude and its rates.
         let k = &self.factors;
-        let (r, rd, _) = eval_sc(&k[0], ph[0]);
-        let (p, pd, _) = eval_sc(&k[1], ph[1]);
-        let (y, yd, _) = eval_sc(&k[2], ph[2]);
+        let (r, rd, rdd) = eval_sc(&k[0], ph[0]);
+        let (p, pd, pdd) = eval_sc(&k[1], ph[1]);
+        let (y, yd, ydd) = eval_sc(&k[2], ph[2]);
         let att = Euler {
             pitch_rad: self.attitude0.pitch_rad + p,
             roll_rad: self.attitude0.roll_rad + r,
@@ -337,26 +394,84 @@ impl Trajectory {
         // ω_nb^b from the Euler rates, C_b^n = Rz(ψ)·Rx(θ)·Ry(γ).
         let (sg, cg) = sin_cos_near(self.sc_roll0, self.attitude0.roll_rad, r);
         let (st, ct) = sin_cos_near(self.sc_pitch0, self.attitude0.pitch_rad, p);
-        // Ry(γ)ᵀ·x and Rx(θ)ᵀ·x.
-        let ry_t = |x: Vec3| Vec3::new(cg * x.x - sg * x.z, x.y, sg * x.x + cg * x.z);
-        let rx_t = |x: Vec3| Vec3::new(x.x, ct * x.y + st * x.z, -st * x.y + ct * x.z);
-        let omega_nb_b = ry_t(rx_t(Vec3::new(0.0, 0.0, yd)))
-            + ry_t(Vec3::new(pd, 0.0, 0.0))
-            + Vec3::new(0.0, rd, 0.0);
+        // ω_nb^b = Ry(γ)ᵀ·(Rx(θ)ᵀ·(0, 0, ψ̇) + (θ̇, 0, 0)) + (0, γ̇, 0); with q = cosθ·ψ̇ that
+        // is (cosγ·θ̇ − sinγ·q, sinθ·ψ̇ + γ̇, sinγ·θ̇ + cosγ·q).
+        let q = ct * yd;
+        let omega_nb_b = Vec3::new(cg * pd - sg * q, st * yd + rd, sg * pd + cg * q);
         // C_b^n of `dcm_from_euler`, from the sines and cosines above (one more for yaw).
         let (sy, cy) = sin_cos_near((self.sin_psi0, self.cos_psi0), self.attitude0.yaw_rad, y);
         let c_bn = dcm_from_sines([st, ct], [sg, cg], [sy, cy]);
         let c_nb = c_bn.transpose();
-        BodyTruth {
-            lat_rad: lat,
-            lon_rad: lon,
-            height_m: h,
-            v_enu_m_per_s: v,
-            attitude: att,
-            c_bn,
-            omega_ib_b: c_nb * (w_ie + w_en) + omega_nb_b,
-            f_b: c_nb * f_n,
+        let w_in_b = c_nb * (w_ie + w_en);
+        let f_b = c_nb * f_n;
+        let mut rates = Rates {
+            omega_ib_b: w_in_b + omega_nb_b,
+            f_b,
+            ..Rates::default()
+        };
+        if D {
+            // dω_nb^b/dt, from the form above.
+            let q_d = -st * pd * yd + ct * ydd;
+            let w = &omega_nb_b;
+            let omega_nb_dot = Vec3::new(
+                cg * pdd - sg * q_d - rd * w.z,
+                ct * pd * yd + st * ydd + rdd,
+                sg * pdd + cg * q_d + rd * w.x,
+            );
+            // The jerks: of the displacement, then of L, λ, h.
+            let jerk = |kk: &[f64; 4], (_, c): (f64, f64)| kk[3] * c;
+            let (hv3, sw3, su3) = (jerk(&k[3], ph[3]), jerk(&k[4], ph[4]), jerk(&k[5], ph[5]));
+            let (lat_3, lon_3) = (
+                (cp * su3 + sp * sw3) * inv_rm0,
+                (-sp * su3 + cp * sw3) * inv_rn0_cos,
+            );
+            // dω_ie^n/dt and dω_en^n/dt.
+            let w_ie_dot = Vec3::new(0.0, -sl, cl) * (WGS84_OMEGA_IE_RAD_PER_S * lat_d);
+            let w_en_dot = Vec3::new(
+                -lat_dd,
+                lon_dd * cl - lon_d * sl * lat_d,
+                lon_dd * sl + lon_d * cl * lat_d,
+            );
+            // v̈ (drn, drm's own rates left out: module doc of this function).
+            let e1 = (drn * lat_d + h_d) * cl - (rn + h) * sl * lat_d;
+            let e1_d = (drn * lat_dd + h_dd) * cl
+                - 2.0 * (drn * lat_d + h_d) * sl * lat_d
+                - (rn + h) * (cl * lat_d * lat_d + sl * lat_dd);
+            let v_ddot = Vec3::new(
+                lon_3 * (rn + h) * cl + 2.0 * lon_dd * e1 + lon_d * e1_d,
+                lat_3 * (rm + h)
+                    + 2.0 * lat_dd * (drm * lat_d + h_d)
+                    + lat_d * (drm * lat_dd + h_dd),
+                hv3,
+            );
+            // ġ of g = γ_e(1 + k sin²L)/w + (free-air gradient)·h, 1/w = (1 − e² sin²L)^(−1/2).
+            let g_dot = lat_d
+                * sl
+                * cl
+                * (2.0 * self.gamma_e_k * inv_w
+                    + (self.gamma_e + self.gamma_e_k * sl * sl) * WGS84_E2 * inv_w3)
+                + FREE_AIR_GRADIENT_PER_S2 * h_d;
+            let f_n_dot = v_ddot
+                + (2.0 * w_ie_dot + w_en_dot).cross(&v)
+                + (2.0 * w_ie + w_en).cross(&v_dot)
+                + Vec3::new(0.0, 0.0, g_dot);
+            rates.omega_dot_ib_b =
+                c_nb * (w_ie_dot + w_en_dot) - omega_nb_b.cross(&w_in_b) + omega_nb_dot;
+            rates.f_dot_b = c_nb * f_n_dot - omega_nb_b.cross(&f_b);
         }
+        (
+            BodyTruth {
+                lat_rad: lat,
+                lon_rad: lon,
+                height_m: h,
+                v_enu_m_per_s: v,
+                attitude: att,
+                c_bn,
+                omega_ib_b: rates.omega_ib_b,
+                f_b,
+            },
+            rates,
+        )
     }
 }
 
@@ -436,15 +551,57 @@ mod tests {
     }
 
     #[test]
+    fn rate_derivatives_are_the_rates_slopes() {
+        // dω_ib^b/dt and df^b/dt against Richardson-extrapolated central differences of ω and
+        // f (steps 2 and 1 ms: truncation ~h⁴·x⁽⁵⁾, below 1e-12; rounding ~1e-16·|x|/h, 1e-12
+        // for f), for the ship under way at 6 m/s. Bounds 1e-11 rad/s² and 1e-9 m/s³ sit
+        // below every term kept: the smallest are gravity's change with latitude (L̇·∂g/∂L,
+        // 4e-8 m/s³ at 6 m/s), the free-air gradient times ḣ (2e-6 m/s³), 2ω_ie×v̇ (~4e-5
+        // m/s³) and ω_nb×(C_n^b ω_ie) (~4e-6 rad/s²), so dropping any one fails. Those left
+        // out (the radii's second derivatives) are below 1e-15 m/s³. ω and f themselves are
+        // at_phases' bits.
+        let tr = ship();
+        let rates = |t: f64| tr.rates_at_phases(t, &tr.phases(t));
+        for t in [3.3, 77.7, 1234.5] {
+            let r = rates(t);
+            let b = tr.at(t);
+            assert_eq!((r.omega_ib_b, r.f_b), (b.omega_ib_b, b.f_b));
+            let slope = |h: f64| {
+                let (a, c) = (rates(t - h), rates(t + h));
+                (
+                    (c.omega_ib_b - a.omega_ib_b) / (2.0 * h),
+                    (c.f_b - a.f_b) / (2.0 * h),
+                )
+            };
+            let ((w2, f2), (w1, f1)) = (slope(2e-3), slope(1e-3));
+            let w_fd = (w1 * 4.0 - w2) / 3.0;
+            let f_fd = (f1 * 4.0 - f2) / 3.0;
+            let (ew, ef) = ((r.omega_dot_ib_b - w_fd).norm(), (r.f_dot_b - f_fd).norm());
+            assert!(
+                ew < 1e-11 && ef < 1e-9,
+                "t = {t}: {ew:e} rad/s², {ef:e} m/s³"
+            );
+        }
+        // A static body's are zero.
+        let fixed = Trajectory::fixed(0.7, 2.4, 5.0, Euler::default());
+        let r = fixed.rates_at_phases(10.0, &fixed.phases(10.0));
+        assert_eq!(
+            (r.omega_dot_ib_b, r.f_dot_b),
+            (Vec3::zeros(), Vec3::zeros())
+        );
+    }
+
+    #[test]
     fn sines_near_a_mean_are_libms() {
         // Angle addition with the series against libm at a + p: within 4e-16 (two ulps of 1;
-        // libm itself is within one) over the series' range and across its edge, where libm
-        // takes over. A wrong term (p⁵/120 is 8e-8 at 0.1) or sign is far outside.
+        // libm itself is within one) over the series' range and across its edges: where the
+        // short series hands over (1e-3, swept at 1e-6) and where libm takes over (0.1). A wrong
+        // term (p⁵/120 is 8e-8 at 0.1; in the short series p³/6 is 2e-10 and p⁴/24 4e-14 at
+        // 1e-3, its p⁵ term, 8e-18, is below this test's reach) or sign is far outside.
         let mut worst = 0.0f64;
         for a in [-1.2, -0.3, 0.0, 0.6981, 1.5] {
             let sc = f64::sin_cos(a);
-            for k in -1200..=1200 {
-                let p = f64::from(k) * 1e-4;
+            for p in (-1200..=1200).flat_map(|k| [f64::from(k) * 1e-4, f64::from(k) * 1e-6]) {
                 let (s, c) = sin_cos_near(sc, a, p);
                 let (ws, wc) = (a + p).sin_cos();
                 worst = worst.max((s - ws).abs()).max((c - wc).abs());
