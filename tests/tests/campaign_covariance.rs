@@ -1,8 +1,10 @@
 //! Covariance prediction against Monte Carlo (issue 14 item 3, docs/physics.md §11 (11.4)):
 //! the σ envelopes of position and heading that the core's error model (§10) propagates
 //! along the nominal trajectory agree with a 200-run campaign's, at every row time, for no
-//! rotation, continuous rotation about z and the optimal axis, and with every scale factor
-//! and misalignment drawn ((11.5)) about z and the optimal axis.
+//! rotation, continuous rotation about z and the optimal axis, with every scale factor and
+//! misalignment drawn ((11.5)) about z and the optimal axis, and with the installation error
+//! drawn about the optimal axis (about z it was checked once, README: it adds 20 s of CI);
+//! and a base's own installation error moves the predicted mean as it moves the run.
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use std::path::Path;
@@ -127,6 +129,78 @@ fn scale_factor_and_misalignment_sigmas_match_the_prediction_about_z() {
 #[test]
 fn scale_factor_and_misalignment_sigmas_match_the_prediction_about_the_optimal_axis() {
     compare_with("paper-3.3-optimal-axis", 12, 2.0, MATRIX_SIGMAS);
+}
+
+/// The installation error drawn (σ 30″ about each axis of s, nothing else): the whole triad
+/// rotated on the table, so both sensors see `−[δ×]` at once (matrix_terms). Its level
+/// components start Schuler oscillations of R·δ ≈ 0.9 km and its azimuth one turns the
+/// heading; a prediction that drew it into one sensor only, or missed the table's rate in
+/// ω_is^s, misses by more than 3 standard errors.
+const INSTALLATION_SIGMAS: &str = "drift_deg_per_h = [0.0, 0.0, 0.0]\nbias_ug = [0.0, 0.0, 0.0]\n\
+    installation_arcsec = [30.0, 30.0, 30.0]\n";
+
+#[test]
+fn installation_sigmas_match_the_prediction_about_the_optimal_axis() {
+    compare_with("paper-3.3-optimal-axis", 13, 2.0, INSTALLATION_SIGMAS);
+}
+
+#[test]
+fn a_bases_own_installation_error_moves_the_predicted_mean() {
+    // A base with a fixed installation error (20, −30, 40)″ and the paper's drift and bias,
+    // nothing drawn: the one run's position error against the predicted mean, every 20 min
+    // over 2 h. The mean is the linear response (11.5) to −[δ×] in both triads plus the
+    // drift's and bias's; second order in δ is |δ| ≈ 2.6e-4 of it (measured: 0.37 m of
+    // 1,961 m at most, 1.9e-4). Bound: 0.2 % of the largest error over the run plus 1 m
+    // (4.9 m). Without the installation in the mean the prediction is off by the whole
+    // Schuler swing (~2 km); with its sign flipped, by twice that.
+    let dir = std::env::temp_dir().join(format!("rins-cov-install-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let base = rins_sim::scenario::builtin::source("paper-3.3-optimal-axis").unwrap();
+    let base = format!("{base}\n[imu]\ninstallation_arcsec = [20.0, -30.0, 40.0]\n");
+    std::fs::write(dir.join("installed.toml"), base).unwrap();
+    let text = "base = \"installed.toml\"\nduration_h = 2.0\nruns = 1\nseed = 3\n\
+                csv_interval_s = 1200.0\n[sigma]\ndrift_deg_per_h = [0.0, 0.0, 0.0]\n\
+                bias_ug = [0.0, 0.0, 0.0]\n";
+    let c = campaign::parse(text, "install.toml", &dir).unwrap();
+    let out = dir.join("out");
+    let j = campaign::run(&c, &out, None, true).unwrap().merged.unwrap();
+    let o = j.points[0].over_time.as_ref().unwrap();
+    let sc = &c.points[0].scenario;
+    let pred = predict(sc, &c.file.sigma, &o.t_s, 1.0).unwrap();
+    let lat = sc.trajectory.at(0.0).lat_rad;
+    let r = rins_core::earth::radii_m(lat.sin());
+    let arcmin = core::f64::consts::PI / (180.0 * 60.0);
+    let run: Vec<[f64; 2]> = (0..o.t_s.len())
+        .map(|k| {
+            [
+                o.dlon_arcmin.mean[k] * arcmin * r.prime_vertical_m * lat.cos(),
+                o.dlat_arcmin.mean[k] * arcmin * r.meridian_m,
+            ]
+        })
+        .collect();
+    let largest = run.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+    for (k, (mc, p)) in run.iter().zip(&pred.mean_en_m).enumerate() {
+        let miss = ((mc[0] - p[0]).powi(2) + (mc[1] - p[1]).powi(2)).sqrt();
+        eprintln!(
+            "t = {:.2} h: run E {:.1} N {:.1} m, predicted E {:.1} N {:.1} m, miss {miss:.2} m",
+            o.t_s[k] / 3600.0,
+            mc[0],
+            mc[1],
+            p[0],
+            p[1]
+        );
+        assert!(
+            miss <= 0.002 * largest + 1.0,
+            "t = {} s: {mc:?} vs {p:?}",
+            o.t_s[k]
+        );
+    }
+    assert!(
+        largest > 100.0,
+        "the installation error moved nothing: {largest} m"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

@@ -29,12 +29,15 @@ pub struct Draw {
     pub accel_scale_factor_ppm: [f64; 3],
     /// Accelerometer misalignments (arcsec).
     pub accel_misalignment_arcsec: [f64; 6],
+    /// Installation error about x, y, z of s (arcsec).
+    pub installation_arcsec: [f64; 3],
 }
 
 /// Run `index`'s draw: six standard normals (drift x, y, z, bias x, y, z), then the seed, then
 /// (only when `[sigma]` has scale-factor or misalignment σ's) eighteen more: gyro scale
-/// factors, gyro misalignments, accelerometer scale factors, accelerometer misalignments.
-/// Drawn after the seed, so a campaign without them draws what it always did.
+/// factors, gyro misalignments, accelerometer scale factors, accelerometer misalignments;
+/// then (only when `[sigma]` has an installation σ) three: the installation error about x,
+/// y, z. Drawn after the seed, so a campaign without them draws what it always did.
 pub fn draw(c: &Campaign, index: u64) -> Draw {
     let mut rng = ChaCha8Rng::seed_from_u64(c.file.seed);
     rng.set_stream(index);
@@ -54,6 +57,7 @@ pub fn draw(c: &Campaign, index: u64) -> Draw {
         gyro_misalignment_arcsec: g.misalignment_arcsec,
         accel_scale_factor_ppm: a.scale_factor_ppm,
         accel_misalignment_arcsec: a.misalignment_arcsec,
+        installation_arcsec: c.base.file.imu.installation_arcsec,
     };
     if s.draws_matrices() {
         let mut more = |base: f64, sigma: f64| {
@@ -68,6 +72,13 @@ pub fn draw(c: &Campaign, index: u64) -> Draw {
             [0, 1, 2].map(|k| more(a.scale_factor_ppm[k], s.accel_scale_factor_ppm[k]));
         d.accel_misalignment_arcsec = core::array::from_fn(|k| {
             more(a.misalignment_arcsec[k], s.accel_misalignment_arcsec[k])
+        });
+    }
+    if s.draws_installation() {
+        let base = c.base.file.imu.installation_arcsec;
+        d.installation_arcsec = [0, 1, 2].map(|k| {
+            let z: f64 = rng.sample(StandardNormal);
+            base[k] + s.installation_arcsec[k] * z
         });
     }
     d
@@ -98,6 +109,10 @@ pub fn scenario_at(c: &Campaign, point: usize, d: &Draw) -> Scenario {
         sc.errors.gyro.matrix = triad_matrix(d.gyro_scale_factor_ppm, d.gyro_misalignment_arcsec);
         sc.errors.accel.matrix =
             triad_matrix(d.accel_scale_factor_ppm, d.accel_misalignment_arcsec);
+    }
+    if c.file.sigma.draws_installation() {
+        sc.file.imu.installation_arcsec = d.installation_arcsec;
+        sc.errors.installation_rad = Vector3::from(d.installation_arcsec) * crate::units::ARCSEC;
     }
     sc
 }

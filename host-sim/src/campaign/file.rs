@@ -81,6 +81,10 @@ pub struct Sigma {
     /// σ of the accelerometer triad's misalignments (arcsec).
     #[serde(default, skip_serializing_if = "is_zero6")]
     pub accel_misalignment_arcsec: [f64; 6],
+    /// σ of the installation error about each axis of s (arcsec), as the scenario's `[imu]
+    /// installation_arcsec`: the whole triad (gyros and accelerometers) rotated on the table.
+    #[serde(default, skip_serializing_if = "is_zero3")]
+    pub installation_arcsec: [f64; 3],
 }
 
 impl Sigma {
@@ -90,6 +94,11 @@ impl Sigma {
             && is_zero6(&self.gyro_misalignment_arcsec)
             && is_zero3(&self.accel_scale_factor_ppm)
             && is_zero6(&self.accel_misalignment_arcsec))
+    }
+
+    /// Whether an installation-error σ is given.
+    pub fn draws_installation(&self) -> bool {
+        !is_zero3(&self.installation_arcsec)
     }
 }
 

@@ -11,10 +11,14 @@
 //! states kept as separate responses, which is exact because they never mix: nothing
 //! measures them and they do not move. The base's own matrices move the mean in the same way.
 //!
+//! The installation error δ rotates the whole triad on the table: both sensors measure
+//! `R(δ)ᵀ·x ≈ (I − [δ×])·x`, so each of its components δ_k is one more constant with the unit
+//! pattern `M_g = M_a = −[e_k×]`, both sensors at once (its response is the sum of the six
+//! off-diagonal entries' with those signs; second order in δ, 1e-10 at 20″, is left out).
+//!
 //! Along the nominal trajectory, `ω_is^s = R(U, θ)ᵀ·ω_ib^b + θ̇·U` and `f^s = R(U, θ)ᵀ·f^b`.
-//! The accelerometer's lever arm and the installation error are left out. The lever arm's
-//! centripetal term θ̇²r is 7.6e-4 m/s² at 5 °/s and 0.1 m, so times a scale factor of 100
-//! ppm it is 8e-9 g. The installation error is not drawn by campaigns.
+//! The accelerometer's lever arm is left out: its centripetal term θ̇²r is 7.6e-4 m/s² at
+//! 5 °/s and 0.1 m, so times a scale factor of 100 ppm it is 8e-9 g.
 
 use nalgebra::{Matrix3, SVector, Vector3};
 use rins_core::filter::model::{transition, Mat9};
@@ -23,18 +27,20 @@ use rins_core::filter::{BiasModel, FilterConfig, Propagation};
 /// A 9-vector of navigation errors: φ (0..3), δv (3..6), δL δλ δh (6..9).
 pub type Nav9 = SVector<f64, 9>;
 
-/// One matrix entry's response.
+/// One random constant's response: a matrix entry, or a component of the installation error.
 #[derive(Clone, Debug)]
 struct Term {
-    /// 0 for the gyro, 1 for the accelerometer.
-    sensor: usize,
-    /// Row i and column j of M.
-    i: usize,
-    j: usize,
-    /// σ of the entry (rad/rad or (m/s²)/(m/s²)).
+    /// What a unit value of it adds to `M_g` and `M_a`.
+    unit: [Matrix3<f64>; 2],
+    /// σ of the constant (rad/rad, (m/s²)/(m/s²) or rad).
     sigma: f64,
-    /// Its response to a unit entry.
+    /// Its response to a unit value.
     x: Nav9,
+}
+
+/// `−[δ×]`: what an installation error δ (rad) adds to both triads' matrices.
+pub fn installation_matrix(delta_rad: &Vector3<f64>) -> Matrix3<f64> {
+    -delta_rad.cross_matrix()
 }
 
 /// The means over one step that force the responses: `c_w[i][j] = ⟨C_s^n e_i ω_j⟩` and
@@ -83,10 +89,12 @@ pub struct MatrixTerms {
 
 impl MatrixTerms {
     /// The terms of the σ matrices `sigma_g`, `sigma_a` (one σ per entry, 0 on what is not
-    /// drawn) and the base's `base_g`, `base_a`, for a vertical channel `vertical_hold`.
-    /// `None` when all four are zero: nothing to propagate.
+    /// drawn), the installation σ's `sigma_install` (rad, about x, y, z of s) and the base's
+    /// `base_g`, `base_a` (its installation error included, [`installation_matrix`]), for a
+    /// vertical channel `vertical_hold`. `None` when all are zero: nothing to propagate.
     pub fn new(
         sigma: [Matrix3<f64>; 2],
+        sigma_install: Vector3<f64>,
         base: [Matrix3<f64>; 2],
         vertical_hold: bool,
     ) -> Option<Self> {
@@ -95,15 +103,25 @@ impl MatrixTerms {
             for i in 0..3 {
                 for j in 0..3 {
                     if s[(i, j)] != 0.0 {
+                        let mut unit = [Matrix3::zeros(); 2];
+                        unit[sensor][(i, j)] = 1.0;
                         terms.push(Term {
-                            sensor,
-                            i,
-                            j,
+                            unit,
                             sigma: s[(i, j)].abs(),
                             x: Nav9::zeros(),
                         });
                     }
                 }
+            }
+        }
+        for k in 0..3 {
+            if sigma_install[k] != 0.0 {
+                let m = installation_matrix(&Vector3::ith(k, 1.0));
+                terms.push(Term {
+                    unit: [m, m],
+                    sigma: sigma_install[k].abs(),
+                    x: Nav9::zeros(),
+                });
             }
         }
         if terms.is_empty() && base.iter().all(|m| *m == Matrix3::zeros()) {
@@ -139,20 +157,26 @@ impl MatrixTerms {
             let cols = tr.b.fixed_columns::<3>(3 * sensor);
             cols * u
         };
-        for t in &mut self.terms {
-            t.x = tr.a * t.x + input(t.sensor, &f.mean(t.sensor, t.i, t.j));
-        }
-        let mut u = [Vector3::zeros(); 2];
-        for (sensor, (m, u)) in self.base.iter().zip(&mut u).enumerate() {
-            for i in 0..3 {
-                for j in 0..3 {
-                    if m[(i, j)] != 0.0 {
-                        *u += f.mean(sensor, i, j) * m[(i, j)];
+        // The forcing of the matrices `m`: Σ_ij m_ij·⟨C_s^n e_i ω_j⟩ (gyro), ⟨C_s^n e_i f_j⟩.
+        let forced = |m: &[Matrix3<f64>; 2]| -> Nav9 {
+            let mut x = Nav9::zeros();
+            for (sensor, m) in m.iter().enumerate() {
+                let mut u = Vector3::zeros();
+                for i in 0..3 {
+                    for j in 0..3 {
+                        if m[(i, j)] != 0.0 {
+                            u += f.mean(sensor, i, j) * m[(i, j)];
+                        }
                     }
                 }
+                x += input(sensor, &u);
             }
+            x
+        };
+        for t in &mut self.terms {
+            t.x = tr.a * t.x + forced(&t.unit);
         }
-        self.mean = tr.a * self.mean + input(0, &u[0]) + input(1, &u[1]);
+        self.mean = tr.a * self.mean + forced(&self.base);
     }
 
     /// Their covariance, `Σ σ²·x·xᵀ` (9×9).
@@ -165,5 +189,41 @@ impl MatrixTerms {
     /// The mean the base's matrices add.
     pub fn mean(&self) -> &Nav9 {
         &self.mean
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::imu::errors::{ErrorModel, ImuErrors};
+
+    #[test]
+    fn the_installation_pattern_is_the_error_models_rotation() {
+        // The simulated triad with only an installation error δ measures (I + M)·x with
+        // M = installation_matrix(δ), to second order in δ (|δ|² ≈ 4e-8 here): a sign or an
+        // axis swapped would be off by |δ| ≈ 2e-4 of x.
+        let delta = Vector3::new(20.0, -30.0, 40.0) * crate::units::ARCSEC;
+        let mut e = ErrorModel::new(
+            ImuErrors {
+                installation_rad: delta,
+                ..ImuErrors::default()
+            },
+            1,
+        );
+        let m = installation_matrix(&delta);
+        for x in [
+            Vector3::x(),
+            Vector3::y(),
+            Vector3::z(),
+            Vector3::new(0.3, -1.2, 0.7),
+        ] {
+            let (dth, dv) = e.apply(x, x * 2.0, 0.01);
+            let want = x + m * x;
+            assert!(
+                (dth - want).norm() < 2.0 * delta.norm_squared(),
+                "{dth:?} vs {want:?}"
+            );
+            assert!((dv - want * 2.0).norm() < 4.0 * delta.norm_squared());
+        }
     }
 }

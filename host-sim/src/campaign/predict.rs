@@ -15,7 +15,7 @@
 //! does not model, so [`ensure`] predicts none for it. A Gauss–Markov bias is taken with its largest axis' σ and the gyro's τ for all
 //! three axes (the core's model has one of each).
 
-use nalgebra::Matrix3;
+use nalgebra::{Matrix3, Vector3};
 use rins_core::attitude::rodrigues;
 use rins_core::earth::radii_m;
 use rins_core::filter::{BiasModel, Eskf, FilterConfig, Mat15, Propagation, BIAS, DRIFT};
@@ -24,7 +24,7 @@ use rins_core::turntable::profile::Profile;
 use serde::{Deserialize, Serialize};
 
 use super::file::Sigma;
-use super::matrix_terms::{Forcing, MatrixTerms};
+use super::matrix_terms::{installation_matrix, Forcing, MatrixTerms};
 use crate::imu::errors::TriadErrors;
 use crate::scenario::Scenario;
 use crate::units::{DEG_PER_H, UG};
@@ -176,9 +176,14 @@ pub fn predict(
     eskf.set_state(&x0).map_err(|e| format!("{e:?}"))?;
     let profile = Profile::new(&sc.table.schedule);
     let u = sc.table.schedule.axis_b();
+    let install = installation_matrix(&sc.errors.installation_rad);
     let mut matrices = MatrixTerms::new(
         sigma_matrices(sigma),
-        [sc.errors.gyro.matrix, sc.errors.accel.matrix],
+        Vector3::from(sigma.installation_arcsec) * crate::units::ARCSEC,
+        [
+            sc.errors.gyro.matrix + install,
+            sc.errors.accel.matrix + install,
+        ],
         cfg.vertical_hold,
     );
     let mut out = Predicted {
@@ -313,8 +318,8 @@ pub struct PredictedFile {
 }
 
 /// The prediction's model: 1 for the 15 states alone (files without the field), 2 with the
-/// scale-factor and misalignment terms of (11.5).
-pub const MODEL: u32 = 2;
+/// scale-factor and misalignment terms of (11.5), 3 with the installation error's too.
+pub const MODEL: u32 = 3;
 
 /// Most grid points predicted with every campaign run (about 0.5 s each per 72 h).
 pub const MOST_POINTS: usize = 200;

@@ -5,7 +5,7 @@
 //!
 //! | bytes | field |
 //! |---|---|
-//! | 0–7 | magic `RINSMC02` |
+//! | 0–7 | magic `RINSMC03` |
 //! | 8–15 | campaign fingerprint (u64) |
 //! | 16–23 | run index (u64) |
 //! | 24–31 | the run's noise seed (u64) |
@@ -15,21 +15,22 @@
 //! | 104–111 | wall time of the run (s): the only field that differs between reruns |
 //! | 112–119 | number of rows n (u64) |
 //! | 120–263 | drawn gyro scale factors (ppm, 3), misalignments (″, 6), accelerometer scale factors (3), misalignments (6) (f64) |
-//! | 264 + 80k … | row k: t (s), δL (′), δλ (′), δp (m), δv E, N, U (m/s), δpitch, δroll, δyaw (″) (f64) |
+//! | 264–287 | drawn installation error about x, y, z (″) (f64) |
+//! | 288 + 80k … | row k: t (s), δL (′), δλ (′), δp (m), δv E, N, U (m/s), δpitch, δroll, δyaw (″) (f64) |
 
 use std::path::{Path, PathBuf};
 
 use super::draw::Draw;
 
 /// Size of a record before its rows.
-pub const RECORD_BYTES: usize = 264;
+pub const RECORD_BYTES: usize = 288;
 /// Size of one row.
 pub const ROW_BYTES: usize = 8 * ROW_FIELDS;
 /// Fields of a row: time and the nine errors of `errors.csv`.
 pub const ROW_FIELDS: usize = 10;
 /// Most rows a record may hold (100 000: 1.2 days at 1 s, 69 days at 60 s).
 pub const MAX_ROWS: usize = 100_000;
-const MAGIC: &[u8; 8] = b"RINSMC02";
+const MAGIC: &[u8; 8] = b"RINSMC03";
 
 /// One row: t (s), δL (′), δλ (′), δp (m), δv E, N, U (m/s), δpitch, δroll, δyaw (″).
 pub type ErrorRow = [f64; ROW_FIELDS];
@@ -90,7 +91,8 @@ impl Record {
             .iter()
             .chain(&d.gyro_misalignment_arcsec)
             .chain(&d.accel_scale_factor_ppm)
-            .chain(&d.accel_misalignment_arcsec);
+            .chain(&d.accel_misalignment_arcsec)
+            .chain(&d.installation_arcsec);
         for x in matrices {
             out.extend_from_slice(&x.to_bits().to_le_bytes());
         }
@@ -129,7 +131,7 @@ impl Record {
             })
             .collect();
         let f = |i: usize| f64::from_bits(w[i]);
-        // The matrices' 18 words follow the 14 of the header.
+        // The matrices' 18 words and the installation's 3 follow the 14 of the header.
         let m = |i: usize| word(14 + i).map_or(f64::NAN, f64::from_bits);
         Some(Self {
             fingerprint: w[0],
@@ -142,6 +144,7 @@ impl Record {
                 gyro_misalignment_arcsec: core::array::from_fn(|k| m(3 + k)),
                 accel_scale_factor_ppm: core::array::from_fn(|k| m(9 + k)),
                 accel_misalignment_arcsec: core::array::from_fn(|k| m(12 + k)),
+                installation_arcsec: core::array::from_fn(|k| m(18 + k)),
             },
             dlat_arcmin: f(3),
             dlon_arcmin: f(4),
@@ -169,6 +172,7 @@ mod tests {
                 gyro_misalignment_arcsec: [4.0, 5.0, 6.0, 7.0, 8.0, 9.0],
                 accel_scale_factor_ppm: [10.0, 11.0, 12.0],
                 accel_misalignment_arcsec: [13.0, 14.0, 15.0, 16.0, 17.0, 18.0],
+                installation_arcsec: [19.0, 20.0, 21.0],
             },
             dlat_arcmin: 1.5,
             dlon_arcmin: -2.5,

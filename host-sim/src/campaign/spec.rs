@@ -86,6 +86,7 @@ pub fn parse(src: &str, file: &str, dir: &Path) -> Result<Campaign, ScenarioErro
         ("bias_ug", &sg.bias_ug[..]),
         ("gyro_scale_factor_ppm", &sg.gyro_scale_factor_ppm[..]),
         ("accel_scale_factor_ppm", &sg.accel_scale_factor_ppm[..]),
+        ("installation_arcsec", &sg.installation_arcsec[..]),
     ]
     .into_iter()
     .chain(sixes)
@@ -199,7 +200,7 @@ pub fn parse(src: &str, file: &str, dir: &Path) -> Result<Campaign, ScenarioErro
             ),
         ));
     }
-    let mut fp = fnv1a(b"rins-campaign-2\0", FNV_OFFSET);
+    let mut fp = fnv1a(b"rins-campaign-3\0", FNV_OFFSET);
     fp = fnv1a(text.as_bytes(), fp);
     fp = fnv1a(&base.duration_s.to_bits().to_le_bytes(), fp);
     fp = fnv1a(&f.seed.to_le_bytes(), fp);
@@ -220,6 +221,12 @@ pub fn parse(src: &str, file: &str, dir: &Path) -> Result<Campaign, ScenarioErro
             .chain(&s.accel_scale_factor_ppm)
             .chain(&s.accel_misalignment_arcsec);
         for x in all {
+            fp = fnv1a(&x.to_bits().to_le_bytes(), fp);
+        }
+    }
+    if f.sigma.draws_installation() {
+        fp = fnv1a(b"installation\0", fp);
+        for x in &f.sigma.installation_arcsec {
             fp = fnv1a(&x.to_bits().to_le_bytes(), fp);
         }
     }
