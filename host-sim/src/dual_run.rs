@@ -3,19 +3,30 @@
 //! against the truth (the same outcome as `static_run`'s).
 //!
 //! The loop navigates in s and takes one table angle; given 0 (and its default axis) it
-//! reports `C_s^n` as the body attitude, which is what is compared here. Position and
-//! velocity do not depend on the table angle at all: the mechanisation runs in s. Turning
-//! `C_s^n` into `C_b^n` with both encoder angles is the part of issue 15 that the loop does
-//! not have yet.
+//! reports `C_s^n` as the body attitude, which is what [`run_dual_static`] compares. Position
+//! and velocity do not depend on the table angle at all: the mechanisation runs in s.
+//! [`run_scenario`] (`rins-sim run` of a two-axis scenario) turns `C_s^n` into `C_b^n` on the
+//! host with both scheduled angles; the core's `Ins` taking both encoder angles is the part of
+//! issue 15 still to do.
 
+use std::time::Instant;
+
+use nalgebra::Vector3;
 use rins_core::attitude::{quat_from_dcm, Euler};
 use rins_core::ins::{InitialState, Ins, InsConfig, Step};
 use rins_core::sensors::ImuSensor;
 use rins_core::turntable::dual::DualSchedule;
 
 use crate::errors::StaticTruth;
+use crate::imu::errors::ErrorModel;
 use crate::imu::{ConstantErrors, DualStaticImu};
+use crate::run::{
+    setup, Counters, Done, PositionErrors, Recorder, RecorderOutputs, RunOutput, Setup,
+};
+use crate::scenario::Scenario;
 use crate::static_run::{RunError, StaticOutcome};
+
+type Vec3 = Vector3<f64>;
 
 /// What to run.
 #[derive(Clone, Debug, PartialEq)]
@@ -70,4 +81,98 @@ pub fn run_dual_static(run: &DualRun) -> Result<StaticOutcome, RunError> {
         }
     }
     Ok(out)
+}
+
+/// `rins-sim run` of a scenario with a two-axis table (`scheme = "dual-16-position"`): a
+/// static body, the exact increments of [`DualStaticImu`] through the scenario's whole error
+/// model ([`ErrorModel`]: drift, bias, matrices, noise, quantisation, installation), the
+/// core's loop navigating in s with the table angle 0, and the recorder's rows with the body
+/// attitude from both scheduled angles (docs/physics.md §6.7). What is not modelled for two
+/// axes yet is refused: a moving body, `[align]`, a lever arm, IMU delivery faults (the
+/// scenario refuses the table's own single-axis keys).
+pub fn run_scenario(
+    sc: &Scenario,
+    dual: &DualSchedule,
+    progress: &mut dyn FnMut(u64, u64),
+) -> Result<RunOutput, crate::run::RunError> {
+    let refuse = |what: &str| {
+        Err(crate::run::RunError::Config(format!(
+            "a two-axis table runs on a static body with the IMU at its centre, from a \
+             perfect start and without delivery faults, so far: {what}"
+        )))
+    };
+    if !sc.trajectory.is_static() {
+        return refuse("[trajectory] moves");
+    }
+    if sc.align.is_some() {
+        return refuse("[align] is given");
+    }
+    if sc.lever_arm_s_m != [0.0; 3] {
+        return refuse("[accel] lever_arm_m is not zero");
+    }
+    if !sc.file.imu.faults.is_empty() {
+        return refuse("[[imu.faults]] are given");
+    }
+    let start = Instant::now();
+    let f = &sc.file;
+    let Setup {
+        dt,
+        total,
+        truth0,
+        init,
+        cfg,
+        ..
+    } = setup(sc)?;
+    let mut imu = DualStaticImu::new(
+        sc.lat_rad,
+        truth0.attitude,
+        dual,
+        ConstantErrors::default(),
+        dt,
+    );
+    let mut errors = ErrorModel::new(sc.errors, f.seed);
+    let mut ins =
+        Ins::new(cfg, init).map_err(|e| crate::run::RunError::Config(format!("{e:?}")))?;
+    let (mut counters, mut rows, mut max_abs, mut last) = (
+        Counters::default(),
+        Vec::new(),
+        PositionErrors::default(),
+        None,
+    );
+    let mut rec = Recorder::new(
+        sc,
+        0.0,
+        dt,
+        f.csv_interval_s,
+        RecorderOutputs {
+            max_abs: &mut max_abs,
+            rows: &mut rows,
+            counters: &mut counters,
+            last: &mut last,
+        },
+    );
+    rec.first_row(&ins);
+    for k in 0..total {
+        let mut s = imu.read_sample().unwrap_or_else(|e| match e {});
+        let (th, dv) = (Vec3::from(s.dtheta_rad), Vec3::from(s.dvel_m_per_s));
+        (s.dtheta_rad, s.dvel_m_per_s) = errors.measure(&th, &dv, dt);
+        rec.feed(&mut ins, &s, 0.0, k + 1 == total);
+        if k % 65_536 == 0 {
+            progress(k, total);
+        }
+    }
+    progress(total, total);
+    let _ = ins.flush();
+    let done = Done {
+        start,
+        status: ins.solution().status,
+        time_s: ins.time_s(),
+        total,
+        dt,
+        last,
+        max_abs,
+        counters,
+        alignment: None,
+    };
+    Ok(done.output(sc, rows, Vec::new(), Vec::new()))
 }

@@ -106,6 +106,11 @@ pub fn export(
     out: &mut dyn Write,
     progress: &mut dyn FnMut(u64, u64),
 ) -> io::Result<ExportSummary> {
+    if sc.table.dual.is_some() {
+        return Err(io::Error::other(
+            "a two-axis table cannot be exported yet: a log carries one encoder angle",
+        ));
+    }
     let mut s = setup(sc).map_err(|e| io::Error::other(e.to_string()))?;
     let mut h = header(sc, &s);
     let mut writer: Box<dyn LogWriter + '_> = match format {

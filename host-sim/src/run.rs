@@ -3,12 +3,13 @@
 
 use std::time::Instant;
 
-use rins_core::attitude::Euler;
+use rins_core::attitude::{dcm_from_quat, euler_from_dcm, rodrigues, Euler};
 use rins_core::ins::{InitialState, Ins, InsConfig, Solution};
 use rins_core::motor::MotorDriver;
 use rins_core::sensors::ImuSample;
 use rins_core::strapdown::NavState;
 use rins_core::strapdown::Vertical;
+use rins_core::turntable::dual::DualSchedule;
 use rins_core::turntable::{ControllerConfig, TableController, TableFault, TableMode};
 
 use crate::truth::follow::Follower;
@@ -209,7 +210,11 @@ fn wrap_deg_arcsec(d_rad: f64) -> f64 {
 }
 
 pub(crate) fn row(sol: &Solution, t: &BodyTruth, e: &PositionErrors) -> Row {
-    let att: Euler = sol.attitude_b();
+    row_with(sol, &sol.attitude_b(), t, e)
+}
+
+/// [`row`] with the body attitude `att` given (a two-axis table's, [`Recorder`]).
+pub(crate) fn row_with(sol: &Solution, att: &Euler, t: &BodyTruth, e: &PositionErrors) -> Row {
     let v = sol.nav.v_n_m_per_s;
     Row {
         t_s: sol.time_s,
@@ -228,6 +233,9 @@ pub(crate) fn row(sol: &Solution, t: &BodyTruth, e: &PositionErrors) -> Row {
 
 /// Runs `sc`; `progress(done, total)` is called every 65 536 samples.
 pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutput, RunError> {
+    if let Some(dual) = &sc.table.dual {
+        return crate::dual_run::run_scenario(sc, dual, progress);
+    }
     let start = Instant::now();
     let f = &sc.file;
     let Setup {
@@ -241,30 +249,23 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
         mut rig,
         mut delivery,
     } = setup(sc)?;
-    let needs_height = !matches!(sc.vertical, Vertical::Free);
     let mut counters = Counters::default();
     let mut rows = Vec::new();
-    let mut next_row_s = 0.0;
     let mut max_abs = PositionErrors::default();
     // The update count and the position errors at the last update the loop saw.
     let mut last: Option<(u64, PositionErrors)> = None;
-    next_row_s += f.csv_interval_s;
-    let mut rec = Recorder {
-        needs_height,
-        truth: Follower::new(
-            &sc.trajectory,
-            0.0,
-            f64::from(f.samples_per_update) / f.imu_rate_hz,
-        ),
+    let mut rec = Recorder::new(
+        sc,
+        0.0,
         dt,
-        csv_interval_s: f.csv_interval_s,
-        next_row_s,
-        track_max: true,
-        max_abs: &mut max_abs,
-        rows: &mut rows,
-        counters: &mut counters,
-        last: &mut last,
-    };
+        f.csv_interval_s,
+        RecorderOutputs {
+            max_abs: &mut max_abs,
+            rows: &mut rows,
+            counters: &mut counters,
+            last: &mut last,
+        },
+    );
     let mut parts = Parts {
         rig: &mut rig,
         ctl: &mut ctl,
@@ -292,40 +293,87 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
             (status, time_s, al.rows, al.summary)
         }
     };
-    let fin = last.map_or(PositionErrors::default(), |(_, e)| e);
-    let steps = last.map_or(0, |(n, _)| n);
-    counters.filled_samples = status.filled_samples;
-    counters.lost_samples = status.lost_samples;
-    counters.withdrawn_samples = status.withdrawn_samples;
     counters.imu_faults_injected = delivery.injected;
     counters.final_table_mode = Some(ctl.mode());
-    counters.clock_error_s = time_s - total as f64 * dt;
-    Ok(RunOutput {
-        summary: Summary {
-            name: f.name.clone(),
-            description: f.description.clone(),
-            source: sc.source.clone(),
-            duration_s: sc.duration_s,
-            imu_rate_hz: f.imu_rate_hz,
-            samples_per_update: f.samples_per_update,
-            seed: f.seed,
-            steps,
-            steps_expected: total / u64::from(f.samples_per_update),
-            samples: total,
-            wall_s: start.elapsed().as_secs_f64(),
-            final_: fin,
+    let done = Done {
+        start,
+        status,
+        time_s,
+        total,
+        dt,
+        last,
+        max_abs,
+        counters,
+        alignment,
+    };
+    let trace =
+        crate::table_trace::scheduled(&sc.table.schedule, sc.table.start_angle_rad, sc.duration_s);
+    Ok(done.output(sc, rows, align_rows, trace))
+}
+
+/// How a run ended: what [`RunOutput`] is made of besides its rows.
+pub(crate) struct Done {
+    pub(crate) start: Instant,
+    pub(crate) status: rins_core::ins::SolutionStatus,
+    pub(crate) time_s: f64,
+    pub(crate) total: u64,
+    pub(crate) dt: f64,
+    pub(crate) last: Option<(u64, PositionErrors)>,
+    pub(crate) max_abs: PositionErrors,
+    pub(crate) counters: Counters,
+    pub(crate) alignment: Option<AlignmentSummary>,
+}
+
+impl Done {
+    /// The run's output: its summary, rows, alignment trace and table trace.
+    pub(crate) fn output(
+        self,
+        sc: &Scenario,
+        rows: Vec<Row>,
+        align_rows: Vec<AlignRow>,
+        table_trace: Vec<(f64, f64)>,
+    ) -> RunOutput {
+        let f = &sc.file;
+        let Self {
+            start,
+            status,
+            time_s,
+            total,
+            dt,
+            last,
             max_abs,
-            counters,
+            mut counters,
             alignment,
-        },
-        rows,
-        align_rows,
-        table_trace: crate::table_trace::scheduled(
-            &sc.table.schedule,
-            sc.table.start_angle_rad,
-            sc.duration_s,
-        ),
-    })
+        } = self;
+        let fin = last.map_or(PositionErrors::default(), |(_, e)| e);
+        let steps = last.map_or(0, |(n, _)| n);
+        counters.filled_samples = status.filled_samples;
+        counters.lost_samples = status.lost_samples;
+        counters.withdrawn_samples = status.withdrawn_samples;
+        counters.clock_error_s = time_s - total as f64 * dt;
+        RunOutput {
+            summary: Summary {
+                name: f.name.clone(),
+                description: f.description.clone(),
+                source: sc.source.clone(),
+                duration_s: sc.duration_s,
+                imu_rate_hz: f.imu_rate_hz,
+                samples_per_update: f.samples_per_update,
+                seed: f.seed,
+                steps,
+                steps_expected: total / u64::from(f.samples_per_update),
+                samples: total,
+                wall_s: start.elapsed().as_secs_f64(),
+                final_: fin,
+                max_abs,
+                counters,
+                alignment,
+            },
+            rows,
+            align_rows,
+            table_trace,
+        }
+    }
 }
 
 /// The plant, the loop's configuration and its initial state for `sc`: what `run` and
@@ -511,9 +559,26 @@ pub(crate) struct Recorder<'a> {
     rows: &'a mut Vec<Row>,
     counters: &'a mut Counters,
     last: &'a mut Option<(u64, PositionErrors)>,
+    /// A two-axis table's schedule: the loop then navigates in s with the table angle 0, and
+    /// the body attitude of a row is `C_s^n·C_s^bᵀ` with `C_s^b = R(U_o, α)·R(U_i, β)` at the
+    /// scheduled angles (the table follows its profile exactly).
+    dual: Option<DualSchedule>,
 }
 
 impl Recorder<'_> {
+    /// The row of `sol` against `truth`.
+    fn row(&self, sol: &Solution, truth: &BodyTruth, e: &PositionErrors) -> Row {
+        let Some(d) = &self.dual else {
+            return row(sol, truth, e);
+        };
+        let (alpha, beta) = d.angles_at(sol.time_s);
+        let c_sb = rodrigues(&d.outer_axis_b(), alpha) * rodrigues(&d.inner_axis_g(), beta);
+        let c_bn = dcm_from_quat(&sol.nav.quat()) * c_sb.transpose();
+        let mut r = row_with(sol, &euler_from_dcm(&c_bn), truth, e);
+        r.table_angle_deg = beta.to_degrees();
+        r
+    }
+
     /// Feeds `sample` to `ins` and records the update it completes.
     #[inline]
     pub(crate) fn feed(&mut self, ins: &mut Ins, sample: &ImuSample, angle: f64, is_last: bool) {
@@ -552,7 +617,8 @@ impl Recorder<'_> {
         }
         if time_s >= self.next_row_s - 0.5 * self.dt || is_last {
             let truth = *self.truth.truth();
-            self.rows.push(row(&ins.solution(), &truth, &e));
+            let r = self.row(&ins.solution(), &truth, &e);
+            self.rows.push(r);
             self.next_row_s += self.csv_interval_s;
         }
         *self.last = Some((ins.updates(), e));
@@ -561,11 +627,12 @@ impl Recorder<'_> {
 
     /// The first row (the state the loop starts from).
     pub(crate) fn first_row(&mut self, ins: &Ins) {
-        self.rows.push(row(
+        let r = self.row(
             &ins.solution(),
             self.truth.truth0(),
             &PositionErrors::default(),
-        ));
+        );
+        self.rows.push(r);
     }
 
     #[cold]
@@ -637,6 +704,7 @@ impl<'a> Recorder<'a> {
             rows: out.rows,
             counters: out.counters,
             last: out.last,
+            dual: sc.table.dual.clone(),
         }
     }
 

@@ -147,3 +147,145 @@ fn a_scale_factor_on_two_axes_leaves_only_the_earth_rate_term() {
         "{d:e} vs {predicted:e} rad"
     );
 }
+
+/// The built-in two-axis scenario through `rins-sim run`'s loop (the fixed `[table]` keys of
+/// issue 15: scheme, inner_axis, outer_axis, rate_deg_per_s, dwell_s).
+fn run_builtin(name: &str) -> rins_sim::run::RunOutput {
+    let sc = rins_sim::scenario::parse(rins_sim::scenario::builtin::source(name).unwrap(), name)
+        .unwrap();
+    rins_sim::run::run(&sc, &mut |_, _| {}).unwrap()
+}
+
+/// Largest |horizontal velocity error| (m/s) and |body attitude error| (″) over the rows.
+fn worst_rows(out: &rins_sim::run::RunOutput) -> (f64, f64) {
+    out.rows.iter().fold((0.0f64, 0.0f64), |(v, a), r| {
+        (
+            v.max(r.dve_m_per_s.hypot(r.dvn_m_per_s)),
+            a.max(r.dpitch_arcsec.abs())
+                .max(r.droll_arcsec.abs())
+                .max(r.dyaw_arcsec.abs()),
+        )
+    })
+}
+
+#[test]
+fn a_two_axis_scenario_runs_through_rins_sim_run() {
+    // `dual-16-position`: the drift and bias of the test above, given as a scenario file. The
+    // samples go through the scenario's error model instead of ConstantErrors (the same
+    // constants, added in the other order: rounding apart), the same loop: the same final δλ
+    // within 1e-4′ (0.15 m; measured −0.0020′ both ways). The rows' body attitude is C_s^n
+    // turned by both scheduled angles: a wrong order of the gimbals or a transposed C_s^b would
+    // put the table's 180° turns into it. Measured at most 1.3″ (the level errors of the
+    // modulated bias, whose unmodulated tilt would be ∇/g = 10″); bound 5″.
+    let out = run_builtin("dual-16-position");
+    let direct = run(
+        sixteen(),
+        ConstantErrors {
+            drift_s: Vector3::new(0.003, 0.004, 0.005) * DEG_PER_H,
+            bias_s: Vector3::new(50.0, 50.0, 50.0) * UG,
+            gyro_matrix_s: Matrix3::zeros(),
+        },
+    );
+    let s = &out.summary;
+    assert_eq!(s.steps, s.steps_expected);
+    assert_eq!(s.counters.refused_samples, 0);
+    assert!(
+        (s.final_.dlon_arcmin - direct.last.dlon_arcmin).abs() < 1e-4,
+        "{} vs {}",
+        s.final_.dlon_arcmin,
+        direct.last.dlon_arcmin
+    );
+    let (_, att) = worst_rows(&out);
+    assert!(att < 5.0, "body attitude error {att}″");
+    assert_eq!(out.rows.len(), 72 * 60 + 1);
+}
+
+#[test]
+fn zero_error_floor_of_a_two_axis_scenario() {
+    // Perfect sensors through `rins-sim run`: the floor of `zero_error_floor_of_the_sixteen_
+    // position_sequence` (0.097 m, 2.4e-5 m/s), now with the body attitude: 0.0030″. Bounds
+    // about 3× measured, as there.
+    let out = run_builtin("zero-error-dual-16-position");
+    let (v, att) = worst_rows(&out);
+    assert!(
+        out.summary.max_abs.dpos_m < 0.3,
+        "{:?}",
+        out.summary.max_abs
+    );
+    assert!(v < 7.5e-5, "{v}");
+    assert!(att < 0.01, "{att}");
+    println!(
+        "two-axis zero-error floor through rins-sim run: {:.4} m, {v:.2e} m/s, {att:.2e}″",
+        out.summary.max_abs.dpos_m
+    );
+}
+
+#[test]
+fn bad_two_axis_tables_are_refused_at_their_key() {
+    // Parallel axes, a non-unit axis, a missing axis, `axis` beside the two, single-axis
+    // table keys the two-axis table does not model, and a two-axis key on a single-axis
+    // scheme: each refused with the file, line and key named.
+    let base = rins_sim::scenario::builtin::source("dual-16-position").unwrap();
+    let cases: [(&str, &str, &str, &str); 7] = [
+        (
+            "outer_axis = [1.0, 0.0, 0.0]",
+            "outer_axis = [0.0, 0.0, 1.0]",
+            "table.outer_axis",
+            "parallel",
+        ),
+        (
+            "inner_axis = [0.0, 0.0, 1.0]",
+            "inner_axis = [0.0, 0.0, 1.1]",
+            "table.inner_axis",
+            "unit",
+        ),
+        (
+            "outer_axis = [1.0, 0.0, 0.0]",
+            "",
+            "table.outer_axis",
+            "missing",
+        ),
+        (
+            "dwell_s = 60.0",
+            "dwell_s = 60.0\naxis = [0.0, 0.0, 1.0]",
+            "table.axis",
+            "single-axis",
+        ),
+        (
+            "dwell_s = 60.0",
+            "dwell_s = 60.0\nencoder_bits = 16",
+            "table.encoder_bits",
+            "not modelled",
+        ),
+        ("dwell_s = 60.0", "dwell_s = -1.0", "table.dwell_s", "≥ 0"),
+        (
+            "scheme = \"dual-16-position\"",
+            "scheme = \"continuous\"\naxis = [0.0, 0.0, 1.0]",
+            "table.inner_axis",
+            "two-axis",
+        ),
+    ];
+    for (from, to, key, why) in cases {
+        let text = base.replacen(from, to, 1);
+        assert_ne!(text, base, "{from}");
+        let e = rins_sim::scenario::parse(&text, "dual.toml").unwrap_err();
+        let msg = e.to_string();
+        assert_eq!(e.key, key, "{msg}");
+        assert!(msg.contains(why) && msg.starts_with("dual.toml:"), "{msg}");
+        assert!(e.line > 0, "{msg}");
+    }
+    // A campaign of a two-axis base is refused at `base` (its prediction is single-axis).
+    let c = "base = \"dual-16-position\"\nruns = 2\nseed = 1\n[sigma]\n\
+             drift_deg_per_h = [0.0, 0.0, 0.0]\nbias_ug = [0.0, 0.0, 0.0]\n";
+    let e = rins_sim::campaign::parse(c, "c.toml", std::path::Path::new(".")).unwrap_err();
+    assert_eq!(e.key, "base", "{e}");
+    // A moving body on two axes is refused by the run, not run wrongly.
+    let ship = base.replacen(
+        "[table]",
+        "[trajectory]\nkind = \"ship\"\nroll = [5.0, 9.0]\n\n[table]",
+        1,
+    );
+    let sc = rins_sim::scenario::parse(&ship, "dual.toml").unwrap();
+    let e = rins_sim::run::run(&sc, &mut |_, _| {}).unwrap_err();
+    assert!(e.to_string().contains("static body"), "{e}");
+}

@@ -90,10 +90,16 @@ pub(crate) fn expand(
         refuse,
     )?;
     let dwells = list(&grid.dwell_s, t.dwell_s, "dwell_s", refuse)?;
+    if schemes.iter().any(|s| s.is_dual()) {
+        return Err(refuse(
+            "scheme",
+            "a two-axis scheme cannot be gridded yet (it takes inner_axis and outer_axis)".into(),
+        ));
+    }
     let n_axes = match grid.axis_count {
         Some(0) => return Err(refuse("axis_count", "must be ≥ 1".into())),
         Some(n) => n as usize,
-        None => list(&grid.axis, t.axis, "axis", refuse)?.len(),
+        None => list(&grid.axis, t.axis.unwrap_or_default(), "axis", refuse)?.len(),
     };
     let max = grid.max_points.unwrap_or(DEFAULT_MAX_POINTS);
     // Counted before the hemisphere is built: a mistyped axis_count is refused, not allocated.
@@ -117,7 +123,7 @@ pub(crate) fn expand(
     }
     let axes = match grid.axis_count {
         Some(n) => hemisphere(n),
-        None => list(&grid.axis, t.axis, "axis", refuse)?,
+        None => list(&grid.axis, t.axis.unwrap_or_default(), "axis", refuse)?,
     };
     let mut points = Vec::with_capacity(count as usize);
     for &scheme in &schemes {
@@ -128,7 +134,7 @@ pub(crate) fn expand(
                     f.table.scheme = scheme;
                     f.table.rate_deg_per_s = rate;
                     f.table.dwell_s = dwell;
-                    f.table.axis = axis;
+                    f.table.axis = Some(axis);
                     let label = label(grid, name, scheme, rate, dwell, axis);
                     let at_point = |e: ScenarioError| {
                         refuse(

@@ -170,6 +170,15 @@ pub fn parse(src: &str, file: &str, dir: &Path) -> Result<Campaign, ScenarioErro
         Ok(sc)
     };
     let base = finish(scenario::parse(&text, &scenario_file)?)?;
+    if base.table.dual.is_some() {
+        return Err(refuse(
+            None,
+            "base",
+            "has a two-axis table: campaigns and their prediction are single-axis so far \
+             (`rins-sim run` takes it)"
+                .into(),
+        ));
+    }
     let label = base.file.name.clone();
     let points = match &f.grid {
         None => vec![GridPoint {

@@ -75,6 +75,14 @@ pub const BUILTINS: &[(&str, &str)] = &[
         "zero-error-ship-moored",
         include_str!("../../scenarios/zero-error-ship-moored.toml"),
     ),
+    (
+        "dual-16-position",
+        include_str!("../../scenarios/dual-16-position.toml"),
+    ),
+    (
+        "zero-error-dual-16-position",
+        include_str!("../../scenarios/zero-error-dual-16-position.toml"),
+    ),
 ];
 
 /// The TOML of built-in `name`.

@@ -287,6 +287,17 @@ pub enum SchemeName {
     EightPositionReversing,
     /// `[[table.sequence]]`.
     Sequence,
+    /// Two axes: the 16-position sequence (docs/physics.md §6.7), `inner_axis` and
+    /// `outer_axis` instead of `axis`.
+    #[serde(rename = "dual-16-position")]
+    Dual16Position,
+}
+
+impl SchemeName {
+    /// Whether the scheme turns two axes.
+    pub fn is_dual(self) -> bool {
+        matches!(self, Self::Dual16Position)
+    }
 }
 
 /// One `[[table.sequence]]` entry: `rotate_deg` (with optional rate and acceleration),
@@ -311,8 +322,13 @@ pub struct SequenceStep {
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Table {
-    /// Table axis U in b, a unit vector (within 1e-6; normalised).
-    pub axis: [f64; 3],
+    /// Table axis U in b, a unit vector (within 1e-6; normalised): every single-axis scheme.
+    pub axis: Option<[f64; 3]>,
+    /// A two-axis table's inner axis, unit, in the outer gimbal frame (equal to b at outer
+    /// angle 0).
+    pub inner_axis: Option<[f64; 3]>,
+    /// A two-axis table's outer axis, unit, in b.
+    pub outer_axis: Option<[f64; 3]>,
     /// The rotation scheme.
     pub scheme: SchemeName,
     /// Rate (deg/s; continuous: signed).

@@ -5,6 +5,7 @@
 //! out-of-range values and non-unit axes from [`resolve`], which finds the key's line.
 
 pub mod builtin;
+mod dual;
 pub(crate) mod error;
 pub mod file;
 pub(crate) mod resolve;

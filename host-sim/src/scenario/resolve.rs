@@ -3,6 +3,7 @@
 use nalgebra::{Matrix3, Vector3};
 use rins_core::attitude::Euler;
 use rins_core::strapdown::Vertical;
+use rins_core::turntable::dual::DualSchedule;
 use rins_core::turntable::{Schedule, ScheduleError, ScheduleField, Segment};
 
 use super::error::{line_of_key, ScenarioError};
@@ -36,6 +37,8 @@ pub struct TableSetup {
     pub start_angle_rad: f64,
     /// Scripted faults.
     pub faults: Vec<ScriptedFault>,
+    /// A two-axis table's schedule (`schedule` is then at rest about its outer axis).
+    pub dual: Option<DualSchedule>,
 }
 
 /// A validated scenario.
@@ -103,7 +106,7 @@ pub(crate) struct Ctx<'a> {
 }
 
 impl Ctx<'_> {
-    fn err(&self, table: Option<&str>, key: &str, message: String) -> ScenarioError {
+    pub(crate) fn err(&self, table: Option<&str>, key: &str, message: String) -> ScenarioError {
         ScenarioError {
             file: self.file.to_string(),
             line: line_of_key(self.src, table, key),
@@ -243,7 +246,28 @@ fn schedule_error(e: ScheduleError, f: &ScenarioFile, ctx: &Ctx) -> ScenarioErro
 
 fn build_schedule(f: &ScenarioFile, ctx: &Ctx) -> Result<Schedule, ScenarioError> {
     let t = &f.table;
-    let axis = t.axis;
+    for key in ["inner_axis", "outer_axis"] {
+        let given = if key == "inner_axis" {
+            t.inner_axis
+        } else {
+            t.outer_axis
+        };
+        if given.is_some() {
+            return Err(ctx.err(
+                Some("table"),
+                key,
+                "is for a two-axis scheme (`dual-16-position`); a single-axis table takes `axis`"
+                    .into(),
+            ));
+        }
+    }
+    let axis = t.axis.ok_or_else(|| {
+        ctx.err(
+            Some("table"),
+            "axis",
+            "is missing: give the table axis in b, a unit vector".into(),
+        )
+    })?;
     ctx.finite(&axis, Some("table"), "axis")?;
     let n = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
     ctx.check(
@@ -264,6 +288,13 @@ fn build_schedule(f: &ScenarioFile, ctx: &Ctx) -> Result<Schedule, ScenarioError
         }
         SchemeName::EightPositionReversing => {
             Schedule::eight_position_reversing(axis, w, a, t.dwell_s)
+        }
+        SchemeName::Dual16Position => {
+            return Err(ctx.err(
+                Some("table"),
+                "scheme",
+                "is a two-axis scheme (resolved by scenario::dual)".into(),
+            ))
         }
         SchemeName::Sequence => {
             let mut segs = Vec::new();
@@ -475,7 +506,15 @@ pub(crate) fn resolve(f: ScenarioFile, src: &str, file: &str) -> Result<Scenario
         Some("imu"),
         "installation_arcsec",
     )?;
-    let schedule = build_schedule(&f, &ctx)?;
+    let (schedule, dual) = if f.table.scheme.is_dual() {
+        let d = super::dual::dual_schedule(&f, &ctx)?;
+        // The single-axis schedule of a two-axis table: at rest about the outer axis.
+        let still =
+            Schedule::none(d.outer_axis_b().into()).map_err(|e| schedule_error(e, &f, &ctx))?;
+        (still, Some(d))
+    } else {
+        (build_schedule(&f, &ctx)?, None)
+    };
     let t = &f.table;
     let tb = Some("table");
     // Default: half the IMU rate, as on the firmware (200 Hz IMU, 100 Hz control task).
@@ -575,6 +614,7 @@ pub(crate) fn resolve(f: ScenarioFile, src: &str, file: &str) -> Result<Scenario
         encoder_error_rad: t.encoder_error_arcsec * ARCSEC,
         start_angle_rad: t.start_angle_deg * DEG,
         faults: t.faults.clone(),
+        dual,
     };
     Ok(Scenario {
         source: file.to_string(),
