@@ -88,8 +88,9 @@ pub fn run_dual_static(run: &DualRun) -> Result<StaticOutcome, RunError> {
 /// model ([`ErrorModel`]: drift, bias, matrices, noise, quantisation, installation), the
 /// core's loop navigating in s with the table angle 0, and the recorder's rows with the body
 /// attitude from both scheduled angles (docs/physics.md §6.7). What is not modelled for two
-/// axes yet is refused: a moving body, `[align]`, a lever arm, IMU delivery faults (the
-/// scenario refuses the table's own single-axis keys).
+/// axes yet is refused: a moving body, `[align]`, a lever arm, IMU delivery faults or a first
+/// sequence number, a site above height 0 (the scenario refuses the table's own single-axis
+/// keys).
 pub fn run_scenario(
     sc: &Scenario,
     dual: &DualSchedule,
@@ -112,6 +113,13 @@ pub fn run_scenario(
     }
     if !sc.file.imu.faults.is_empty() {
         return refuse("[[imu.faults]] are given");
+    }
+    if sc.file.imu.first_sequence != 0 {
+        return refuse("[imu] first_sequence is not 0");
+    }
+    // DualStaticImu senses gravity at height 0.
+    if sc.file.site.height_m != 0.0 {
+        return refuse("[site] height_m is not 0");
     }
     let start = Instant::now();
     let f = &sc.file;
@@ -150,7 +158,8 @@ pub fn run_scenario(
             counters: &mut counters,
             last: &mut last,
         },
-    );
+    )
+    .with_dual_table(dual);
     rec.first_row(&ins);
     for k in 0..total {
         let mut s = imu.read_sample().unwrap_or_else(|e| match e {});

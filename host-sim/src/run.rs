@@ -704,8 +704,15 @@ impl<'a> Recorder<'a> {
             rows: out.rows,
             counters: out.counters,
             last: out.last,
-            dual: sc.table.dual.clone(),
+            dual: None,
         }
+    }
+
+    /// The rows' body attitude from a two-axis table's scheduled angles at the loop's time
+    /// (which is the truth's: [`crate::dual_run::run_scenario`] starts both at 0).
+    pub(crate) fn with_dual_table(mut self, d: &DualSchedule) -> Self {
+        self.dual = Some(d.clone());
+        self
     }
 
     /// The truth at the loop's time 0.

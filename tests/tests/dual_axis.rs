@@ -226,7 +226,7 @@ fn bad_two_axis_tables_are_refused_at_their_key() {
     // table keys the two-axis table does not model, and a two-axis key on a single-axis
     // scheme: each refused with the file, line and key named.
     let base = rins_sim::scenario::builtin::source("dual-16-position").unwrap();
-    let cases: [(&str, &str, &str, &str); 7] = [
+    let cases: &[(&str, &str, &str, &str)] = &[
         (
             "outer_axis = [1.0, 0.0, 0.0]",
             "outer_axis = [0.0, 0.0, 1.0]",
@@ -264,8 +264,20 @@ fn bad_two_axis_tables_are_refused_at_their_key() {
             "table.inner_axis",
             "two-axis",
         ),
+        (
+            "dwell_s = 60.0",
+            "dwell_s = 60.0\ncontrol_rate_hz = 50.0",
+            "table.control_rate_hz",
+            "not modelled",
+        ),
+        (
+            "rate_deg_per_s = 10.0",
+            "rate_deg_per_s = 500.0",
+            "table.rate_deg_per_s",
+            "gyro range",
+        ),
     ];
-    for (from, to, key, why) in cases {
+    for &(from, to, key, why) in cases {
         let text = base.replacen(from, to, 1);
         assert_ne!(text, base, "{from}");
         let e = rins_sim::scenario::parse(&text, "dual.toml").unwrap_err();
@@ -288,4 +300,9 @@ fn bad_two_axis_tables_are_refused_at_their_key() {
     let sc = rins_sim::scenario::parse(&ship, "dual.toml").unwrap();
     let e = rins_sim::run::run(&sc, &mut |_, _| {}).unwrap_err();
     assert!(e.to_string().contains("static body"), "{e}");
+    // So is a site above height 0 (the two-axis IMU senses gravity at 0).
+    let high = base.replacen("height_m = 0.0", "height_m = 100.0", 1);
+    let sc = rins_sim::scenario::parse(&high, "dual.toml").unwrap();
+    let e = rins_sim::run::run(&sc, &mut |_, _| {}).unwrap_err();
+    assert!(e.to_string().contains("height_m"), "{e}");
 }

@@ -14,7 +14,8 @@
 //! The installation error δ rotates the whole triad on the table: both sensors measure
 //! `R(δ)ᵀ·x ≈ (I − [δ×])·x`, so each of its components δ_k is one more constant with the unit
 //! pattern `M_g = M_a = −[e_k×]`, both sensors at once (its response is the sum of the six
-//! off-diagonal entries' with those signs; second order in δ, 1e-10 at 20″, is left out).
+//! off-diagonal entries' with those signs; second order in δ, |δ| ≈ 1e-4 of it at 20″, is
+//! left out).
 //!
 //! Along the nominal trajectory, `ω_is^s = R(U, θ)ᵀ·ω_ib^b + θ̇·U` and `f^s = R(U, θ)ᵀ·f^b`.
 //! The accelerometer's lever arm is left out: its centripetal term θ̇²r is 7.6e-4 m/s² at

@@ -1,8 +1,9 @@
 //! A two-axis table in a scenario (docs/physics.md §6.7): `scheme = "dual-16-position"` with
 //! `inner_axis` (in the outer gimbal frame) and `outer_axis` (in b) instead of `axis`, at
 //! `rate_deg_per_s`, `accel_deg_per_s2` and `dwell_s`. The table follows its profile exactly:
-//! the servo model, the encoders' errors and the scripted table faults are single-axis only
-//! (refused here rather than ignored).
+//! the servo model, the encoders' errors and the scripted table faults are single-axis only,
+//! so their keys are refused here rather than ignored (`servo_bandwidth_hz` when it is not
+//! its default, which a file cannot be told apart from).
 
 use rins_core::turntable::dual::{DualSchedule, DualScheduleError, Gimbal};
 use rins_core::turntable::ScheduleProblem;
@@ -30,6 +31,8 @@ pub(super) fn dual_schedule(f: &ScenarioFile, ctx: &Ctx) -> Result<DualSchedule,
         ("encoder_bits", t.encoder_bits != 0),
         ("encoder_error_arcsec", t.encoder_error_arcsec != 0.0),
         ("start_angle_deg", t.start_angle_deg != 0.0),
+        ("control_rate_hz", t.control_rate_hz.is_some()),
+        ("servo_bandwidth_hz", t.servo_bandwidth_hz != 5.0),
     ];
     for (key, given) in single_only {
         if given {

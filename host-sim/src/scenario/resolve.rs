@@ -602,7 +602,12 @@ pub(crate) fn resolve(f: ScenarioFile, src: &str, file: &str) -> Result<Scenario
         }
     };
     let align = align_setup(&ctx, &f)?;
-    let warnings = plausibility(&ctx, &f, schedule.max_rate_rad_per_s())?;
+    // A two-axis table's moves reach its rate (its `schedule` is at rest).
+    let max_rate = match &dual {
+        Some(_) => f.table.rate_deg_per_s.abs() * DEG,
+        None => schedule.max_rate_rad_per_s(),
+    };
+    let warnings = plausibility(&ctx, &f, max_rate)?;
     let table = TableSetup {
         max_rate_rad_per_s: (2.0 * schedule.max_rate_rad_per_s()).max(10.0 * DEG),
         max_accel_rad_per_s2: (4.0 * t.accel_deg_per_s2 * DEG).max(10.0 * DEG),

@@ -328,9 +328,9 @@ impl Trajectory {
     ///
     /// The derivatives differentiate the expressions below term by term, with
     /// `Ċ_n^b x = −ω_nb^b × C_n^b x`. Left out are the second derivatives of the radii: their
-    /// terms (`R'' L̇²` beside `R L⃛`) are below 1e-16 of those kept. An error δ in the
-    /// derivatives at a sample's ends changes its increment by h²(δ₀ − δ₁)/12 (the Hermite
-    /// rule), ≈ h³δ̇/12: below 1e-22 of the increment for these.
+    /// terms (`R'' L̇³`, 1e-14 m/s³ at 6 m/s, beside `R L⃛`) are below 1e-12 of those kept. An
+    /// error δ in the derivatives at a sample's ends changes its increment by h²(δ₀ − δ₁)/12
+    /// (the Hermite rule), ≈ h³δ̇/12: below 1e-22 of the increment for these.
     #[inline]
     fn eval<const D: bool>(&self, t: f64, ph: &Phases) -> (BodyTruth, Rates) {
         let speed = self.ship.map_or(0.0, |m| m.speed_m_per_s);
@@ -558,7 +558,7 @@ mod tests {
         // below every term kept: the smallest are gravity's change with latitude (L̇·∂g/∂L,
         // 4e-8 m/s³ at 6 m/s), the free-air gradient times ḣ (2e-6 m/s³), 2ω_ie×v̇ (~4e-5
         // m/s³) and ω_nb×(C_n^b ω_ie) (~4e-6 rad/s²), so dropping any one fails. Those left
-        // out (the radii's second derivatives) are below 1e-15 m/s³. ω and f themselves are
+        // out (the radii's second derivatives) are about 1e-14 m/s³. ω and f themselves are
         // at_phases' bits.
         let tr = ship();
         let rates = |t: f64| tr.rates_at_phases(t, &tr.phases(t));
