@@ -20,9 +20,7 @@ use rins_core::turntable::dual::DualSchedule;
 use crate::errors::StaticTruth;
 use crate::imu::errors::ErrorModel;
 use crate::imu::{ConstantErrors, DualStaticImu};
-use crate::run::{
-    setup, Counters, Done, PositionErrors, Recorder, RecorderOutputs, RunOutput, Setup,
-};
+use crate::run::{setup, Done, RunOutput, Setup, Tally};
 use crate::scenario::Scenario;
 use crate::static_run::{RunError, StaticOutcome};
 
@@ -141,25 +139,8 @@ pub fn run_scenario(
     let mut errors = ErrorModel::new(sc.errors, f.seed);
     let mut ins =
         Ins::new(cfg, init).map_err(|e| crate::run::RunError::Config(format!("{e:?}")))?;
-    let (mut counters, mut rows, mut max_abs, mut last) = (
-        Counters::default(),
-        Vec::new(),
-        PositionErrors::default(),
-        None,
-    );
-    let mut rec = Recorder::new(
-        sc,
-        0.0,
-        dt,
-        f.csv_interval_s,
-        RecorderOutputs {
-            max_abs: &mut max_abs,
-            rows: &mut rows,
-            counters: &mut counters,
-            last: &mut last,
-        },
-    )
-    .with_dual_table(dual);
+    let mut tally = Tally::default();
+    let mut rec = tally.recorder(sc, dt).with_dual_table(dual);
     rec.first_row(&ins);
     for k in 0..total {
         let mut s = imu.read_sample().unwrap_or_else(|e| match e {});
@@ -178,10 +159,7 @@ pub fn run_scenario(
         time_s: ins.time_s(),
         total,
         dt,
-        last,
-        max_abs,
-        counters,
         alignment: None,
     };
-    Ok(done.output(sc, rows, Vec::new(), Vec::new()))
+    Ok(done.output(sc, tally, Vec::new(), Vec::new()))
 }

@@ -237,7 +237,6 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
         return crate::dual_run::run_scenario(sc, dual, progress);
     }
     let start = Instant::now();
-    let f = &sc.file;
     let Setup {
         dt,
         total,
@@ -249,23 +248,8 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
         mut rig,
         mut delivery,
     } = setup(sc)?;
-    let mut counters = Counters::default();
-    let mut rows = Vec::new();
-    let mut max_abs = PositionErrors::default();
-    // The update count and the position errors at the last update the loop saw.
-    let mut last: Option<(u64, PositionErrors)> = None;
-    let mut rec = Recorder::new(
-        sc,
-        0.0,
-        dt,
-        f.csv_interval_s,
-        RecorderOutputs {
-            max_abs: &mut max_abs,
-            rows: &mut rows,
-            counters: &mut counters,
-            last: &mut last,
-        },
-    );
+    let mut tally = Tally::default();
+    let mut rec = tally.recorder(sc, dt);
     let mut parts = Parts {
         rig: &mut rig,
         ctl: &mut ctl,
@@ -293,34 +277,57 @@ pub fn run(sc: &Scenario, progress: &mut dyn FnMut(u64, u64)) -> Result<RunOutpu
             (status, time_s, al.rows, al.summary)
         }
     };
-    counters.imu_faults_injected = delivery.injected;
-    counters.final_table_mode = Some(ctl.mode());
+    tally.counters.imu_faults_injected = delivery.injected;
+    tally.counters.final_table_mode = Some(ctl.mode());
     let done = Done {
         start,
         status,
         time_s,
         total,
         dt,
-        last,
-        max_abs,
-        counters,
         alignment,
     };
     let trace =
         crate::table_trace::scheduled(&sc.table.schedule, sc.table.start_angle_rad, sc.duration_s);
-    Ok(done.output(sc, rows, align_rows, trace))
+    Ok(done.output(sc, tally, align_rows, trace))
 }
 
-/// How a run ended: what [`RunOutput`] is made of besides its rows.
+/// What a run's [`Recorder`] writes into.
+#[derive(Default)]
+pub(crate) struct Tally {
+    pub(crate) counters: Counters,
+    pub(crate) rows: Vec<Row>,
+    pub(crate) max_abs: PositionErrors,
+    /// The update count and the position errors at the last update the loop saw.
+    pub(crate) last: Option<(u64, PositionErrors)>,
+}
+
+impl Tally {
+    /// A recorder into this tally against `sc`'s truth from its time 0, rows every
+    /// `csv_interval_s`, the loop's period `dt_s`.
+    pub(crate) fn recorder<'a>(&'a mut self, sc: &'a Scenario, dt_s: f64) -> Recorder<'a> {
+        Recorder::new(
+            sc,
+            0.0,
+            dt_s,
+            sc.file.csv_interval_s,
+            RecorderOutputs {
+                max_abs: &mut self.max_abs,
+                rows: &mut self.rows,
+                counters: &mut self.counters,
+                last: &mut self.last,
+            },
+        )
+    }
+}
+
+/// How a run ended: what [`RunOutput`] is made of besides its [`Tally`].
 pub(crate) struct Done {
     pub(crate) start: Instant,
     pub(crate) status: rins_core::ins::SolutionStatus,
     pub(crate) time_s: f64,
     pub(crate) total: u64,
     pub(crate) dt: f64,
-    pub(crate) last: Option<(u64, PositionErrors)>,
-    pub(crate) max_abs: PositionErrors,
-    pub(crate) counters: Counters,
     pub(crate) alignment: Option<AlignmentSummary>,
 }
 
@@ -329,7 +336,7 @@ impl Done {
     pub(crate) fn output(
         self,
         sc: &Scenario,
-        rows: Vec<Row>,
+        tally: Tally,
         align_rows: Vec<AlignRow>,
         table_trace: Vec<(f64, f64)>,
     ) -> RunOutput {
@@ -340,11 +347,14 @@ impl Done {
             time_s,
             total,
             dt,
-            last,
-            max_abs,
-            mut counters,
             alignment,
         } = self;
+        let Tally {
+            mut counters,
+            rows,
+            max_abs,
+            last,
+        } = tally;
         let fin = last.map_or(PositionErrors::default(), |(_, e)| e);
         let steps = last.map_or(0, |(n, _)| n);
         counters.filled_samples = status.filled_samples;
