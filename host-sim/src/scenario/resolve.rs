@@ -246,12 +246,7 @@ fn schedule_error(e: ScheduleError, f: &ScenarioFile, ctx: &Ctx) -> ScenarioErro
 
 fn build_schedule(f: &ScenarioFile, ctx: &Ctx) -> Result<Schedule, ScenarioError> {
     let t = &f.table;
-    for key in ["inner_axis", "outer_axis"] {
-        let given = if key == "inner_axis" {
-            t.inner_axis
-        } else {
-            t.outer_axis
-        };
+    for (key, given) in [("inner_axis", t.inner_axis), ("outer_axis", t.outer_axis)] {
         if given.is_some() {
             return Err(ctx.err(
                 Some("table"),
