@@ -1,18 +1,14 @@
 //! A static navigation run on a two-axis table (docs/physics.md §6.7): the IMU of
-//! [`DualStaticImu`] through the core's loop, and the position and sensor-attitude errors
-//! against the truth (the same outcome as `static_run`'s).
-//!
-//! The loop navigates in s and takes one table angle; given 0 (and its default axis) it
-//! reports `C_s^n` as the body attitude, which is what [`run_dual_static`] compares. Position
-//! and velocity do not depend on the table angle at all: the mechanisation runs in s.
-//! [`run_scenario`] (`rins-sim run` of a two-axis scenario) turns `C_s^n` into `C_b^n` on the
-//! host with both scheduled angles; the core's `Ins` taking both encoder angles is the part of
-//! issue 15 still to do.
+//! [`DualStaticImu`] through the core's two-axis loop (`InsConfig::outer_axis_b`, fed both
+//! encoder angles with `Ins::feed_dual`), and the position and attitude errors against the
+//! truth (the same outcome as `static_run`'s). The mechanisation runs in s and needs no table
+//! angle; the loop's body attitude is `C_s^n·(C_s^b)ᵀ` with (6.14) at the two encoder
+//! angles, which read the profile exactly here.
 
 use std::time::Instant;
 
 use nalgebra::Vector3;
-use rins_core::attitude::{quat_from_dcm, Euler};
+use rins_core::attitude::Euler;
 use rins_core::ins::{InitialState, Ins, InsConfig, Step};
 use rins_core::sensors::ImuSensor;
 use rins_core::turntable::dual::DualSchedule;
@@ -45,16 +41,33 @@ pub struct DualRun {
     pub errors: ConstantErrors,
 }
 
-/// Runs `run`. The outcome is `static_run`'s, with the attitude error that of the sensor
-/// frame, `|rotvec(q_sn,true* ⊗ q_sn)|` (arcsec).
+/// `cfg` for a two-axis table with `schedule`'s axes: no gap bridged (two axes put a gap's
+/// periods on the clock, both gimbals' turns from the encoders).
+fn dual_config(cfg: InsConfig, schedule: &DualSchedule) -> InsConfig {
+    let (inner, outer) = (schedule.inner_axis_g(), schedule.outer_axis_b());
+    InsConfig {
+        table_axis_b: inner.into(),
+        outer_axis_b: Some(outer.into()),
+        max_gap_fill: 0,
+        ..cfg
+    }
+}
+
+/// Runs `run`. The outcome is `static_run`'s: the attitude error is that of the body
+/// attitude the loop reports from both encoder angles ([`rins_core::ins::Solution::q_bn`]),
+/// which in n equals the sensor frame's, `C̃_b^n·C_b^nᵀ = C̃_s^n·C_s^nᵀ`, when the angles are
+/// exact.
 pub fn run_dual_static(run: &DualRun) -> Result<StaticOutcome, RunError> {
     let lat = run.lat_deg.to_radians();
     let lon = run.lon_deg.to_radians();
     let dt = 1.0 / run.imu_rate_hz;
-    let cfg = InsConfig {
-        imu_rate_hz: run.imu_rate_hz,
-        ..InsConfig::default()
-    };
+    let cfg = dual_config(
+        InsConfig {
+            imu_rate_hz: run.imu_rate_hz,
+            ..InsConfig::default()
+        },
+        &run.schedule,
+    );
     let init = InitialState {
         lat_rad: lat,
         lon_rad: lon,
@@ -67,15 +80,11 @@ pub fn run_dual_static(run: &DualRun) -> Result<StaticOutcome, RunError> {
     let truth = StaticTruth::new(lat, lon, &run.attitude_b);
     let samples = (run.duration_h * 3600.0 * run.imu_rate_hz).round() as u64;
     let mut out = StaticOutcome::starting_at(truth.error(&ins.solution()));
-    for _ in 0..samples {
+    for k in 0..samples {
         let sample = imu.read_sample().unwrap_or_else(|e| match e {});
-        if let Step::Updated(sol) = ins.feed(&sample, 0.0).map_err(RunError::Ins)? {
-            let mut e = truth.error(&sol);
-            let q_true = quat_from_dcm(&imu.c_sn_at(sol.time_s));
-            let dq = q_true.conjugate() * sol.nav.quat();
-            e.attitude_arcsec =
-                2.0 * dq.imag().norm().atan2(dq.w.abs()) * crate::errors::RAD_TO_ARCSEC;
-            out.record(e, sol.updates);
+        let (alpha, beta) = imu.angles_at((k + 1) as f64 * dt);
+        if let Step::Updated(sol) = ins.feed_dual(&sample, beta, alpha).map_err(RunError::Ins)? {
+            out.record(truth.error(&sol), sol.updates);
         }
     }
     Ok(out)
@@ -84,8 +93,8 @@ pub fn run_dual_static(run: &DualRun) -> Result<StaticOutcome, RunError> {
 /// `rins-sim run` of a scenario with a two-axis table (`scheme = "dual-16-position"`): a
 /// static body, the exact increments of [`DualStaticImu`] through the scenario's whole error
 /// model ([`ErrorModel`]: drift, bias, matrices, noise, quantisation, installation), the
-/// core's loop navigating in s with the table angle 0, and the recorder's rows with the body
-/// attitude from both scheduled angles (docs/physics.md §6.7). What is not modelled for two
+/// core's two-axis loop fed both encoder angles, and the recorder's rows with the body
+/// attitude it reports (docs/physics.md §6.7). What is not modelled for two
 /// axes yet is refused: a moving body, `[align]`, a lever arm, IMU delivery faults or a first
 /// sequence number, a site above height 0 (the scenario refuses the table's own single-axis
 /// keys).
@@ -137,16 +146,23 @@ pub fn run_scenario(
         dt,
     );
     let mut errors = ErrorModel::new(sc.errors, f.seed);
-    let mut ins =
-        Ins::new(cfg, init).map_err(|e| crate::run::RunError::Config(format!("{e:?}")))?;
+    let (alpha0, beta0) = imu.angles_at(0.0);
+    let init = InitialState {
+        table_angle_rad: beta0,
+        outer_angle_rad: alpha0,
+        ..init
+    };
+    let mut ins = Ins::new(dual_config(cfg, dual), init)
+        .map_err(|e| crate::run::RunError::Config(format!("{e:?}")))?;
     let mut tally = Tally::default();
-    let mut rec = tally.recorder(sc, dt).with_dual_table(dual);
+    let mut rec = tally.recorder(sc, dt);
     rec.first_row(&ins);
     for k in 0..total {
         let mut s = imu.read_sample().unwrap_or_else(|e| match e {});
         let (th, dv) = (Vec3::from(s.dtheta_rad), Vec3::from(s.dvel_m_per_s));
         (s.dtheta_rad, s.dvel_m_per_s) = errors.measure(&th, &dv, dt);
-        rec.feed(&mut ins, &s, 0.0, k + 1 == total);
+        let (alpha, beta) = imu.angles_at((k + 1) as f64 * dt);
+        rec.feed_dual(&mut ins, &s, (beta, alpha), k + 1 == total);
         if k % 65_536 == 0 {
             progress(k, total);
         }

@@ -3,13 +3,12 @@
 
 use std::time::Instant;
 
-use rins_core::attitude::{dcm_from_quat, euler_from_dcm, rodrigues, Euler};
+use rins_core::attitude::Euler;
 use rins_core::ins::{InitialState, Ins, InsConfig, Solution};
 use rins_core::motor::MotorDriver;
 use rins_core::sensors::ImuSample;
 use rins_core::strapdown::NavState;
 use rins_core::strapdown::Vertical;
-use rins_core::turntable::dual::DualSchedule;
 use rins_core::turntable::{ControllerConfig, TableController, TableFault, TableMode};
 
 use crate::truth::follow::Follower;
@@ -438,6 +437,7 @@ pub(crate) fn setup(sc: &Scenario) -> Result<Setup, RunError> {
         attitude_b: truth0.attitude,
         table_angle_rad: angle,
         table_rate_rad_per_s: 0.0,
+        outer_angle_rad: 0.0,
     };
     let cfg = InsConfig {
         imu_rate_hz: f.imu_rate_hz,
@@ -569,30 +569,41 @@ pub(crate) struct Recorder<'a> {
     rows: &'a mut Vec<Row>,
     counters: &'a mut Counters,
     last: &'a mut Option<(u64, PositionErrors)>,
-    /// A two-axis table's schedule: the loop then navigates in s with the table angle 0, and
-    /// the body attitude of a row is `C_s^n·C_s^bᵀ` with `C_s^b = R(U_o, α)·R(U_i, β)` at the
-    /// scheduled angles (the table follows its profile exactly).
-    dual: Option<DualSchedule>,
 }
 
 impl Recorder<'_> {
     /// The row of `sol` against `truth`.
     fn row(&self, sol: &Solution, truth: &BodyTruth, e: &PositionErrors) -> Row {
-        let Some(d) = &self.dual else {
-            return row(sol, truth, e);
-        };
-        let (alpha, beta) = d.angles_at(sol.time_s);
-        let c_sb = rodrigues(&d.outer_axis_b(), alpha) * rodrigues(&d.inner_axis_g(), beta);
-        let c_bn = dcm_from_quat(&sol.nav.quat()) * c_sb.transpose();
-        let mut r = row_with(sol, &euler_from_dcm(&c_bn), truth, e);
-        r.table_angle_deg = beta.to_degrees();
-        r
+        row(sol, truth, e)
     }
 
     /// Feeds `sample` to `ins` and records the update it completes.
     #[inline]
     pub(crate) fn feed(&mut self, ins: &mut Ins, sample: &ImuSample, angle: f64, is_last: bool) {
-        match ins.feed_sample(sample, angle) {
+        let result = ins.feed_sample(sample, angle);
+        self.record(ins, result, is_last);
+    }
+
+    /// [`Self::feed`] on a two-axis table: the inner and outer gimbals' encoder angles.
+    pub(crate) fn feed_dual(
+        &mut self,
+        ins: &mut Ins,
+        sample: &ImuSample,
+        (inner_rad, outer_rad): (f64, f64),
+        is_last: bool,
+    ) {
+        let result = ins.feed_sample_dual(sample, inner_rad, outer_rad);
+        self.record(ins, result, is_last);
+    }
+
+    #[inline(always)]
+    fn record(
+        &mut self,
+        ins: &mut Ins,
+        result: Result<bool, rins_core::ins::InsError>,
+        is_last: bool,
+    ) {
+        match result {
             Ok(true) => {
                 if let Some(h) = self.updated(ins, is_last) {
                     let _ = ins.set_height_reference(h);
@@ -714,15 +725,7 @@ impl<'a> Recorder<'a> {
             rows: out.rows,
             counters: out.counters,
             last: out.last,
-            dual: None,
         }
-    }
-
-    /// The rows' body attitude from a two-axis table's scheduled angles at the loop's time
-    /// (which is the truth's: [`crate::dual_run::run_scenario`] starts both at 0).
-    pub(crate) fn with_dual_table(mut self, d: &DualSchedule) -> Self {
-        self.dual = Some(d.clone());
-        self
     }
 
     /// The truth at the loop's time 0.

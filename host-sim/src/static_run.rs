@@ -135,6 +135,8 @@ impl std::fmt::Display for RunError {
                     (F::SamplesPerUpdate, P::OutOfRange) => "must be 1 to 5",
                     (F::Latitude, P::OutOfRange) => "must be within ±89.9°",
                     (_, P::OutOfRange) => "is out of range",
+                    (_, P::Parallel) => "must not be parallel to the inner axis",
+                    (_, P::NotForTwoAxes) => "is not modelled for a two-axis table",
                 };
                 write!(f, "{flag} {why} ({:?})", e.field)
             }

@@ -306,3 +306,71 @@ fn bad_two_axis_tables_are_refused_at_their_key() {
     let e = rins_sim::run::run(&sc, &mut |_, _| {}).unwrap_err();
     assert!(e.to_string().contains("height_m"), "{e}");
 }
+
+/// Runs the 16-position sequence on a perfect two-axis IMU through the core's two-axis loop
+/// for `secs`, the samples in `drops` read but never delivered (their numbers skipped, as a
+/// lost stretch of the stream). Returns the error at the last update and the loop's counters.
+fn gap_run(drops: &[std::ops::Range<u64>], secs: f64) -> (rins_sim::errors::NavError, u32) {
+    use rins_core::ins::{InitialState, Ins, InsConfig};
+    use rins_core::sensors::ImuSensor;
+    let lat = LAT_DEG * DEG;
+    let att = Euler {
+        yaw_rad: 37.0 * DEG,
+        ..Euler::default()
+    };
+    let cfg = InsConfig {
+        table_axis_b: Z,
+        outer_axis_b: Some(X),
+        max_gap_fill: 0,
+        ..InsConfig::default()
+    };
+    let init = InitialState {
+        lat_rad: lat,
+        lon_rad: 140.0 * DEG,
+        attitude_b: att,
+        ..InitialState::default()
+    };
+    let mut ins = Ins::new(cfg, init).unwrap();
+    let dt = 0.01;
+    let mut imu =
+        rins_sim::imu::DualStaticImu::new(lat, att, &sixteen(), ConstantErrors::default(), dt);
+    let truth = rins_sim::errors::StaticTruth::new(lat, 140.0 * DEG, &att);
+    let n = (secs / dt).round() as u64;
+    for k in 0..n {
+        let s = imu.read_sample().unwrap();
+        if drops.iter().any(|r| r.contains(&k)) {
+            continue;
+        }
+        let (alpha, beta) = imu.angles_at((k + 1) as f64 * dt);
+        // The first sample after a stretch is refused (a candidate number); the next rejoins.
+        let _ = ins.feed_dual(&s, beta, alpha);
+    }
+    (truth.error(&ins.solution()), ins.status().lost_samples)
+}
+
+#[test]
+fn a_lost_stretch_on_a_turning_two_axis_table_is_held_through_both_encoders() {
+    // Two 3 s stretches lost mid-cruise at 10 °/s: 85–88 s, the outer gimbal turning with the
+    // inner at 180° (its axis in s is then −x: a turn about the inner axis, or about +x, would
+    // leave 30° or 60° of error), and 165–168 s, the inner gimbal turning with the outer at
+    // 180° (the gimbals composed in the wrong order would turn it the wrong way, 60°). For a
+    // static body the hold (4.18a) is exact, both gimbals' turns from their encoders: the
+    // error at 250 s is the gapless run's to within the rounding of the hold's rotations.
+    // Measured: the attitude error differs by 1.1e-7″ (1.13e-6″ against 1.02e-6″) and the
+    // position by 3.6e-9 m. Bounds 1e-4″ and 1e-6 m: far above that rounding, and 1e-9 of
+    // what a wrong axis leaves (with the single-axis hold: 1.1e5″ and 63 km).
+    let clean = gap_run(&[], 250.0);
+    let gappy = gap_run(&[8500..8800, 16_500..16_800], 250.0);
+    println!("gapless {clean:?}\nwith two lost stretches {gappy:?}");
+    // 300 samples each plus the refused candidate after each.
+    assert_eq!(gappy.1, 2 * 301);
+    assert_eq!(clean.1, 0);
+    assert!(
+        (gappy.0.attitude_arcsec - clean.0.attitude_arcsec).abs() < 1e-4,
+        "{gappy:?} vs {clean:?}"
+    );
+    assert!(
+        (gappy.0.dpos_m - clean.0.dpos_m).abs() < 1e-6,
+        "{gappy:?} vs {clean:?}"
+    );
+}

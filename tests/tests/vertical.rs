@@ -80,7 +80,7 @@ fn held_channel_stays_at_the_reference() {
 
 #[test]
 fn loop_object_stays_small() {
-    // Pinned footprint: 1 312 bytes measured on x86-64 (the same on thumbv7em, f64-aligned):
+    // Pinned footprint: 1 368 bytes measured on x86-64 (the same on thumbv7em, f64-aligned):
     // 608 for the loop, +32 for the lever arm and table rate, +56 for the last sample kept
     // (frozen-data check, lost periods' turn), +24 for its raw Δv, +56 for the filter's
     // sensor compensation (ε̂, ∇̂), +8 for the sequence tracker's candidate, +16 for the clock
@@ -88,9 +88,11 @@ fn loop_object_stays_small() {
     // bridge from both sides (docs/physics.md §4.10) +488: the four samples before a gap
     // with their encoder angles (240), the sample after it held with what withdrawing it
     // restores (184), the gap report (40) and the noise the fit weighs (24); +16 for the two
-    // clocks counting whole periods apart from the periods' deviations (`ins::clock`).
+    // clocks counting whole periods apart from the periods' deviations (`ins::clock`); +56
+    // for a two-axis table: the outer axis in the configuration (32), the outer gimbal's last
+    // angle and its angle at the last update (16), and the held sample's (8).
     assert!(
-        std::mem::size_of::<Ins>() <= 1_312,
+        std::mem::size_of::<Ins>() <= 1_368,
         "{}",
         std::mem::size_of::<Ins>()
     );

@@ -123,12 +123,28 @@ impl DualStaticImu {
         }
     }
 
-    /// `C_s^b` at the cycle time `tc_s` (for the truth).
-    pub fn c_sb_at(&self, t_s: f64) -> Matrix3<f64> {
+    /// The gimbal angles (α outer, β inner) at `t_s`: what the encoders read, the table
+    /// following its profile exactly. The search starts at the last sample's piece when `t_s`
+    /// is not before it (the loop asks for each sample's end).
+    pub fn angles_at(&self, t_s: f64) -> (f64, f64) {
         let tc = t_s - (t_s / self.cycle_s).floor() * self.cycle_s;
-        let i = self.pieces.iter().rposition(|p| p.t0_s <= tc).unwrap_or(0);
+        let starts_before = |i: usize| self.pieces.get(i).is_some_and(|p| p.t0_s <= tc);
+        let mut i = if starts_before(self.cursor) {
+            self.cursor
+        } else {
+            0
+        };
+        while starts_before(i + 1) {
+            i += 1;
+        }
         let t0 = self.pieces.get(i).map_or(0.0, |p| p.t0_s);
         let (a, b, _, _) = self.state(i, tc - t0);
+        (a, b)
+    }
+
+    /// `C_s^b` at `t_s` (for the truth), docs/physics.md (6.14).
+    pub fn c_sb_at(&self, t_s: f64) -> Matrix3<f64> {
+        let (a, b) = self.angles_at(t_s);
         rodrigues(&self.outer, a) * rodrigues(&self.inner, b)
     }
 

@@ -173,6 +173,7 @@ impl LogHeader {
             },
             table_angle_rad: angle_rad,
             table_rate_rad_per_s: 0.0,
+            outer_angle_rad: 0.0,
         }
     }
 

@@ -39,6 +39,8 @@ pub fn slot_frame(seq: u32, k: u32, j: u32, fault_at: u32) -> Frame {
             },
             table_angle_rad: angle,
             table_axis_b: [0.0, 0.0, 1.0],
+            outer_angle_rad: 0.0,
+            outer_axis_b: None,
             status: SolutionStatus::default(),
             gap: GapReport::default(),
         }),

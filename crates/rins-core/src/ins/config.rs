@@ -49,6 +49,16 @@ pub struct InsConfig {
     /// non-zero its size effect is compensated from the encoder rate ([`super::lever_arm`]).
     #[serde(default)]
     pub lever_arm_s_m: [f64; 3],
+    /// The outer axis `U_o` of a two-axis table, in b (unit within 1e-6; normalised), or
+    /// `None` for a single-axis table. It carries the inner axis, `table_axis_b`, which is then
+    /// given in the outer gimbal frame (equal to b at outer angle 0): `C_s^b = R(U_o, α)·R(U,
+    /// β)`, docs/physics.md (6.14). The loop is then fed both encoder angles
+    /// ([`super::Ins::feed_dual`]). Two axes need `lever_arm_s_m` zero and `max_gap_fill` 0
+    /// (the size effect and the gap bridge separate one axis's turn; a gap's periods go on the
+    /// clock with the body held and both gimbals' turns from their encoders, docs/physics.md
+    /// (4.18a)), and axes at least 1e-3 rad from parallel.
+    #[serde(default)]
+    pub outer_axis_b: Option<[f64; 3]>,
 }
 
 impl Default for InsConfig {
@@ -67,6 +77,7 @@ impl Default for InsConfig {
             table_axis_b: [0.0, 0.0, 1.0],
             vertical: Vertical::Hold,
             lever_arm_s_m: [0.0; 3],
+            outer_axis_b: None,
         }
     }
 }
@@ -110,6 +121,9 @@ pub struct InitialState {
     /// compensation uses it (its θ̈ term needs the rate before the first sample).
     #[serde(default)]
     pub table_rate_rad_per_s: f64,
+    /// Outer gimbal angle α at start (rad), with `InsConfig::outer_axis_b` (0 for one axis).
+    #[serde(default)]
+    pub outer_angle_rad: f64,
 }
 
 /// Which configuration or initial-state field is wrong.
@@ -136,6 +150,8 @@ pub enum ConfigField {
     Attitude,
     TableAngle,
     TableRate,
+    OuterAxis,
+    OuterAngle,
 }
 
 /// What is wrong with it.
@@ -148,6 +164,10 @@ pub enum ConfigProblem {
     OutOfRange,
     /// A direction whose length is not 1 within 1e-6 (or zero).
     NotUnit,
+    /// The outer axis within 1e-3 rad of the inner one: the pair spans no plane.
+    Parallel,
+    /// Not modelled for a two-axis table (a lever arm, a bridged gap).
+    NotForTwoAxes,
 }
 
 /// A refused configuration: the field and the problem.
@@ -245,6 +265,39 @@ impl InsConfig {
         require(F::LeverArm, r2, r2 <= 100.0)?;
         unit_axis(self.table_axis_b, F::TableAxis)
     }
+
+    /// The normalised outer axis of a two-axis table (`None` for one axis), checked against
+    /// the normalised inner axis `inner` and against what two axes do not model.
+    pub fn validate_outer(&self, inner: &Vec3) -> Result<Option<Vec3>, ConfigError> {
+        use ConfigField as F;
+        let Some(a) = self.outer_axis_b else {
+            return Ok(None);
+        };
+        let outer = unit_axis(a, F::OuterAxis)?;
+        let fail = |field, problem| Err(ConfigError { field, problem });
+        // |U_o × U_i| = sin of the angle between them.
+        if outer.cross(inner).norm() < 1e-3 {
+            return fail(F::OuterAxis, ConfigProblem::Parallel);
+        }
+        if self.lever_arm_s_m != [0.0; 3] {
+            return fail(F::LeverArm, ConfigProblem::NotForTwoAxes);
+        }
+        if self.max_gap_fill != 0 {
+            return fail(F::MaxGapFill, ConfigProblem::NotForTwoAxes);
+        }
+        Ok(Some(outer))
+    }
+
+    /// The table's orientation `C_s^b` at inner (or only) angle `inner_rad` and outer angle
+    /// `outer_rad`: `R(U, θ)` for one axis (docs/physics.md §1), `R(U_o, α)·R(U_i, β)` for two
+    /// ((6.14)); the outer angle is not used for one axis.
+    pub fn c_sb(&self, inner_rad: f64, outer_rad: f64) -> crate::Mat3 {
+        let inner = crate::attitude::rodrigues(&Vec3::from(self.table_axis_b), inner_rad);
+        match self.outer_axis_b {
+            None => inner,
+            Some(a) => crate::attitude::rodrigues(&Vec3::from(a), outer_rad) * inner,
+        }
+    }
 }
 
 impl InitialState {
@@ -268,6 +321,7 @@ impl InitialState {
         }
         let w = self.table_rate_rad_per_s;
         require(F::TableRate, w, libm::fabs(w) <= 100.0)?;
-        require(F::TableAngle, self.table_angle_rad, true)
+        require(F::TableAngle, self.table_angle_rad, true)?;
+        require(F::OuterAngle, self.outer_angle_rad, true)
     }
 }

@@ -17,6 +17,8 @@ pub enum SampleField {
     DvelZ,
     Period,
     TableAngle,
+    /// The outer gimbal's encoder angle of a two-axis table.
+    OuterAngle,
     HeightReference,
     /// The sensor compensation (ε̂, ∇̂) given to the loop.
     Compensation,
@@ -86,6 +88,14 @@ pub enum InsError {
     },
     /// The update would have produced an invalid state.
     Diverged(Diverged),
+    /// One table angle fed to a loop configured for two axes, or two to a single-axis loop
+    /// (`Ins::feed` and `Ins::feed_dual` against `InsConfig::outer_axis_b`).
+    TableAxes {
+        /// The axes the loop is configured for.
+        configured: u8,
+        /// The angles fed.
+        fed: u8,
+    },
 }
 
 impl InsError {
@@ -103,6 +113,7 @@ impl InsError {
             Self::SensorFault { .. } => "SensorFault",
             Self::FrozenData { .. } => "FrozenData",
             Self::Diverged(_) => "Diverged",
+            Self::TableAxes { .. } => "TableAxes",
         }
     }
 }

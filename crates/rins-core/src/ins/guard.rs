@@ -7,6 +7,7 @@ use crate::sensors::ImuSample;
 pub fn check_sample(
     s: &ImuSample,
     table_angle_rad: f64,
+    outer_angle_rad: f64,
     cfg: &InsConfig,
     nominal_dt_s: f64,
 ) -> Result<(), InsError> {
@@ -18,9 +19,9 @@ pub fn check_sample(
     // Fast path: the sum is finite iff every term is, unless finite terms overflow it, which
     // only the slow search can tell (it then finds no culprit and the range check refuses
     // the huge value).
-    let sum = tx + ty + tz + vx + vy + vz + s.dt_s + table_angle_rad;
+    let sum = tx + ty + tz + vx + vy + vz + s.dt_s + table_angle_rad + outer_angle_rad;
     if !sum.is_finite() {
-        if let Some(field) = non_finite_field(s, table_angle_rad) {
+        if let Some(field) = non_finite_field(s, table_angle_rad, outer_angle_rad) {
             return Err(InsError::NonFinite { field });
         }
     }
@@ -43,7 +44,7 @@ pub fn check_sample(
 }
 
 /// The fields in the order they are checked (and reported).
-fn fields(s: &ImuSample, table_angle_rad: f64) -> [(SampleField, f64); 8] {
+fn fields(s: &ImuSample, table_angle_rad: f64, outer_angle_rad: f64) -> [(SampleField, f64); 9] {
     use SampleField as F;
     let [tx, ty, tz] = s.dtheta_rad;
     let [vx, vy, vz] = s.dvel_m_per_s;
@@ -56,14 +57,19 @@ fn fields(s: &ImuSample, table_angle_rad: f64) -> [(SampleField, f64); 8] {
         (F::DvelZ, vz),
         (F::Period, s.dt_s),
         (F::TableAngle, table_angle_rad),
+        (F::OuterAngle, outer_angle_rad),
     ]
 }
 
 /// The first non-finite field (off the hot path: the table is built only for a bad sample).
 #[cold]
 #[inline(never)]
-fn non_finite_field(s: &ImuSample, table_angle_rad: f64) -> Option<SampleField> {
-    fields(s, table_angle_rad)
+fn non_finite_field(
+    s: &ImuSample,
+    table_angle_rad: f64,
+    outer_angle_rad: f64,
+) -> Option<SampleField> {
+    fields(s, table_angle_rad, outer_angle_rad)
         .iter()
         .find(|(_, v)| !v.is_finite())
         .map(|(f, _)| *f)
@@ -73,7 +79,7 @@ fn non_finite_field(s: &ImuSample, table_angle_rad: f64) -> Option<SampleField> 
 #[cold]
 #[inline(never)]
 fn out_of_range(s: &ImuSample, gyro_limit: f64, accel_limit: f64) -> Option<InsError> {
-    fields(s, 0.0)
+    fields(s, 0.0, 0.0)
         .iter()
         .take(6)
         .enumerate()

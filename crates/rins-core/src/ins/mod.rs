@@ -67,6 +67,8 @@ struct Arrival {
     lost: u32,
     missing: u32,
     next: After,
+    /// Its outer gimbal angle (two axes; 0 for one).
+    next_outer_rad: f64,
     dt_s: f64,
     before: Before,
 }
@@ -77,6 +79,7 @@ struct Arrival {
 struct Before {
     seq: SequenceTracker,
     table_angle_rad: f64,
+    outer_angle_rad: f64,
     table_rate_rad_per_s: f64,
     prev_sample: Option<(Vec3, Vec3)>,
     prev_raw_dvel: [f64; 3],
@@ -85,6 +88,9 @@ struct Before {
 /// What one accepted sample did.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
+// No heap in the core: the solution (224 bytes with a two-axis table's angle and axis) is
+// returned by value, as it was at 184.
+#[allow(clippy::large_enum_variant)]
 pub enum Step {
     /// Collected; the update runs when N samples are in.
     Pending,
@@ -103,11 +109,15 @@ pub struct Ins {
     seq: SequenceTracker,
     clock: clock::Clock,
     updates: u64,
+    /// The last encoder angles fed: the table's (the inner gimbal's on two axes) and the
+    /// outer gimbal's (0 for one axis).
     table_angle_rad: f64,
-    /// Clock and table angle at the last update: the instant the state is of (a sample may
+    outer_angle_rad: f64,
+    /// Clock and table angles at the last update: the instant the state is of (a sample may
     /// be pending after it).
     update_clock: clock::Clock,
     update_table_angle_rad: f64,
+    update_outer_angle_rad: f64,
     /// Mean table rate over the last sample (rad/s), for the lever-arm compensation.
     table_rate_rad_per_s: f64,
     /// The last accepted sample (Δθ, Δv after compensation; held or integrated), for the
@@ -133,9 +143,16 @@ impl Ins {
     pub fn new(mut cfg: InsConfig, init: InitialState) -> Result<Self, ConfigError> {
         let axis_b = cfg.validate()?;
         cfg.table_axis_b = [axis_b.x, axis_b.y, axis_b.z];
+        cfg.outer_axis_b = cfg.validate_outer(&axis_b)?.map(|a| [a.x, a.y, a.z]);
         init.validate()?;
-        // C_s^n = C_b^n · C_s^b, with C_s^b = R(U, θ0) (docs/physics.md §1).
-        let c_sn = dcm_from_euler(&init.attitude_b) * rodrigues(&axis_b, init.table_angle_rad);
+        let outer0 = if cfg.outer_axis_b.is_some() {
+            init.outer_angle_rad
+        } else {
+            0.0
+        };
+        // C_s^n = C_b^n · C_s^b, with C_s^b = R(U, θ0) (docs/physics.md §1), or (6.14) for two
+        // axes.
+        let c_sn = dcm_from_euler(&init.attitude_b) * cfg.c_sb(init.table_angle_rad, outer0);
         let q = quat_from_dcm(&c_sn);
         let state = NavState {
             q_sn: [q.w, q.i, q.j, q.k],
@@ -153,8 +170,10 @@ impl Ins {
             clock: clock::Clock::default(),
             updates: 0,
             table_angle_rad: init.table_angle_rad,
+            outer_angle_rad: outer0,
             update_clock: clock::Clock::default(),
             update_table_angle_rad: init.table_angle_rad,
+            update_outer_angle_rad: outer0,
             table_rate_rad_per_s: init.table_rate_rad_per_s,
             prev_sample: None,
             history: History::starting_at(init.table_angle_rad),
@@ -178,6 +197,50 @@ impl Ins {
         })
     }
 
+    /// [`Self::feed`] on a two-axis table (`InsConfig::outer_axis_b`): the inner and outer
+    /// gimbals' encoder angles β and α at the sample's end (docs/physics.md (6.14)). Refused
+    /// with [`InsError::TableAxes`] on a single-axis loop, as [`Self::feed`] is on a two-axis
+    /// one.
+    pub fn feed_dual(
+        &mut self,
+        sample: &ImuSample,
+        inner_angle_rad: f64,
+        outer_angle_rad: f64,
+    ) -> Result<Step, InsError> {
+        Ok(
+            if self.feed_sample_dual(sample, inner_angle_rad, outer_angle_rad)? {
+                Step::Updated(self.solution())
+            } else {
+                Step::Pending
+            },
+        )
+    }
+
+    /// [`Self::feed_sample`] with both gimbals' angles ([`Self::feed_dual`]).
+    pub fn feed_sample_dual(
+        &mut self,
+        sample: &ImuSample,
+        inner_angle_rad: f64,
+        outer_angle_rad: f64,
+    ) -> Result<bool, InsError> {
+        let result = if self.cfg.outer_axis_b.is_none() {
+            Err(InsError::TableAxes {
+                configured: 1,
+                fed: 2,
+            })
+        } else {
+            self.take_sample(sample, inner_angle_rad, outer_angle_rad)
+        };
+        self.count_refusal(result)
+    }
+
+    fn count_refusal(&mut self, result: Result<bool, InsError>) -> Result<bool, InsError> {
+        if result.is_err() {
+            self.status.rejected_samples = self.status.rejected_samples.saturating_add(1);
+        }
+        result
+    }
+
     /// [`Self::feed`] without building the [`Solution`]: true when the update ran. A loop that
     /// needs only part of the solution reads it from [`Self::nav`] and [`Self::time_s`].
     ///
@@ -188,16 +251,33 @@ impl Ins {
         sample: &ImuSample,
         table_angle_rad: f64,
     ) -> Result<bool, InsError> {
-        let result = self.take_sample(sample, table_angle_rad);
-        if result.is_err() {
-            self.status.rejected_samples = self.status.rejected_samples.saturating_add(1);
-        }
-        result
+        let result = if self.cfg.outer_axis_b.is_some() {
+            Err(InsError::TableAxes {
+                configured: 2,
+                fed: 1,
+            })
+        } else {
+            self.take_sample(sample, table_angle_rad, 0.0)
+        };
+        self.count_refusal(result)
     }
 
+    /// One sample with the table angle (the inner gimbal's on two axes) and the outer
+    /// gimbal's (0 for one axis).
     #[inline(always)]
-    fn take_sample(&mut self, sample: &ImuSample, table_angle_rad: f64) -> Result<bool, InsError> {
-        guard::check_sample(sample, table_angle_rad, &self.cfg, self.nominal_dt_s)?;
+    fn take_sample(
+        &mut self,
+        sample: &ImuSample,
+        table_angle_rad: f64,
+        outer_angle_rad: f64,
+    ) -> Result<bool, InsError> {
+        guard::check_sample(
+            sample,
+            table_angle_rad,
+            outer_angle_rad,
+            &self.cfg,
+            self.nominal_dt_s,
+        )?;
         // The sequence before the frozen-data check: a repeated or stray number is that,
         // whatever its data.
         let (verdict, seq_next) = self.seq.judge(sample.seq, self.cfg.max_gap_fill);
@@ -207,7 +287,7 @@ impl Ins {
             SeqVerdict::Rejoin { lost, missing } => (lost, missing),
             SeqVerdict::Refuse(e) => {
                 if self.withdraw_held(sample) {
-                    return self.retake(sample, table_angle_rad);
+                    return self.retake(sample, table_angle_rad, outer_angle_rad);
                 }
                 self.seq = seq_next;
                 return Err(e);
@@ -220,7 +300,7 @@ impl Ins {
             dvel -= bias * sample.dt_s;
         }
         if self.cfg.detect_frozen {
-            self.check_frozen(&dtheta, sample, table_angle_rad)?;
+            self.check_frozen(&dtheta, sample, table_angle_rad, outer_angle_rad)?;
         }
         // The encoder's turn since the last integrated sample spans every period since it,
         // the lost ones included.
@@ -249,6 +329,7 @@ impl Ins {
             let updated = self.integrate(dtheta, dvel, sample.dt_s)?;
             if updated {
                 self.update_table_angle_rad = table_angle_rad;
+                self.update_outer_angle_rad = outer_angle_rad;
             }
             self.history.push(dtheta, dvel, table_angle_rad);
             updated
@@ -261,6 +342,7 @@ impl Ins {
             let before = Before {
                 seq: self.seq,
                 table_angle_rad: self.table_angle_rad,
+                outer_angle_rad: self.outer_angle_rad,
                 table_rate_rad_per_s: self.table_rate_rad_per_s,
                 prev_sample: self.prev_sample,
                 prev_raw_dvel: self.prev_raw_dvel,
@@ -269,6 +351,7 @@ impl Ins {
                 lost,
                 missing,
                 next: x,
+                next_outer_rad: outer_angle_rad,
                 dt_s: sample.dt_s,
                 before,
             })?
@@ -276,6 +359,7 @@ impl Ins {
         self.seq = seq_next;
         self.table_rate_rad_per_s = rate;
         self.table_angle_rad = table_angle_rad;
+        self.outer_angle_rad = outer_angle_rad;
         self.prev_sample = Some((dtheta, dvel));
         self.prev_raw_dvel = sample.dvel_m_per_s;
         Ok(updated)
@@ -285,8 +369,13 @@ impl Ins {
     /// happens once).
     #[cold]
     #[inline(never)]
-    fn retake(&mut self, sample: &ImuSample, table_angle_rad: f64) -> Result<bool, InsError> {
-        self.take_sample(sample, table_angle_rad)
+    fn retake(
+        &mut self,
+        sample: &ImuSample,
+        table_angle_rad: f64,
+        outer_angle_rad: f64,
+    ) -> Result<bool, InsError> {
+        self.take_sample(sample, table_angle_rad, outer_angle_rad)
     }
 
     /// A sample numbered inside the held sample's gap, or as it but with other data, shows
@@ -309,6 +398,7 @@ impl Ins {
         self.held = None;
         self.seq = b.seq;
         self.table_angle_rad = b.table_angle_rad;
+        self.outer_angle_rad = b.outer_angle_rad;
         self.table_rate_rad_per_s = b.table_rate_rad_per_s;
         self.prev_sample = b.prev_sample;
         self.prev_raw_dvel = b.prev_raw_dvel;
@@ -318,7 +408,8 @@ impl Ins {
     }
 
     /// [`InsError::FrozenData`] when `sample` repeats the last accepted one bit for bit
-    /// although the table turned (`dtheta` is its Δθ after the sensor compensation, compared
+    /// although the table turned, either gimbal of two (the larger turn is reported; `dtheta`
+    /// is its Δθ after the sensor compensation, compared
     /// with the last one's: the same raw Δθ over the same period gives the same bits; in the
     /// one sample after the compensation changes a repeat goes unseen, the next is caught).
     fn check_frozen(
@@ -326,6 +417,7 @@ impl Ins {
         dtheta: &Vec3,
         sample: &ImuSample,
         table_angle_rad: f64,
+        outer_angle_rad: f64,
     ) -> Result<(), InsError> {
         let same = self
             .prev_sample
@@ -334,7 +426,13 @@ impl Ins {
             // The common case: the table's turn is needed only for a repeated sample.
             return Ok(());
         }
-        let turn = crate::turntable::angle::wrap_pi(table_angle_rad - self.table_angle_rad);
+        let inner = crate::turntable::angle::wrap_pi(table_angle_rad - self.table_angle_rad);
+        let outer = crate::turntable::angle::wrap_pi(outer_angle_rad - self.outer_angle_rad);
+        let turn = if libm::fabs(outer) > libm::fabs(inner) {
+            outer
+        } else {
+            inner
+        };
         if libm::fabs(turn) > 1e-7 {
             return Err(InsError::FrozenData {
                 table_turn_rad: turn,
@@ -367,6 +465,7 @@ impl Ins {
             lost,
             missing,
             next,
+            next_outer_rad,
             dt_s,
             before,
         } = a;
@@ -388,12 +487,14 @@ impl Ins {
                 before,
             });
         } else {
-            updated |= self.hold_and_integrate(lost, missing, next, dt_s)?;
+            updated |= self.hold_and_integrate(lost, missing, next, next_outer_rad, dt_s)?;
         }
         Ok(updated)
     }
 
-    /// Integrates one sample and keeps it in the history; true when the update ran.
+    /// Integrates one sample and keeps it in the history; true when the update ran. The outer
+    /// gimbal's angle at the update is the last one fed (`hold_and_integrate` sets it before
+    /// the sample after a lost span; a bridge is of one axis only).
     fn integrate_pushed(
         &mut self,
         dtheta: Vec3,
@@ -404,6 +505,7 @@ impl Ins {
         let updated = self.integrate(dtheta, dvel, dt_s)?;
         if updated {
             self.update_table_angle_rad = angle_rad;
+            self.update_outer_angle_rad = self.outer_angle_rad;
         }
         self.history.push(dtheta, dvel, angle_rad);
         Ok(updated)
@@ -420,13 +522,12 @@ impl Ins {
         let m = held.missing;
         // The last sample before the gap: its rate along U resolves the turn's 2π.
         let newest = self.history.newest_first().next().map(|(_, s, ..)| *s);
+        let rate = newest.map_or(0.0, |s| s.0.dot(&axis) / self.nominal_dt_s);
         let turn = turn_over(
-            &axis,
-            newest.as_ref().map(|s| &s.0),
+            rate,
             self.history.last_angle_rad(),
             held.after.angle_rad,
             (f64::from(m) + 1.0) * held.dt_s,
-            self.nominal_dt_s,
         );
         let hist = self.history;
         let fit = {
@@ -504,26 +605,32 @@ impl Ins {
     }
 
     /// `lost` periods on the clock with the body held, then `missing` bridged from the last
-    /// sample (zeroth order: the history before the lost span is not adjacent), then `next`.
+    /// sample (zeroth order: the history before the lost span is not adjacent), then `next`
+    /// (with its outer gimbal angle `next_outer_rad` on two axes, where `missing` is 0: two
+    /// axes bridge nothing).
     fn hold_and_integrate(
         &mut self,
         lost: u32,
         missing: u32,
         next: After,
+        next_outer_rad: f64,
         dt_s: f64,
     ) -> Result<bool, InsError> {
         let axis = Vec3::from(self.cfg.table_axis_b);
         let angle_next_rad = next.angle_rad;
         let periods = f64::from(lost) + f64::from(missing) + 1.0;
-        let turn = self.gap_turn(&axis, angle_next_rad, periods * dt_s);
+        let turns = self.gap_turns(&axis, angle_next_rad, next_outer_rad, periods * dt_s);
+        let (turn, _) = turns;
         let lost_s = f64::from(lost) * dt_s;
-        let sigma = self.hold_sigma_rad(&axis, &next, turn, turn / periods, lost_s);
-        let alpha = turn * f64::from(lost) / periods;
-        self.hold_through_lost(lost, &axis, alpha)?;
+        let sigma = self.hold_sigma_rad(&axis, &next, turns, periods, lost_s);
+        let share = f64::from(lost) / periods;
+        let (alpha, alpha_outer) = (turns.0 * share, turns.1 * share);
+        self.hold_through_lost(lost, &axis, alpha, alpha_outer)?;
         self.clock.skip(lost);
         // The held state is of the end of the lost span, turned by its share of the table.
         self.update_clock.skip(lost);
         self.update_table_angle_rad += alpha;
+        self.update_outer_angle_rad += alpha_outer;
         self.history.clear();
         let mut updated = false;
         for j in 1..=missing {
@@ -541,6 +648,8 @@ impl Ins {
             let angle = self.table_angle_rad + turn * (f64::from(lost) + f64::from(j)) / periods;
             updated |= self.integrate_pushed(th, dv, angle, dt_s)?;
         }
+        // `next`'s outer angle is the one at its update (on `Err` the whole loop is put back).
+        self.outer_angle_rad = next_outer_rad;
         updated |= self.integrate_pushed(next.dtheta, next.dvel, angle_next_rad, dt_s)?;
         self.status.lost_samples = self.status.lost_samples.saturating_add(lost);
         self.status.filled_samples = self.status.filled_samples.saturating_add(missing);
@@ -551,48 +660,119 @@ impl Ins {
     /// The attitude uncertainty of holding the body still for `span_s` (docs/physics.md
     /// §4.9): the trapezoid estimate `½·T·(|ω_nb| before + |ω_nb| after)` of the rotation the
     /// hold left out, from the body rates of the last sample and of `next` (the table's part
-    /// removed at `tau` per period, the Earth's rate at the last attitude, turned by the
-    /// table's `turn` for `next`). Zero for a static
-    /// body; for motion faster than the gap it says only that the gap was not quiet.
-    fn hold_sigma_rad(&self, axis: &Vec3, next: &After, turn: f64, tau: f64, span_s: f64) -> f64 {
+    /// removed at `turns / periods` per period, the Earth's rate at the last attitude, turned
+    /// by the table's `turns` for `next`). Zero for a static body; for motion faster than the
+    /// gap it says only that the gap was not quiet.
+    fn hold_sigma_rad(
+        &self,
+        axis: &Vec3,
+        next: &After,
+        turns: (f64, f64),
+        periods: f64,
+        span_s: f64,
+    ) -> f64 {
         let s = self.mech.state;
         let (sin_l, cos_l) = (libm::sin(s.lat_rad), libm::cos(s.lat_rad));
         let c_ns = crate::attitude::dcm_from_quat(&s.quat()).transpose();
         let w_ie_s = c_ns * crate::earth::omega_ie_n(sin_l, cos_l);
-        let body = |th: &Vec3, w: &Vec3| ((th - axis * tau) / self.nominal_dt_s - w).norm();
-        let before = self.prev_sample.map_or(0.0, |(th, _)| body(&th, &w_ie_s));
-        // After the gap the sensor frame has turned by the table's `periods·tau`.
-        let w_ie_next = rodrigues(axis, -turn) * w_ie_s;
-        0.5 * span_s * (before + body(&next.dtheta, &w_ie_next))
+        let (tau, tau_outer) = (turns.0 / periods, turns.1 / periods);
+        // The table's part of a sample at inner angle β: `τ_i·U_i + τ_o·R(U_i, −β)U_o`.
+        let table = |beta: f64| {
+            let outer = self
+                .outer_axis_s(beta)
+                .map_or(Vec3::zeros(), |v| v * tau_outer);
+            axis * tau + outer
+        };
+        let body =
+            |th: &Vec3, w: &Vec3, beta: f64| ((th - table(beta)) / self.nominal_dt_s - w).norm();
+        let before = self
+            .prev_sample
+            .map_or(0.0, |(th, _)| body(&th, &w_ie_s, self.table_angle_rad));
+        // After the gap the sensor frame has turned by the table's `turns`.
+        let w_ie_next = self.table_turn(axis, turns.0, turns.1).transpose() * w_ie_s;
+        0.5 * span_s * (before + body(&next.dtheta, &w_ie_next, self.table_angle_rad + turns.0))
     }
 
-    /// The encoder's turn from the last accepted sample to one ending at `angle_next_rad`,
-    /// `span_s` later ([`turn_over`]).
-    fn gap_turn(&self, axis: &Vec3, angle_next_rad: f64, span_s: f64) -> f64 {
-        turn_over(
-            axis,
-            self.prev_sample.as_ref().map(|s| &s.0),
-            self.table_angle_rad,
-            angle_next_rad,
-            span_s,
-            self.nominal_dt_s,
+    /// The outer axis in s at inner angle `inner_rad`, `C_b^s·U_o = R(U_i, −β)·U_o` (two axes;
+    /// `None` for one).
+    fn outer_axis_s(&self, inner_rad: f64) -> Option<Vec3> {
+        let u = Vec3::from(self.cfg.table_axis_b);
+        self.cfg
+            .outer_axis_b
+            .map(|a| rodrigues(&u, -inner_rad) * Vec3::from(a))
+    }
+
+    /// The sensor frame's turn in itself when the gimbals turn by `d_inner` and `d_outer` from
+    /// the last angles fed: `K = C_s^b(A)ᵀ·C_s^b(A + d)`, so that `C_s^n ← C_s^n·K` with the
+    /// body held (docs/physics.md (6.14)); `R(U, d_inner)` for one axis.
+    fn table_turn(&self, axis: &Vec3, d_inner: f64, d_outer: f64) -> crate::Mat3 {
+        if self.cfg.outer_axis_b.is_none() {
+            return rodrigues(axis, d_inner);
+        }
+        let (b, a) = (self.table_angle_rad, self.outer_angle_rad);
+        self.cfg.c_sb(b, a).transpose() * self.cfg.c_sb(b + d_inner, a + d_outer)
+    }
+
+    /// The encoders' turns from the last accepted sample to one ending at `angle_next_rad`
+    /// (and `outer_next_rad` on two axes), `span_s` later: Θ of docs/physics.md (4.18a) per
+    /// gimbal, each 2π resolved by its rate in the last sample. On two axes the gimbals'
+    /// rates are that sample's Δθ split between `U_i` and the outer axis in s (through their
+    /// Gram matrix; exact for a static body, the Earth's rate aside).
+    fn gap_turns(
+        &self,
+        axis: &Vec3,
+        angle_next_rad: f64,
+        outer_next_rad: f64,
+        span_s: f64,
+    ) -> (f64, f64) {
+        let prev = self.prev_sample.as_ref().map(|s| &s.0);
+        let dt = self.nominal_dt_s;
+        let Some(v) = self.outer_axis_s(self.table_angle_rad) else {
+            let rate = prev.map_or(0.0, |th| th.dot(axis) / dt);
+            return (
+                turn_over(rate, self.table_angle_rad, angle_next_rad, span_s),
+                0.0,
+            );
+        };
+        let (rate, rate_outer) = prev.map_or((0.0, 0.0), |th| {
+            // [1, c; c, 1]·(β̇, α̇) = (U_i·ω, v·ω), c = U_i·v, |c| < 1 for axes not parallel.
+            let c = axis.dot(&v);
+            let (p, q) = (th.dot(axis) / dt, th.dot(&v) / dt);
+            let det = 1.0 - c * c;
+            ((p - c * q) / det, (q - c * p) / det)
+        });
+        (
+            turn_over(rate, self.table_angle_rad, angle_next_rad, span_s),
+            turn_over(rate_outer, self.outer_angle_rad, outer_next_rad, span_s),
         )
     }
 
     /// `lost` periods put on the clock unintegrated (docs/physics.md §4.9): the body's motion
     /// over them is unknown and held (`C_b^n` and v^n constant, the position dead-reckoned
-    /// with v^n), but the table's is known from the encoder, so the sensor attitude is turned
-    /// by `alpha`, their share of [`Self::gap_turn`] (the bridged and the next samples carry
-    /// theirs): `C_s^n ← C_s^n·R(U, α)`, and a pending sub-sample re-expressed in the turned
-    /// frame. Exact for a static body on a table at constant rate, however long the gap.
-    fn hold_through_lost(&mut self, lost: u32, axis: &Vec3, alpha: f64) -> Result<(), InsError> {
+    /// with v^n), but the table's is known from the encoders, so the sensor attitude is turned
+    /// by `alpha` (and `alpha_outer`), their share of [`Self::gap_turns`] (the bridged and the
+    /// next samples carry theirs): `C_s^n ← C_s^n·K` ([`Self::table_turn`]; `R(U, α)` for one
+    /// axis), and a pending sub-sample re-expressed in the turned frame. Exact for a static
+    /// body on a table at constant rate, however long the gap.
+    fn hold_through_lost(
+        &mut self,
+        lost: u32,
+        axis: &Vec3,
+        alpha: f64,
+        alpha_outer: f64,
+    ) -> Result<(), InsError> {
         // A sample pending in the buffer was measured before the turn: re-expressed in the
-        // turned frame, `C·R(Δθ)·R(U, α) = C·R(U, α)·R(R(U, −α)Δθ)`, so the update still
-        // composes the rotations in their true order (the body part of Δθ does not commute
-        // with the turn: 8e-8 rad after 1.5 s at 5 °/s otherwise).
-        self.subs.rotate(&rodrigues(axis, -alpha));
+        // turned frame, `C·R(Δθ)·K = C·K·R(KᵀΔθ)`, so the update still composes the rotations
+        // in their true order (the body part of Δθ does not commute with the turn: 8e-8 rad
+        // after 1.5 s at 5 °/s otherwise).
+        let k = self.table_turn(axis, alpha, alpha_outer);
+        if self.cfg.outer_axis_b.is_none() {
+            self.subs.rotate(&rodrigues(axis, -alpha));
+        } else {
+            self.subs.rotate(&k.transpose());
+        }
         let s = self.mech.state;
-        let c_sn = crate::attitude::dcm_from_quat(&s.quat()) * rodrigues(axis, alpha);
+        let c_sn = crate::attitude::dcm_from_quat(&s.quat()) * k;
         let q = quat_from_dcm(&c_sn);
         let lost_s = f64::from(lost) * self.nominal_dt_s;
         let r = crate::earth::radii_m(libm::sin(s.lat_rad));
@@ -665,10 +845,11 @@ impl Ins {
     }
 
     /// Sets the body attitude `C_b^n` (an alignment result), keeping position and velocity:
-    /// `C_s^n = C_b^n · R(U, θ)` at the last encoder angle (docs/physics.md §1).
+    /// `C_s^n = C_b^n · R(U, θ)` at the last encoder angle (docs/physics.md §1), or
+    /// `C_b^n·C_s^b` with (6.14) at the last two on a two-axis table.
     pub fn set_attitude_b(&mut self, c_bn: &crate::Mat3) -> Result<(), InsError> {
-        let axis = Vec3::from(self.cfg.table_axis_b);
-        let q = quat_from_dcm(&(c_bn * rodrigues(&axis, self.table_angle_rad)));
+        let c_sb = self.cfg.c_sb(self.table_angle_rad, self.outer_angle_rad);
+        let q = quat_from_dcm(&(c_bn * c_sb));
         let state = NavState {
             q_sn: [q.w, q.i, q.j, q.k],
             ..self.mech.state
@@ -711,9 +892,14 @@ impl Ins {
         self.gap = GapReport::default();
     }
 
-    /// The last encoder angle fed (rad).
+    /// The last encoder angle fed (rad): the table's, or the inner gimbal's on two axes.
     pub fn table_angle_rad(&self) -> f64 {
         self.table_angle_rad
+    }
+
+    /// The last outer gimbal angle fed (rad; 0 on a single-axis table).
+    pub fn outer_angle_rad(&self) -> f64 {
+        self.outer_angle_rad
     }
 
     /// External height (m) for the held and damped vertical channels.
@@ -750,6 +936,8 @@ impl Ins {
             nav: self.mech.state,
             table_angle_rad: self.update_table_angle_rad,
             table_axis_b: self.cfg.table_axis_b,
+            outer_angle_rad: self.update_outer_angle_rad,
+            outer_axis_b: self.cfg.outer_axis_b,
             status: self.status,
             gap: self.gap,
         }
@@ -763,16 +951,8 @@ impl Ins {
 
 /// The encoder's turn from `angle_from_rad` to `angle_next_rad`, `span_s` later: Θ of
 /// docs/physics.md (4.18a), its 2π ambiguity resolved by the table rate of the sample before
-/// (`dtheta_prev` along U over `dt_s`).
-fn turn_over(
-    axis: &Vec3,
-    dtheta_prev: Option<&Vec3>,
-    angle_from_rad: f64,
-    angle_next_rad: f64,
-    span_s: f64,
-    dt_s: f64,
-) -> f64 {
-    let rate = dtheta_prev.map_or(0.0, |th| th.dot(axis) / dt_s);
+/// (`rate_rad_per_s`).
+fn turn_over(rate: f64, angle_from_rad: f64, angle_next_rad: f64, span_s: f64) -> f64 {
     let predicted = rate * span_s;
     predicted + crate::turntable::angle::wrap_pi(angle_next_rad - angle_from_rad - predicted)
 }

@@ -78,8 +78,14 @@ pub struct Solution {
     pub nav: NavState,
     /// Table angle θ at the update (rad).
     pub table_angle_rad: f64,
-    /// Table axis U in b.
+    /// Table axis U in b (the inner axis, in the outer gimbal frame, on two axes).
     pub table_axis_b: [f64; 3],
+    /// Outer gimbal angle α at the update (rad; 0 for one axis).
+    #[serde(default)]
+    pub outer_angle_rad: f64,
+    /// Outer axis `U_o` in b of a two-axis table (`None` for one axis).
+    #[serde(default)]
+    pub outer_axis_b: Option<[f64; 3]>,
     /// Recovery counters.
     pub status: SolutionStatus,
     /// The last gap and the attitude uncertainty added by gaps.
@@ -87,10 +93,15 @@ pub struct Solution {
 }
 
 impl Solution {
-    /// `q_b^n = q_s^n ⊗ q_b^s`, with `C_b^s = R(U, −θ)` (docs/physics.md §1).
+    /// `q_b^n = q_s^n ⊗ q_b^s`, with `C_b^s = R(U, −θ)` (docs/physics.md §1), or `R(U_i,
+    /// −β)·R(U_o, −α)` on two axes ((6.14)).
     pub fn q_bn(&self) -> Quat {
         let u = Vec3::from(self.table_axis_b);
-        self.nav.quat() * quat_from_rotvec(&(u * -self.table_angle_rad))
+        let q = self.nav.quat() * quat_from_rotvec(&(u * -self.table_angle_rad));
+        match self.outer_axis_b {
+            None => q,
+            Some(a) => q * quat_from_rotvec(&(Vec3::from(a) * -self.outer_angle_rad)),
+        }
     }
 
     /// Body attitude (pitch, roll, yaw of `C_b^n`).

@@ -99,6 +99,13 @@ impl Front {
     /// Builds the front (every configuration field validated).
     pub fn new(cfg: NavigatorConfig) -> Result<Self, NavigatorConfigError> {
         cfg.validate()?;
+        if cfg.ins.outer_axis_b.is_some() {
+            // Alignment and the filter see one table angle (docs/physics.md §9–§10).
+            return Err(NavigatorConfigError::Ins(crate::ins::ConfigError {
+                field: crate::ins::ConfigField::OuterAxis,
+                problem: crate::ins::ConfigProblem::NotForTwoAxes,
+            }));
+        }
         let init = InitialState {
             lat_rad: cfg.lat_rad,
             lon_rad: cfg.lon_rad,
@@ -107,6 +114,7 @@ impl Front {
             attitude_b: cfg.attitude_guess,
             table_angle_rad: cfg.table_angle_rad,
             table_rate_rad_per_s: 0.0,
+            outer_angle_rad: 0.0,
         };
         let ins = Ins::new(cfg.ins, init).map_err(NavigatorConfigError::Ins)?;
         let coarse = new_coarse(&cfg, &ins).map_err(NavigatorConfigError::Align)?;
