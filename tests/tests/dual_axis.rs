@@ -80,15 +80,21 @@ fn final_dlon_rad(o: &StaticOutcome) -> f64 {
 #[test]
 fn zero_error_floor_of_the_sixteen_position_sequence() {
     let o = run(sixteen(), ConstantErrors::default());
-    // Measured: position 0.097 m, velocity 2.4e-5 m/s, sensor attitude 0.0031″; bounds
-    // about 3× measured, as for the single-axis floors (README). This floor is not explained
-    // yet, and it is not the second axis: `eight-position-reversing` about z through the
-    // same exact IMU (ideal profile, no servo) shows 0.062 m, where the servo-table runs of
-    // rins-sim show 1.8e-4 m. The candidates are the ideal profile's acceleration corners
-    // against the two-sample algorithm, and `DualStaticImu` itself below its tested 1e-10.
-    assert!(o.max_dpos_m < 0.3, "{o:?}");
-    assert!(o.max_dv_horizontal_m_per_s < 7.5e-5, "{o:?}");
-    assert!(o.max_attitude_arcsec < 0.01, "{o:?}");
+    // Measured: position 7.8e-4 m, velocity 5.1e-8 m/s, attitude 2.3e-5″; bounds about 3×
+    // measured, as for the single-axis floors (README). It was 0.097 m, 2.4e-5 m/s and 0.0031″
+    // until two defects of `DualStaticImu` went (docs/physics.md §6.7): its sample ends
+    // taken as `t1 + dt` (slivers of time between samples) and its dwell samples repeating
+    // the first one's increments (that sample's span, off dt by the times' rounding, scaling
+    // the Earth's rate by up to 6e-9). What is left grows with the sample rate (2.8e-4 m at
+    // 50 Hz, 2.2e-3 m at 200 Hz): rounding, not the algorithm, whose truncation would fall.
+    assert!(o.max_dpos_m < 2.5e-3, "{o:?}");
+    assert!(o.max_dv_horizontal_m_per_s < 1.5e-7, "{o:?}");
+    assert!(o.max_attitude_arcsec < 7e-5, "{o:?}");
+    // Not the second axis as such: the best single-axis sequence through the same exact IMU,
+    // its outer gimbal still, measured 0 m (no bit of position moved), 6.4e-6″.
+    let one = run(eight_reversing_about_z(), ConstantErrors::default());
+    assert!(one.max_dpos_m < 1e-3, "{one:?}");
+    assert!(one.max_attitude_arcsec < 2e-5, "{one:?}");
 }
 
 #[test]
@@ -113,7 +119,7 @@ fn drift_and_bias_on_two_axes_leave_no_secular_error_where_one_axis_keeps_the_ve
         "{s:e} vs {predicted:e} rad"
     );
     // Two axes: (6.15) leaves nothing, so (7.1) predicts no secular growth and what is left
-    // is bounded. Measured: final δλ −0.0020′ (2.9 m along the parallel) against the single
+    // is bounded. Measured: final δλ −0.0021′ (3.0 m along the parallel) against the single
     // axis's 13.8′ (19.7 km); peak 34 m against 19.7 km. Bounds: 1 % of the single axis's
     // δλ (a secular 0.01·ε_z·sinL would reach it), and 100 m for the peak (3× measured: the
     // modulated bias and drift at the 1,264 s cycle, below the Schuler period, have no closed
@@ -173,8 +179,8 @@ fn a_two_axis_scenario_runs_through_rins_sim_run() {
     // `dual-16-position`: the drift and bias of the test above, given as a scenario file. The
     // samples go through the scenario's error model instead of ConstantErrors (the same
     // constants, added in the other order: rounding apart), the same loop: the same final δλ
-    // within 1e-4′ (0.15 m; measured −0.0020′ both ways). The rows' body attitude is C_s^n
-    // turned by both scheduled angles: a wrong order of the gimbals or a transposed C_s^b would
+    // within 1e-4′ (0.15 m; measured −0.0021′ both ways). The rows' body attitude is the loop's,
+    // turned by both encoder angles: a wrong order of the gimbals or a transposed C_s^b would
     // put the table's 180° turns into it. Measured at most 1.3″ (the level errors of the
     // modulated bias, whose unmodulated tilt would be ∇/g = 10″); bound 5″.
     let out = run_builtin("dual-16-position");
@@ -203,17 +209,17 @@ fn a_two_axis_scenario_runs_through_rins_sim_run() {
 #[test]
 fn zero_error_floor_of_a_two_axis_scenario() {
     // Perfect sensors through `rins-sim run`: the floor of `zero_error_floor_of_the_sixteen_
-    // position_sequence` (0.097 m, 2.4e-5 m/s), now with the body attitude: 0.0030″. Bounds
-    // about 3× measured, as there.
+    // position_sequence` (7.8e-4 m, 5.1e-8 m/s), with the body attitude of the rows (every
+    // minute; the floor's 2.3e-5″ is over every update): 2.3e-5″. Bounds as there.
     let out = run_builtin("zero-error-dual-16-position");
     let (v, att) = worst_rows(&out);
     assert!(
-        out.summary.max_abs.dpos_m < 0.3,
+        out.summary.max_abs.dpos_m < 2.5e-3,
         "{:?}",
         out.summary.max_abs
     );
-    assert!(v < 7.5e-5, "{v}");
-    assert!(att < 0.01, "{att}");
+    assert!(v < 1.5e-7, "{v}");
+    assert!(att < 7e-5, "{att}");
     println!(
         "two-axis zero-error floor through rins-sim run: {:.4} m, {v:.2e} m/s, {att:.2e}″",
         out.summary.max_abs.dpos_m
@@ -307,11 +313,25 @@ fn bad_two_axis_tables_are_refused_at_their_key() {
     assert!(e.to_string().contains("height_m"), "{e}");
 }
 
-/// Runs the 16-position sequence on a perfect two-axis IMU through the core's two-axis loop
-/// for `secs`, the samples in `drops` read but never delivered (their numbers skipped, as a
-/// lost stretch of the stream). Returns the error at the last update and the loop's counters.
-fn gap_run(drops: &[std::ops::Range<u64>], secs: f64) -> (rins_sim::errors::NavError, u32) {
-    use rins_core::ins::{InitialState, Ins, InsConfig};
+/// What a run of [`gap_run`] ends with.
+#[derive(Debug)]
+struct GapOutcome {
+    /// The error at the last update.
+    end: rins_sim::errors::NavError,
+    /// The largest body-attitude error of the solution after every sample fed (″): right
+    /// after a lost span too, before the next update.
+    max_attitude_arcsec: f64,
+    lost: u32,
+    rejected: u32,
+    /// The attitude uncertainty the loop says the gaps added (rad).
+    gap_sigma_rad: f64,
+}
+
+/// Runs `schedule` on a perfect two-axis IMU (inner axis `inner`, outer `outer`) through the
+/// core's two-axis loop for `secs`, the samples in `drops` read but never delivered (their
+/// numbers skipped, as a lost stretch of the stream).
+fn gap_run(schedule: &DualSchedule, drops: &[std::ops::Range<u64>], secs: f64) -> GapOutcome {
+    use rins_core::ins::{InitialState, Ins, InsConfig, InsError};
     use rins_core::sensors::ImuSensor;
     let lat = LAT_DEG * DEG;
     let att = Euler {
@@ -319,8 +339,8 @@ fn gap_run(drops: &[std::ops::Range<u64>], secs: f64) -> (rins_sim::errors::NavE
         ..Euler::default()
     };
     let cfg = InsConfig {
-        table_axis_b: Z,
-        outer_axis_b: Some(X),
+        table_axis_b: schedule.inner_axis_g().into(),
+        outer_axis_b: Some(schedule.outer_axis_b().into()),
         max_gap_fill: 0,
         ..InsConfig::default()
     };
@@ -333,19 +353,32 @@ fn gap_run(drops: &[std::ops::Range<u64>], secs: f64) -> (rins_sim::errors::NavE
     let mut ins = Ins::new(cfg, init).unwrap();
     let dt = 0.01;
     let mut imu =
-        rins_sim::imu::DualStaticImu::new(lat, att, &sixteen(), ConstantErrors::default(), dt);
+        rins_sim::imu::DualStaticImu::new(lat, att, schedule, ConstantErrors::default(), dt);
     let truth = rins_sim::errors::StaticTruth::new(lat, 140.0 * DEG, &att);
     let n = (secs / dt).round() as u64;
+    let mut max_attitude_arcsec = 0.0f64;
     for k in 0..n {
         let s = imu.read_sample().unwrap();
         if drops.iter().any(|r| r.contains(&k)) {
             continue;
         }
         let (alpha, beta) = imu.angles_at((k + 1) as f64 * dt);
-        // The first sample after a stretch is refused (a candidate number); the next rejoins.
-        let _ = ins.feed_dual(&s, beta, alpha);
+        match ins.feed_dual(&s, beta, alpha) {
+            // The first sample after a stretch is refused (a candidate number); the next
+            // rejoins.
+            Ok(_) | Err(InsError::SequenceGap { .. }) => {}
+            Err(e) => panic!("sample {k}: {e:?}"),
+        }
+        max_attitude_arcsec = max_attitude_arcsec.max(truth.error(&ins.solution()).attitude_arcsec);
     }
-    (truth.error(&ins.solution()), ins.status().lost_samples)
+    let sol = ins.solution();
+    GapOutcome {
+        end: truth.error(&sol),
+        max_attitude_arcsec,
+        lost: sol.status.lost_samples,
+        rejected: sol.status.rejected_samples,
+        gap_sigma_rad: sol.gap.attitude_var_rad2.sqrt(),
+    }
 }
 
 #[test]
@@ -354,23 +387,80 @@ fn a_lost_stretch_on_a_turning_two_axis_table_is_held_through_both_encoders() {
     // inner at 180° (its axis in s is then −x: a turn about the inner axis, or about +x, would
     // leave 30° or 60° of error), and 165–168 s, the inner gimbal turning with the outer at
     // 180° (the gimbals composed in the wrong order would turn it the wrong way, 60°). For a
-    // static body the hold (4.18a) is exact, both gimbals' turns from their encoders: the
-    // error at 250 s is the gapless run's to within the rounding of the hold's rotations.
-    // Measured: the attitude error differs by 1.1e-7″ (1.13e-6″ against 1.02e-6″) and the
-    // position by 3.6e-9 m. Bounds 1e-4″ and 1e-6 m: far above that rounding, and 1e-9 of
-    // what a wrong axis leaves (with the single-axis hold: 1.1e5″ and 63 km).
-    let clean = gap_run(&[], 250.0);
-    let gappy = gap_run(&[8500..8800, 16_500..16_800], 250.0);
+    // static body the hold (4.18b) is exact, both gimbals' turns from their encoders: the
+    // error at 250 s is the gapless run's to within the rounding of the hold's rotations, and
+    // so is the solution's right after each stretch (its state held and turned, one sample
+    // pending after the second: the update's angles are the hold's). Measured: 2.7e-7″ at the
+    // end both ways and at most over every sample; position 0 both. Bounds 1e-4″ and
+    // 1e-6 m: far above that rounding, and 1e-9 of what a wrong axis leaves (with the
+    // single-axis hold in its place, measured once: 1.1e5″ and 63 km).
+    let clean = gap_run(&sixteen(), &[], 250.0);
+    let gappy = gap_run(&sixteen(), &[8500..8800, 16_500..16_800], 250.0);
     println!("gapless {clean:?}\nwith two lost stretches {gappy:?}");
     // 300 samples each plus the refused candidate after each.
-    assert_eq!(gappy.1, 2 * 301);
-    assert_eq!(clean.1, 0);
+    assert_eq!((gappy.lost, gappy.rejected), (2 * 301, 2));
+    assert_eq!((clean.lost, clean.rejected), (0, 0));
     assert!(
-        (gappy.0.attitude_arcsec - clean.0.attitude_arcsec).abs() < 1e-4,
+        (gappy.end.attitude_arcsec - clean.end.attitude_arcsec).abs() < 1e-4,
         "{gappy:?} vs {clean:?}"
     );
+    assert!(gappy.max_attitude_arcsec < 1e-4, "{gappy:?}");
     assert!(
-        (gappy.0.dpos_m - clean.0.dpos_m).abs() < 1e-6,
+        (gappy.end.dpos_m - clean.end.dpos_m).abs() < 1e-6,
         "{gappy:?} vs {clean:?}"
     );
+    // The hold's uncertainty (§4.9's trapezoid of the body rate, the table's part removed by
+    // both gimbals' mean rates): a static body's is the Earth-rate residue of the gyro
+    // against the table's mean rate, measured 2.2e-7 rad over both stretches; a wrong outer
+    // axis in s would leave the table's 10 °/s in it, 0.5 rad.
+    assert!(gappy.gap_sigma_rad < 1e-6, "{gappy:?}");
+}
+
+#[test]
+fn a_lost_stretch_longer_than_half_a_turn_is_resolved_by_both_gimbal_rates() {
+    // Axes 60° apart (the outer (sin 60°, 0, cos 60°) carrying the inner z), the inner at
+    // 90°, the outer turning two whole turns at 20 °/s, and 20 s (400°) of it lost mid-cruise:
+    // the encoders' turns are known only modulo 2π, so each gimbal's turn over the stretch is
+    // its rate in the last sample times 20 s plus the wrapped rest (4.18a). The gyro's Δθ along
+    // the inner axis holds half the outer rate (U_i·U_o = 0.5): read as the inner gimbal's
+    // rate it predicts a 200° inner turn and adds a whole one, which the hold's share of it
+    // (2000 of 2001 periods) turns into 0.18° of error. The Gram split of (6.14) gives both
+    // rates: the error at 120 s is the gapless run's. Measured: 1.5e-7″ against 2.2e-7″
+    // gapless (with Δθ's projections taken as the rates, once: 645″, the 0.18°); bound 1e-4″
+    // as above.
+    let tilted = [60f64.to_radians().sin(), 0.0, 60f64.to_radians().cos()];
+    let (w, a) = (20.0 * DEG, 20.0 * DEG);
+    let rot = |gimbal, deg: f64, rate| DualStep {
+        gimbal,
+        segment: Segment::Rotate {
+            angle_rad: deg * DEG,
+            rate_rad_per_s: rate,
+            accel_rad_per_s2: a,
+        },
+    };
+    let dwell = DualStep {
+        gimbal: Gimbal::Inner,
+        segment: Segment::Dwell { time_s: 10.0 },
+    };
+    // Inner +90° (5.5 s), dwell, outer +720° (37 s: cruise 16.5–52.5 s), dwell, back.
+    let steps = [
+        rot(Gimbal::Inner, 90.0, w),
+        dwell,
+        rot(Gimbal::Outer, 720.0, w),
+        dwell,
+        rot(Gimbal::Outer, -720.0, w),
+        dwell,
+        rot(Gimbal::Inner, -90.0, w),
+        dwell,
+    ];
+    let schedule = DualSchedule::new(Z, tilted, &steps).unwrap();
+    let clean = gap_run(&schedule, &[], 120.0);
+    let gappy = gap_run(&schedule, std::slice::from_ref(&(2500..4500)), 120.0);
+    println!("gapless {clean:?}\nwith 20 s lost {gappy:?}");
+    assert_eq!((gappy.lost, gappy.rejected), (2001, 1));
+    assert!(
+        (gappy.end.attitude_arcsec - clean.end.attitude_arcsec).abs() < 1e-4,
+        "{gappy:?} vs {clean:?}"
+    );
+    assert!(gappy.max_attitude_arcsec < 1e-4, "{gappy:?}");
 }

@@ -20,6 +20,7 @@ use rins_core::attitude::{dcm_from_euler, rodrigues, Euler};
 use rins_core::earth::{normal_gravity_m_per_s2, omega_ie_n};
 use rins_core::modulation::average::GL5;
 use rins_core::sensors::{ImuSample, ImuSensor, ImuStatus};
+use rins_core::turntable::angle::wrap_two_pi;
 use rins_core::turntable::dual::{DualSchedule, Gimbal};
 use rins_core::turntable::{Piece, Segment};
 
@@ -62,7 +63,10 @@ pub struct DualStaticImu {
     k: u64,
     /// The piece the last sample ended in.
     cursor: usize,
-    /// The first whole-dwell sample of the piece it was computed in.
+    /// A whole-dwell piece's constant `ω_is^s` and `f^s` (per second), from its first sample:
+    /// each sample of the dwell is them times its own span, so the increments still tile time
+    /// (the first sample's increments reused as they were would scale the Earth's rate by that
+    /// sample's span over dt, off by the rounding of the times: 6e-9 at 72 h and 100 Hz).
     dwell_memo: Option<(usize, [f64; 3], [f64; 3])>,
 }
 
@@ -123,9 +127,9 @@ impl DualStaticImu {
         }
     }
 
-    /// The gimbal angles (α outer, β inner) at `t_s`: what the encoders read, the table
-    /// following its profile exactly. The search starts at the last sample's piece when `t_s`
-    /// is not before it (the loop asks for each sample's end).
+    /// The gimbal angles (α outer, β inner), in [0, 2π), at `t_s`: what absolute encoders
+    /// read, the table following its profile exactly. The search starts at the last sample's
+    /// piece when `t_s` is not before it (the loop asks for each sample's end).
     pub fn angles_at(&self, t_s: f64) -> (f64, f64) {
         let tc = t_s - (t_s / self.cycle_s).floor() * self.cycle_s;
         let starts_before = |i: usize| self.pieces.get(i).is_some_and(|p| p.t0_s <= tc);
@@ -139,7 +143,7 @@ impl DualStaticImu {
         }
         let t0 = self.pieces.get(i).map_or(0.0, |p| p.t0_s);
         let (a, b, _, _) = self.state(i, tc - t0);
-        (a, b)
+        (wrap_two_pi(a), wrap_two_pi(b))
     }
 
     /// `C_s^b` at `t_s` (for the truth), docs/physics.md (6.14).
@@ -174,8 +178,10 @@ impl ImuSensor for DualStaticImu {
 
     fn read_sample(&mut self) -> Result<ImuSample, Infallible> {
         let n = self.pieces.len();
+        // Both ends from the sample count: this sample's end is the next one's start bit for bit,
+        // so the increments tile time without the slivers of `t1 + dt`'s rounding.
         let t1 = self.k as f64 * self.dt_s;
-        let t2 = t1 + self.dt_s;
+        let t2 = (self.k + 1) as f64 * self.dt_s;
         let cycle = (t1 / self.cycle_s).floor();
         // Clamped: the remainder can round to the cycle's length itself.
         let mut t = (t1 - cycle * self.cycle_s).clamp(0.0, self.cycle_s);
@@ -199,9 +205,10 @@ impl ImuSensor for DualStaticImu {
             .pieces
             .get(self.cursor)
             .is_some_and(|p| !p.moving && piece_end(p) >= end);
-        let (dtheta, dvel) = match self.dwell_memo {
-            Some((i, th, dv)) if whole_dwell && i == self.cursor => {
-                (Vec3::from(th), Vec3::from(dv))
+        let span = end - t;
+        let (w, f) = match self.dwell_memo {
+            Some((i, w, f)) if whole_dwell && i == self.cursor => {
+                (Vec3::from(w) * span, Vec3::from(f) * span)
             }
             _ => {
                 let (mut w, mut f) = (Vec3::zeros(), Vec3::zeros());
@@ -221,15 +228,16 @@ impl ImuSensor for DualStaticImu {
                     t = stop;
                     i += 1;
                 }
-                let m = self.errors.gyro_matrix_s;
-                let th = w + m * w + self.errors.drift_s * self.dt_s;
-                let dv = f + self.errors.bias_s * self.dt_s;
                 if whole_dwell {
-                    self.dwell_memo = Some((self.cursor, [th.x, th.y, th.z], [dv.x, dv.y, dv.z]));
+                    let (w, f) = (w / span, f / span);
+                    self.dwell_memo = Some((self.cursor, [w.x, w.y, w.z], [f.x, f.y, f.z]));
                 }
-                (th, dv)
+                (w, f)
             }
         };
+        let m = self.errors.gyro_matrix_s;
+        let dtheta = w + m * w + self.errors.drift_s * self.dt_s;
+        let dvel = f + self.errors.bias_s * self.dt_s;
         let seq = self.k as u32;
         self.k += 1;
         Ok(ImuSample {
@@ -245,6 +253,45 @@ impl ImuSensor for DualStaticImu {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Late in a 72 h run (t ≈ 2.5e5 s, where the times' rounding is 3e-11 s), every sample of
+    /// a dwell equals the integral over its own span (the constant rates times it), not the
+    /// dwell's first sample again: reused as it was, that one's span over dt is off by up to
+    /// 6e-9, a scale error on the Earth's rate that left 0.097 m in the 72 h floor.
+    #[test]
+    fn dwell_samples_are_integrated_over_their_own_spans_late_in_a_run() {
+        let d = DualSchedule::sixteen_position(
+            [0.0, 0.0, 1.0],
+            [1.0, 0.0, 0.0],
+            10f64.to_radians(),
+            10f64.to_radians(),
+            60.0,
+        )
+        .unwrap();
+        let dt = 0.01;
+        let mut imu = DualStaticImu::new(0.7, Euler::default(), &d, ConstantErrors::default(), dt);
+        imu.k = 25_000_000;
+        let (mut checked, mut worst) = (0, 0.0f64);
+        for _ in 0..20_000 {
+            let k = imu.k;
+            let s = imu.read_sample().unwrap_or_else(|e| match e {});
+            let (t1, t2) = (k as f64 * dt, (k + 1) as f64 * dt);
+            let cycle = (t1 / imu.cycle_s).floor();
+            let (t, end) = (t1 - cycle * imu.cycle_s, t2 - cycle * imu.cycle_s);
+            let Some(p) = imu.pieces.get(imu.cursor) else {
+                continue;
+            };
+            if p.moving || p.t0_s + p.piece.dur_s < end || p.t0_s > t {
+                continue;
+            }
+            let (w, _) = imu.integrate(imu.cursor, t - p.t0_s, end - p.t0_s);
+            worst = worst.max((Vec3::from(s.dtheta_rad) - w).norm() / w.norm());
+            checked += 1;
+        }
+        assert!(checked > 10_000, "{checked}");
+        // Both are the constant rate times the same span: a few roundings apart.
+        assert!(worst < 1e-13, "{worst:e}");
+    }
 
     /// The increments against a fine midpoint rule over the same motion, across piece ends.
     #[test]
