@@ -3,7 +3,6 @@
 
 use std::time::Instant;
 
-use rins_core::attitude::Euler;
 use rins_core::ins::{InitialState, Ins, InsConfig, Solution};
 use rins_core::motor::MotorDriver;
 use rins_core::sensors::ImuSample;
@@ -208,12 +207,10 @@ fn wrap_deg_arcsec(d_rad: f64) -> f64 {
     rins_core::turntable::angle::wrap_pi(d_rad) * RAD_TO_ARCSEC
 }
 
+/// The row of `sol` against the truth `t`, with the body attitude the loop reports (through
+/// both gimbals on a two-axis table).
 pub(crate) fn row(sol: &Solution, t: &BodyTruth, e: &PositionErrors) -> Row {
-    row_with(sol, &sol.attitude_b(), t, e)
-}
-
-/// [`row`] with the body attitude `att` given (a two-axis table's, [`Recorder`]).
-pub(crate) fn row_with(sol: &Solution, att: &Euler, t: &BodyTruth, e: &PositionErrors) -> Row {
+    let att = &sol.attitude_b();
     let v = sol.nav.v_n_m_per_s;
     Row {
         t_s: sol.time_s,
@@ -572,11 +569,6 @@ pub(crate) struct Recorder<'a> {
 }
 
 impl Recorder<'_> {
-    /// The row of `sol` against `truth`.
-    fn row(&self, sol: &Solution, truth: &BodyTruth, e: &PositionErrors) -> Row {
-        row(sol, truth, e)
-    }
-
     /// Feeds `sample` to `ins` and records the update it completes.
     #[inline]
     pub(crate) fn feed(&mut self, ins: &mut Ins, sample: &ImuSample, angle: f64, is_last: bool) {
@@ -638,7 +630,7 @@ impl Recorder<'_> {
         }
         if time_s >= self.next_row_s - 0.5 * self.dt || is_last {
             let truth = *self.truth.truth();
-            let r = self.row(&ins.solution(), &truth, &e);
+            let r = row(&ins.solution(), &truth, &e);
             self.rows.push(r);
             self.next_row_s += self.csv_interval_s;
         }
@@ -648,7 +640,7 @@ impl Recorder<'_> {
 
     /// The first row (the state the loop starts from).
     pub(crate) fn first_row(&mut self, ins: &Ins) {
-        let r = self.row(
+        let r = row(
             &ins.solution(),
             self.truth.truth0(),
             &PositionErrors::default(),

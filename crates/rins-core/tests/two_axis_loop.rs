@@ -186,7 +186,10 @@ fn the_wrong_number_of_angles_is_refused_and_loses_nothing() {
         })
     );
     assert_eq!(two.status().rejected_samples, 1);
-    assert_eq!(two.nav(), before.nav());
+    // Nothing but the counter moved: the whole loop equals its copy once that is cleared.
+    let mut cleared = two.clone();
+    cleared.reset_counters();
+    assert_eq!(cleared, before);
     // The same sample with both angles is then taken as the first.
     assert!(two.feed_dual(&sample(0), 0.7, 1.9).is_ok());
     assert_eq!(two.time_s(), 0.01);

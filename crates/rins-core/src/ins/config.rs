@@ -56,7 +56,7 @@ pub struct InsConfig {
     /// ([`super::Ins::feed_dual`]). Two axes need `lever_arm_s_m` zero and `max_gap_fill` 0
     /// (the size effect and the gap bridge separate one axis's turn; a gap's periods go on the
     /// clock with the body held and both gimbals' turns from their encoders, docs/physics.md
-    /// (4.18a)), and axes at least 1e-3 rad from parallel.
+    /// (4.18b)), and axes at least 1e-3 rad from parallel ([`InsConfig::validate_outer`]).
     #[serde(default)]
     pub outer_axis_b: Option<[f64; 3]>,
 }
@@ -218,7 +218,8 @@ pub(crate) fn unit_axis(v: [f64; 3], field: ConfigField) -> Result<Vec3, ConfigE
 }
 
 impl InsConfig {
-    /// Checks every field; returns the normalised table axis.
+    /// Checks every field but the outer axis ([`Self::validate_outer`], which needs the inner
+    /// one); returns the normalised table axis.
     pub fn validate(&self) -> Result<Vec3, ConfigError> {
         use ConfigField as F;
         require(
@@ -290,7 +291,8 @@ impl InsConfig {
 
     /// The table's orientation `C_s^b` at inner (or only) angle `inner_rad` and outer angle
     /// `outer_rad`: `R(U, θ)` for one axis (docs/physics.md §1), `R(U_o, α)·R(U_i, β)` for two
-    /// ((6.14)); the outer angle is not used for one axis.
+    /// ((6.14)); the outer angle is not used for one axis. With the axes as given: a built
+    /// loop's ([`super::Ins::config`]) are normalised.
     pub fn c_sb(&self, inner_rad: f64, outer_rad: f64) -> crate::Mat3 {
         let inner = crate::attitude::rodrigues(&Vec3::from(self.table_axis_b), inner_rad);
         match self.outer_axis_b {

@@ -83,7 +83,8 @@ pub enum InsError {
     /// The sample repeats the last accepted one bit for bit while the encoder shows the
     /// table turned: the sensor output is frozen (a real turning IMU never repeats itself).
     FrozenData {
-        /// Table angle turned since the last accepted sample (rad).
+        /// Table angle turned since the last accepted sample (rad): on two axes, the turn of
+        /// the gimbal that turned more.
         table_turn_rad: f64,
     },
     /// The update would have produced an invalid state.

@@ -17,8 +17,9 @@ pub fn check_sample(
     let [tx, ty, tz] = s.dtheta_rad;
     let [vx, vy, vz] = s.dvel_m_per_s;
     // Fast path: the sum is finite iff every term is, unless finite terms overflow it, which
-    // only the slow search can tell (it then finds no culprit and the range check refuses
-    // the huge value).
+    // only the slow search can tell (it then finds no culprit: huge increments are refused by
+    // the range check below; huge finite angles are accepted, as any finite encoder angle is,
+    // and are wrapped where the loop differences them).
     let sum = tx + ty + tz + vx + vy + vz + s.dt_s + table_angle_rad + outer_angle_rad;
     if !sum.is_finite() {
         if let Some(field) = non_finite_field(s, table_angle_rad, outer_angle_rad) {

@@ -99,13 +99,6 @@ impl Front {
     /// Builds the front (every configuration field validated).
     pub fn new(cfg: NavigatorConfig) -> Result<Self, NavigatorConfigError> {
         cfg.validate()?;
-        if cfg.ins.outer_axis_b.is_some() {
-            // Alignment and the filter see one table angle (docs/physics.md §9–§10).
-            return Err(NavigatorConfigError::Ins(crate::ins::ConfigError {
-                field: crate::ins::ConfigField::OuterAxis,
-                problem: crate::ins::ConfigProblem::NotForTwoAxes,
-            }));
-        }
         let init = InitialState {
             lat_rad: cfg.lat_rad,
             lon_rad: cfg.lon_rad,
@@ -117,6 +110,14 @@ impl Front {
             outer_angle_rad: 0.0,
         };
         let ins = Ins::new(cfg.ins, init).map_err(NavigatorConfigError::Ins)?;
+        if cfg.ins.outer_axis_b.is_some() {
+            // Alignment and the filter see one table angle (docs/physics.md §9–§10); a bad
+            // outer axis was named by the loop first.
+            return Err(NavigatorConfigError::Ins(crate::ins::ConfigError {
+                field: crate::ins::ConfigField::OuterAxis,
+                problem: crate::ins::ConfigProblem::NotForTwoAxes,
+            }));
+        }
         let coarse = new_coarse(&cfg, &ins).map_err(NavigatorConfigError::Align)?;
         let update_s = f64::from(cfg.ins.samples_per_update) / cfg.ins.imu_rate_hz;
         let per_step = libm::round(cfg.filter_period_s / update_s).max(1.0);
