@@ -1,8 +1,9 @@
 //! The loop on a two-axis table (`InsConfig::outer_axis_b`, docs/physics.md (6.14)): the body
 //! attitude through both gimbals, the refusals of what two axes do not model, the wrong number
-//! of angles, a non-finite outer angle and a frozen IMU on a turning outer gimbal. The 72 h
-//! runs and the gaps on a turning table are in `tests/tests/dual_axis.rs` (they need the
-//! simulator's two-axis IMU).
+//! of angles, a non-finite outer angle and a frozen IMU on a turning outer gimbal, and a lost
+//! stretch of samples while the outer gimbal turns (4.18b). The 72 h runs and the gaps on the
+//! 16-position sequence are in `tests/tests/dual_axis.rs` (they need the simulator's two-axis
+//! IMU).
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use rins_core::attitude::{dcm_from_euler, dcm_from_quat, rodrigues, Euler};
@@ -12,6 +13,9 @@ use rins_core::ins::{
 use rins_core::navigator::{Navigator, NavigatorConfig, NavigatorConfigError};
 use rins_core::sensors::{ImuSample, ImuStatus};
 use rins_core::{Mat3, Vec3};
+use synth::{misalignment, Truth, DEG};
+
+mod synth;
 
 const Z: [f64; 3] = [0.0, 0.0, 1.0];
 const X: [f64; 3] = [1.0, 0.0, 0.0];
@@ -244,4 +248,94 @@ fn a_frozen_imu_is_caught_while_only_the_outer_gimbal_turns() {
             table_turn_rad: 0.73 - 0.7
         })
     );
+}
+
+/// The outer axis 60° from the inner z, in the x–z plane (`U_i·U_o = 0.5`).
+fn tilted() -> [f64; 3] {
+    [(60.0 * DEG).sin(), 0.0, (60.0 * DEG).cos()]
+}
+
+/// A static body, the inner gimbal held at 90° and the outer one turning about [`tilted`] at
+/// 20 °/s from 0.3 rad: `C_s^n = C_b^n·R(U_o, α)·R(U_i, β0)`, the synthetic single-axis truth
+/// about U_o turned by the constant `R_i0 = R(U_i, β0)` (its increments `R_i0ᵀ·Δθ`, `R_i0ᵀ·Δv`).
+/// `n` samples, those in `drop` left out; the loop and the misalignment φ (rad, n) of its
+/// `C_s^n` against the truth at the end.
+fn outer_turning(n: u64, drop: core::ops::Range<u64>) -> (Ins, Vec3) {
+    let t = Truth {
+        axis_b: Vec3::from(tilted()),
+        table0_rad: 0.3,
+        table_rate_rad_per_s: 20.0 * DEG,
+        ..Truth::static_at(39.9461 * DEG, [1.0, -2.0, 37.0])
+    };
+    let beta0 = 90.0 * DEG;
+    let r_i0 = rodrigues(&Vec3::from(Z), beta0);
+    let cfg = InsConfig {
+        outer_axis_b: Some(tilted()),
+        ..two_axis()
+    };
+    let init = InitialState {
+        lat_rad: t.lat_rad,
+        lon_rad: t.lon_rad,
+        attitude_b: Euler {
+            pitch_rad: t.pitch.a0,
+            roll_rad: t.roll.a0,
+            yaw_rad: t.yaw.a0,
+        },
+        table_angle_rad: beta0,
+        outer_angle_rad: t.table0_rad,
+        ..InitialState::default()
+    };
+    let mut ins = Ins::new(cfg, init).unwrap();
+    for k in 0..n {
+        if drop.contains(&k) {
+            continue;
+        }
+        let (mut s, alpha) = t.sample(k);
+        s.dtheta_rad = (r_i0.transpose() * Vec3::from(s.dtheta_rad)).into();
+        s.dvel_m_per_s = (r_i0.transpose() * Vec3::from(s.dvel_m_per_s)).into();
+        match ins.feed_dual(&s, beta0, alpha) {
+            // The first sample after the stretch is refused until the next confirms the count.
+            Ok(_) | Err(InsError::SequenceGap { .. }) => {}
+            Err(e) => panic!("sample {k}: {e:?}"),
+        }
+    }
+    let sol = ins.solution();
+    let c_sn = dcm_from_quat(&sol.nav.quat());
+    (ins, misalignment(&c_sn, &(t.c_sn(sol.time_s) * r_i0)))
+}
+
+#[test]
+fn a_lost_stretch_while_the_outer_gimbal_turns_keeps_both_gimbals() {
+    // 20 s (400°, more than a turn) lost from 10 s on, starting after an even and an odd
+    // number of samples (with N = 2 the odd one leaves a sample pending across the stretch).
+    // The outer gimbal's turn over it is its rate in the last sample (the Gram split of Δθ
+    // between U_i and R(U_i, −β)U_o: read alone, U_i·Δθ = 0.5·α̇ would predict a 200° inner
+    // turn and add a whole one, 0.18° of error after the hold's share) times 20 s plus the
+    // wrapped rest, and the hold turns C_s^n by K = C_s^b(α, β)ᵀ·C_s^b(α + a, β) about the
+    // outer axis in s, R(U_i, −90°)U_o (a turn about U_o itself would be 0.5 rad off).
+    for from in [1_000u64, 1_001] {
+        let (clean, phi_clean) = outer_turning(4_000, 0..0);
+        let (ins, phi) = outer_turning(4_000, from..from + 2_000);
+        let st = ins.status();
+        println!(
+            "from {from}: φ {phi:?} rad (clean {phi_clean:?}), {st:?}, {:?}",
+            ins.solution().gap
+        );
+        assert_eq!((st.lost_samples, st.rejected_samples), (2_001, 1), "{st:?}");
+        assert!((ins.time_s() - clean.time_s()).abs() < 1e-9);
+        // Exact for a static body at a constant rate: the clean run's floor is left, 1e-12
+        // rad as on one axis (crates/rins-core/tests/gap_table.rs); bound 1e-11 rad.
+        assert!((phi - phi_clean).norm() < 1e-11, "{phi:?} vs {phi_clean:?}");
+        // The solution's body attitude, through both angles at the update: the truth's.
+        let e = ins.solution().attitude_b();
+        assert!((e.yaw_rad - 37.0 * DEG).abs() < 1e-9, "{e:?}");
+        assert!((e.pitch_rad - 1.0 * DEG).abs() < 1e-9, "{e:?}");
+        // A static body: the hold's uncertainty is the Earth-rate residue, 1.75e-6 rad over
+        // the 20 s (the Earth's rate turned the wrong way after the gap: 6.5e-4 rad).
+        assert!(
+            ins.solution().gap.attitude_sigma_rad < 1e-5,
+            "{:?}",
+            ins.solution().gap
+        );
+    }
 }
