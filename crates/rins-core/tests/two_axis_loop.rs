@@ -6,7 +6,7 @@
 //! IMU).
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use rins_core::attitude::{dcm_from_euler, dcm_from_quat, rodrigues, Euler};
+use rins_core::attitude::{dcm_from_euler, dcm_from_quat, euler_from_dcm, rodrigues, Euler};
 use rins_core::ins::{
     ConfigError, ConfigField, ConfigProblem, InitialState, Ins, InsConfig, InsError, SampleField,
 };
@@ -250,39 +250,65 @@ fn a_frozen_imu_is_caught_while_only_the_outer_gimbal_turns() {
     );
 }
 
-/// The outer axis 60° from the inner z, in the x–z plane (`U_i·U_o = 0.5`).
+/// The outer axis 50° from the inner z, in the x–z plane (`U_i·U_o = cos 50° = 0.64`).
 fn tilted() -> [f64; 3] {
-    [(60.0 * DEG).sin(), 0.0, (60.0 * DEG).cos()]
+    [(50.0 * DEG).sin(), 0.0, (50.0 * DEG).cos()]
 }
 
-/// A static body, the inner gimbal held at 90° and the outer one turning about [`tilted`] at
-/// 20 °/s from 0.3 rad: `C_s^n = C_b^n·R(U_o, α)·R(U_i, β0)`, the synthetic single-axis truth
-/// about U_o turned by the constant `R_i0 = R(U_i, β0)` (its increments `R_i0ᵀ·Δθ`, `R_i0ᵀ·Δv`).
-/// `n` samples, those in `drop` left out; the loop and the misalignment φ (rad, n) of its
-/// `C_s^n` against the truth at the end.
-fn outer_turning(n: u64, drop: core::ops::Range<u64>) -> (Ins, Vec3) {
+/// A static body (pitch 1°, roll −2°, yaw 37°) on the two-axis table of [`tilted`], one
+/// gimbal turning at 20 °/s and the other held: the outer from 0.3 rad with the inner at 90°
+/// (`C_s^n = C_b^n·R(U_o, α)·R_i0`: the synthetic single-axis truth about U_o, its sensor
+/// frame turned by the constant `R_i0`, its increments `R_i0ᵀ·Δθ`, `R_i0ᵀ·Δv`), or the inner
+/// from 0.3 rad with the outer at 50° (`C_s^n = (C_b^n·R_o0)·R(U_i, β)`: the synthetic truth
+/// about z of a body `C_b^n·R_o0`). `n` samples, those in `drop` left out; the loop and the
+/// misalignment φ (rad, n) of its `C_s^n` against the truth at the end.
+fn one_gimbal_turning(outer_turns: bool, n: u64, drop: core::ops::Range<u64>) -> (Ins, Vec3) {
+    let body = Euler {
+        pitch_rad: 1.0 * DEG,
+        roll_rad: -2.0 * DEG,
+        yaw_rad: 37.0 * DEG,
+    };
+    let (held, r_held) = if outer_turns {
+        let b = 90.0 * DEG;
+        (b, rodrigues(&Vec3::from(Z), b))
+    } else {
+        let a = 50.0 * DEG;
+        (a, rodrigues(&Vec3::from(tilted()), a))
+    };
+    let lat = 39.9461 * DEG;
+    let t = if outer_turns {
+        Truth {
+            axis_b: Vec3::from(tilted()),
+            ..Truth::static_at(lat, [1.0, -2.0, 37.0])
+        }
+    } else {
+        let e = euler_from_dcm(&(dcm_from_euler(&body) * r_held));
+        let deg = [e.pitch_rad, e.roll_rad, e.yaw_rad].map(|x| x / DEG);
+        Truth {
+            axis_b: Vec3::from(Z),
+            ..Truth::static_at(lat, deg)
+        }
+    };
     let t = Truth {
-        axis_b: Vec3::from(tilted()),
         table0_rad: 0.3,
         table_rate_rad_per_s: 20.0 * DEG,
-        ..Truth::static_at(39.9461 * DEG, [1.0, -2.0, 37.0])
+        ..t
     };
-    let beta0 = 90.0 * DEG;
-    let r_i0 = rodrigues(&Vec3::from(Z), beta0);
     let cfg = InsConfig {
         outer_axis_b: Some(tilted()),
         ..two_axis()
     };
+    let (beta0, alpha0) = if outer_turns {
+        (held, 0.3)
+    } else {
+        (0.3, held)
+    };
     let init = InitialState {
         lat_rad: t.lat_rad,
         lon_rad: t.lon_rad,
-        attitude_b: Euler {
-            pitch_rad: t.pitch.a0,
-            roll_rad: t.roll.a0,
-            yaw_rad: t.yaw.a0,
-        },
+        attitude_b: body,
         table_angle_rad: beta0,
-        outer_angle_rad: t.table0_rad,
+        outer_angle_rad: alpha0,
         ..InitialState::default()
     };
     let mut ins = Ins::new(cfg, init).unwrap();
@@ -290,10 +316,15 @@ fn outer_turning(n: u64, drop: core::ops::Range<u64>) -> (Ins, Vec3) {
         if drop.contains(&k) {
             continue;
         }
-        let (mut s, alpha) = t.sample(k);
-        s.dtheta_rad = (r_i0.transpose() * Vec3::from(s.dtheta_rad)).into();
-        s.dvel_m_per_s = (r_i0.transpose() * Vec3::from(s.dvel_m_per_s)).into();
-        match ins.feed_dual(&s, beta0, alpha) {
+        let (mut s, angle) = t.sample(k);
+        let (beta, alpha) = if outer_turns {
+            s.dtheta_rad = (r_held.transpose() * Vec3::from(s.dtheta_rad)).into();
+            s.dvel_m_per_s = (r_held.transpose() * Vec3::from(s.dvel_m_per_s)).into();
+            (held, angle)
+        } else {
+            (angle, held)
+        };
+        match ins.feed_dual(&s, beta, alpha) {
             // The first sample after the stretch is refused until the next confirms the count.
             Ok(_) | Err(InsError::SequenceGap { .. }) => {}
             Err(e) => panic!("sample {k}: {e:?}"),
@@ -301,41 +332,49 @@ fn outer_turning(n: u64, drop: core::ops::Range<u64>) -> (Ins, Vec3) {
     }
     let sol = ins.solution();
     let c_sn = dcm_from_quat(&sol.nav.quat());
-    (ins, misalignment(&c_sn, &(t.c_sn(sol.time_s) * r_i0)))
+    let c_sn_true = if outer_turns {
+        t.c_sn(sol.time_s) * r_held
+    } else {
+        t.c_sn(sol.time_s)
+    };
+    (ins, misalignment(&c_sn, &c_sn_true))
 }
 
 #[test]
-fn a_lost_stretch_while_the_outer_gimbal_turns_keeps_both_gimbals() {
-    // 20 s (400°, more than a turn) lost from 10 s on, starting after an even and an odd
-    // number of samples (with N = 2 the odd one leaves a sample pending across the stretch).
-    // The outer gimbal's turn over it is its rate in the last sample (the Gram split of Δθ
-    // between U_i and R(U_i, −β)U_o: read alone, U_i·Δθ = 0.5·α̇ would predict a 200° inner
-    // turn and add a whole one, 0.18° of error after the hold's share) times 20 s plus the
-    // wrapped rest, and the hold turns C_s^n by K = C_s^b(α, β)ᵀ·C_s^b(α + a, β) about the
-    // outer axis in s, R(U_i, −90°)U_o (a turn about U_o itself would be 0.5 rad off).
-    for from in [1_000u64, 1_001] {
-        let (clean, phi_clean) = outer_turning(4_000, 0..0);
-        let (ins, phi) = outer_turning(4_000, from..from + 2_000);
-        let st = ins.status();
-        println!(
-            "from {from}: φ {phi:?} rad (clean {phi_clean:?}), {st:?}, {:?}",
-            ins.solution().gap
-        );
-        assert_eq!((st.lost_samples, st.rejected_samples), (2_001, 1), "{st:?}");
-        assert!((ins.time_s() - clean.time_s()).abs() < 1e-9);
-        // Exact for a static body at a constant rate: the clean run's floor is left, 1e-12
-        // rad as on one axis (crates/rins-core/tests/gap_table.rs); bound 1e-11 rad.
-        assert!((phi - phi_clean).norm() < 1e-11, "{phi:?} vs {phi_clean:?}");
-        // The solution's body attitude, through both angles at the update: the truth's.
-        let e = ins.solution().attitude_b();
-        assert!((e.yaw_rad - 37.0 * DEG).abs() < 1e-9, "{e:?}");
-        assert!((e.pitch_rad - 1.0 * DEG).abs() < 1e-9, "{e:?}");
-        // A static body: the hold's uncertainty is the Earth-rate residue, 1.75e-6 rad over
-        // the 20 s (the Earth's rate turned the wrong way after the gap: 6.5e-4 rad).
-        assert!(
-            ins.solution().gap.attitude_sigma_rad < 1e-5,
-            "{:?}",
-            ins.solution().gap
-        );
+fn a_lost_stretch_while_one_gimbal_turns_keeps_both_gimbals() {
+    // 40 s (800°, more than two turns) lost from 10 s on, starting after an even and an odd
+    // number of samples (with N = 2 the odd one leaves a sample pending across the stretch),
+    // the outer gimbal turning and then the inner one. Each gimbal's turn over it is its rate
+    // in the last sample times 40 s plus the wrapped rest, so the rate must be right within
+    // 4.5 °/s: the Gram split of Δθ between U_i and R(U_i, −β)U_o, 50° apart (read alone,
+    // each projection holds 0.64 of the other gimbal's 20 °/s, predicts a 514° turn of the
+    // still gimbal and adds a whole one, 0.09° of error after the hold's share). The hold
+    // turns C_s^n by K = C_s^b(α, β)ᵀ·C_s^b(α + a_o, β + a_i) (a turn about U_o itself, or
+    // the inner turn backwards, would be radians off).
+    for outer_turns in [true, false] {
+        for from in [1_000u64, 1_001] {
+            let (clean, phi_clean) = one_gimbal_turning(outer_turns, 6_000, 0..0);
+            let (ins, phi) = one_gimbal_turning(outer_turns, 6_000, from..from + 4_000);
+            let st = ins.status();
+            let sol = ins.solution();
+            println!(
+                "outer turns {outer_turns}, from {from}: φ {phi:?} rad (clean {phi_clean:?}), \
+                 {st:?}, {:?}",
+                sol.gap
+            );
+            assert_eq!((st.lost_samples, st.rejected_samples), (4_001, 1), "{st:?}");
+            assert!((ins.time_s() - clean.time_s()).abs() < 1e-9);
+            // Exact for a static body at a constant rate: the clean run's floor is left, 1e-12
+            // rad as on one axis (crates/rins-core/tests/gap_table.rs); bound 1e-11 rad.
+            // Measured 1e-14 rad.
+            assert!((phi - phi_clean).norm() < 1e-11, "{phi:?} vs {phi_clean:?}");
+            // The solution's body attitude, through both angles at the update: the truth's.
+            let e = sol.attitude_b();
+            assert!((e.yaw_rad - 37.0 * DEG).abs() < 1e-9, "{e:?}");
+            assert!((e.roll_rad + 2.0 * DEG).abs() < 1e-9, "{e:?}");
+            // A static body: the hold's uncertainty is the Earth-rate residue, a few µrad over
+            // the 40 s (with the Earth's rate turned the wrong way after it: 1e-3 rad).
+            assert!(sol.gap.attitude_sigma_rad < 2e-5, "{:?}", sol.gap);
+        }
     }
 }
