@@ -190,11 +190,17 @@ impl Ins {
     /// On `Err` nothing of the navigation state changed (see the module doc for how the
     /// sample counter recovers).
     pub fn feed(&mut self, sample: &ImuSample, table_angle_rad: f64) -> Result<Step, InsError> {
-        Ok(if self.feed_sample(sample, table_angle_rad)? {
+        let updated = self.feed_sample(sample, table_angle_rad)?;
+        Ok(self.step(updated))
+    }
+
+    /// What a sample did: the solution when the update ran.
+    fn step(&self, updated: bool) -> Step {
+        if updated {
             Step::Updated(self.solution())
         } else {
             Step::Pending
-        })
+        }
     }
 
     /// [`Self::feed`] on a two-axis table (`InsConfig::outer_axis_b`): the inner and outer
@@ -207,13 +213,8 @@ impl Ins {
         inner_angle_rad: f64,
         outer_angle_rad: f64,
     ) -> Result<Step, InsError> {
-        Ok(
-            if self.feed_sample_dual(sample, inner_angle_rad, outer_angle_rad)? {
-                Step::Updated(self.solution())
-            } else {
-                Step::Pending
-            },
-        )
+        let updated = self.feed_sample_dual(sample, inner_angle_rad, outer_angle_rad)?;
+        Ok(self.step(updated))
     }
 
     /// [`Self::feed_sample`] with both gimbals' angles ([`Self::feed_dual`]).
