@@ -85,13 +85,17 @@ fn zero_error_floor_of_the_sixteen_position_sequence() {
     // until two defects of `DualStaticImu` went (docs/physics.md §6.7): its sample ends
     // taken as `t1 + dt` (slivers of time between samples) and its dwell samples repeating
     // the first one's increments (that sample's span, off dt by the times' rounding, scaling
-    // the Earth's rate by up to 6e-9). What is left grows with the sample rate (2.8e-4 m at
-    // 50 Hz, 2.2e-3 m at 200 Hz): rounding, not the algorithm, whose truncation would fall.
+    // the Earth's rate by up to 2.9e-9). What is left grows with the sample rate (2.8e-4 m at
+    // 50 Hz, 2.2e-3 m at 200 Hz), which points to rounding: the algorithm's truncation would
+    // fall (not proven: no test changes the arithmetic).
     assert!(o.max_dpos_m < 2.5e-3, "{o:?}");
     assert!(o.max_dv_horizontal_m_per_s < 1.5e-7, "{o:?}");
     assert!(o.max_attitude_arcsec < 7e-5, "{o:?}");
-    // Not the second axis as such: the best single-axis sequence through the same exact IMU,
-    // its outer gimbal still, measured 0 m (no bit of position moved), 6.4e-6″.
+    // The best single-axis sequence through the same exact IMU, its outer gimbal still,
+    // measured 0 m (no bit of position moved), 6.4e-6″. It does not separate the second
+    // axis from gravity turning in s (the body is level and the axis vertical, so gravity
+    // stays on it). Bounds: 1 mm, the servo-table floors' position bound (README), and 3×
+    // the attitude.
     let one = run(eight_reversing_about_z(), ConstantErrors::default());
     assert!(one.max_dpos_m < 1e-3, "{one:?}");
     assert!(one.max_attitude_arcsec < 2e-5, "{one:?}");
@@ -442,7 +446,7 @@ fn a_lost_stretch_longer_than_half_a_turn_is_resolved_by_both_gimbal_rates() {
         gimbal: Gimbal::Inner,
         segment: Segment::Dwell { time_s: 10.0 },
     };
-    // Inner +90° (5.5 s), dwell, outer +720° (37 s: cruise 16.5–52.5 s), dwell, back.
+    // Inner +90° (5.5 s), dwell, outer +720° (37 s: cruise 16.5–51.5 s), dwell, back.
     let steps = [
         rot(Gimbal::Inner, 90.0, w),
         dwell,

@@ -1,7 +1,7 @@
 //! The loop on a two-axis table (`InsConfig::outer_axis_b`, docs/physics.md (6.14)): the body
 //! attitude through both gimbals, the refusals of what two axes do not model, the wrong number
 //! of angles, a non-finite outer angle and a frozen IMU on a turning outer gimbal, and a lost
-//! stretch of samples while the outer gimbal turns (4.18b). The 72 h runs and the gaps on the
+//! stretch of samples while either gimbal turns (4.18b). The 72 h runs and the gaps on the
 //! 16-position sequence are in `tests/tests/dual_axis.rs` (they need the simulator's two-axis
 //! IMU).
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
@@ -176,6 +176,27 @@ fn what_two_axes_do_not_model_is_refused_at_its_field() {
             problem: ConfigProblem::NotForTwoAxes
         }))
     ));
+}
+
+#[test]
+fn an_outer_axis_exactly_at_the_limit_is_accepted() {
+    // |U_o × U_i| = 1e-3 exactly (z × (1e-3, 0, c) = (0, 1e-3, 0), the axis unit to the last
+    // bit): "at least 1e-3 rad from parallel" includes the limit.
+    let a = [1e-3, 0.0, (1.0f64 - 1e-6).sqrt()];
+    let n = Vec3::from(a).norm();
+    assert_eq!(
+        n, 1.0,
+        "the axis must be unit to the bit for the limit to be exact"
+    );
+    assert_eq!(Vec3::from(a).cross(&Vec3::from(Z)).norm(), 1e-3);
+    assert!(Ins::new(
+        InsConfig {
+            outer_axis_b: Some(a),
+            ..two_axis()
+        },
+        init()
+    )
+    .is_ok());
 }
 
 #[test]
@@ -366,14 +387,17 @@ fn a_lost_stretch_while_one_gimbal_turns_keeps_both_gimbals() {
             assert!((ins.time_s() - clean.time_s()).abs() < 1e-9);
             // Exact for a static body at a constant rate: the clean run's floor is left, 1e-12
             // rad as on one axis (crates/rins-core/tests/gap_table.rs); bound 1e-11 rad.
-            // Measured 1e-14 rad.
+            // Measured 2e-14 to 3e-14 rad from the gapless run.
             assert!((phi - phi_clean).norm() < 1e-11, "{phi:?} vs {phi_clean:?}");
             // The solution's body attitude, through both angles at the update: the truth's.
             let e = sol.attitude_b();
-            assert!((e.yaw_rad - 37.0 * DEG).abs() < 1e-9, "{e:?}");
+            assert!((e.pitch_rad - 1.0 * DEG).abs() < 1e-9, "{e:?}");
             assert!((e.roll_rad + 2.0 * DEG).abs() < 1e-9, "{e:?}");
-            // A static body: the hold's uncertainty is the Earth-rate residue, a few µrad over
-            // the 40 s (with the Earth's rate turned the wrong way after it: 1e-3 rad).
+            assert!((e.yaw_rad - 37.0 * DEG).abs() < 1e-9, "{e:?}");
+            // A static body: the hold's uncertainty is the Earth-rate residue, measured 3.3e-6
+            // rad (outer turning) and 5.0e-6 rad (inner) over the 40 s; with the Earth's rate
+            // turned the wrong way after it, 1.9e-3 rad (tried once). Bound 2e-5 rad: 4× the
+            // larger, 1 % of the wrong one.
             assert!(sol.gap.attitude_sigma_rad < 2e-5, "{:?}", sol.gap);
         }
     }

@@ -11,8 +11,8 @@
 //! sample is split where a profile piece ends, and each part is integrated by 5-point
 //! Gauss–Legendre. Within a piece the integrand is a smooth function of an angle quadratic in
 //! time, so the rule's error is `O((θ̇h)^10)`: about 1e-26 of the increment at 10 °/s and
-//! 100 Hz. A sample wholly inside a dwell repeats the dwell's first sample, which is computed
-//! once.
+//! 100 Hz. A sample wholly inside a dwell is the dwell's constant rates (from its first
+//! sample, computed once) times the sample's own span, so the samples tile time exactly.
 
 use core::convert::Infallible;
 use nalgebra::{Matrix3, Vector3};
@@ -61,12 +61,13 @@ pub struct DualStaticImu {
     errors: ConstantErrors,
     dt_s: f64,
     k: u64,
-    /// The piece the last sample ended in.
+    /// The piece the last sample started in.
     cursor: usize,
     /// A whole-dwell piece's constant `ω_is^s` and `f^s` (per second), from its first sample:
     /// each sample of the dwell is them times its own span, so the increments still tile time
     /// (the first sample's increments reused as they were would scale the Earth's rate by that
-    /// sample's span over dt, off by the rounding of the times: 6e-9 at 72 h and 100 Hz).
+    /// sample's span over dt, off by the rounding of the times: up to one ulp of them,
+    /// 2.9e-11 s, or 2.9e-9 of dt at 72 h and 100 Hz).
     dwell_memo: Option<(usize, [f64; 3], [f64; 3])>,
 }
 
@@ -257,7 +258,9 @@ mod tests {
     /// Late in a 72 h run (t ≈ 2.5e5 s, where the times' rounding is 3e-11 s), every sample of
     /// a dwell equals the integral over its own span (the constant rates times it), not the
     /// dwell's first sample again: reused as it was, that one's span over dt is off by up to
-    /// 6e-9, a scale error on the Earth's rate that left 0.097 m in the 72 h floor.
+    /// 2.9e-9, a scale error on the Earth's rate per dwell that left most of the 0.035 m the
+    /// 72 h floor still had once the sample ends were fixed. Checks Δθ; the rates are from
+    /// the same quadrature, so this tests the scaling and the memo's key, not the rule.
     #[test]
     fn dwell_samples_are_integrated_over_their_own_spans_late_in_a_run() {
         let d = DualSchedule::sixteen_position(
