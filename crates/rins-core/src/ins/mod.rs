@@ -224,18 +224,29 @@ impl Ins {
         inner_angle_rad: f64,
         outer_angle_rad: f64,
     ) -> Result<bool, InsError> {
-        let result = if self.cfg.outer_axis_b.is_none() {
-            Err(InsError::TableAxes {
-                configured: 1,
-                fed: 2,
-            })
-        } else {
-            self.take_sample(sample, inner_angle_rad, outer_angle_rad)
-        };
-        self.count_refusal(result)
+        self.take_counted(sample, inner_angle_rad, outer_angle_rad, 2)
     }
 
-    fn count_refusal(&mut self, result: Result<bool, InsError>) -> Result<bool, InsError> {
+    /// [`Self::take_sample`] of a sample fed with `fed` table angles (refused when the loop is
+    /// configured for the other number), a refusal counted.
+    #[inline(always)]
+    fn take_counted(
+        &mut self,
+        sample: &ImuSample,
+        table_angle_rad: f64,
+        outer_angle_rad: f64,
+        fed: u8,
+    ) -> Result<bool, InsError> {
+        let configured = if self.cfg.outer_axis_b.is_some() {
+            2
+        } else {
+            1
+        };
+        let result = if configured == fed {
+            self.take_sample(sample, table_angle_rad, outer_angle_rad)
+        } else {
+            Err(InsError::TableAxes { configured, fed })
+        };
         if result.is_err() {
             self.status.rejected_samples = self.status.rejected_samples.saturating_add(1);
         }
@@ -252,15 +263,7 @@ impl Ins {
         sample: &ImuSample,
         table_angle_rad: f64,
     ) -> Result<bool, InsError> {
-        let result = if self.cfg.outer_axis_b.is_some() {
-            Err(InsError::TableAxes {
-                configured: 2,
-                fed: 1,
-            })
-        } else {
-            self.take_sample(sample, table_angle_rad, 0.0)
-        };
-        self.count_refusal(result)
+        self.take_counted(sample, table_angle_rad, 0.0, 1)
     }
 
     /// One sample with the table angle (the inner gimbal's on two axes) and the outer
@@ -766,12 +769,10 @@ impl Ins {
         // turned frame, `C·R(Δθ)·K = C·K·R(KᵀΔθ)`, so the update still composes the rotations
         // in their true order (the body part of Δθ does not commute with the turn: 8e-8 rad
         // after 1.5 s at 5 °/s otherwise).
+        // For one axis `Kᵀ = R(U, α)ᵀ` is `R(U, −α)` bit for bit (libm's sine is odd, the
+        // skew part antisymmetric).
         let k = self.table_turn(axis, alpha, alpha_outer);
-        if self.cfg.outer_axis_b.is_none() {
-            self.subs.rotate(&rodrigues(axis, -alpha));
-        } else {
-            self.subs.rotate(&k.transpose());
-        }
+        self.subs.rotate(&k.transpose());
         let s = self.mech.state;
         let c_sn = crate::attitude::dcm_from_quat(&s.quat()) * k;
         let q = quat_from_dcm(&c_sn);
