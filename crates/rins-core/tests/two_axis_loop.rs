@@ -164,17 +164,37 @@ fn what_two_axes_do_not_model_is_refused_at_its_field() {
         Ins::new(two_axis(), bad_init).unwrap_err(),
         e(ConfigField::OuterAngle, ConfigProblem::NonFinite)
     );
-    // The navigator's alignment and filter see one table angle.
+    // The navigator builds on two axes; a bad outer axis is named by the loop first, a
+    // non-finite outer start angle by the navigator's own check.
     let nav = NavigatorConfig {
         ins: two_axis(),
         ..NavigatorConfig::at(0.7, 0.0, 0.0)
     };
+    assert!(Navigator::new(nav).is_ok());
+    let bent = NavigatorConfig {
+        ins: InsConfig {
+            outer_axis_b: Some([1.0, 0.1, 0.0]),
+            ..two_axis()
+        },
+        ..nav
+    };
     assert!(matches!(
-        Navigator::new(nav),
+        Navigator::new(bent),
         Err(NavigatorConfigError::Ins(ConfigError {
             field: ConfigField::OuterAxis,
-            problem: ConfigProblem::NotForTwoAxes
+            problem: ConfigProblem::NotUnit
         }))
+    ));
+    let lost = NavigatorConfig {
+        outer_angle_rad: f64::NAN,
+        ..nav
+    };
+    assert!(matches!(
+        Navigator::new(lost),
+        Err(NavigatorConfigError::Field {
+            field: rins_core::navigator::NavigatorField::OuterAngle,
+            problem: ConfigProblem::NonFinite
+        })
     ));
 }
 

@@ -18,8 +18,13 @@ pub enum AlignField {
     Dvel,
     /// The sample period.
     Period,
-    /// An encoder angle.
+    /// An encoder angle (of the inner gimbal on a two-axis table).
     TableAngle,
+    /// The outer axis of a two-axis table (a unit vector within 1e-6, at least 1e-3 rad
+    /// from the inner one).
+    OuterAxis,
+    /// An outer encoder angle.
+    OuterAngle,
     /// The first integration instant t1 of the inertial-frame method.
     FirstInstant,
     /// A threshold of [`super::AlignLimits`].
@@ -79,4 +84,12 @@ pub enum AlignError {
     /// The two reference vectors are (nearly) parallel: no heading (e.g. ω̄ ∥ f̄, or
     /// the inertial-frame instants too close together).
     Degenerate,
+    /// One encoder angle fed to an aligner built for two gimbals (`with_outer_axis`), or two
+    /// to a single-axis one (`add` against `add_dual`).
+    TableAxes {
+        /// The gimbals the aligner is built for.
+        configured: u8,
+        /// The angles fed.
+        fed: u8,
+    },
 }

@@ -15,7 +15,8 @@
 //! t1 (the first sample end at or after the `t1_s` given to [`InertialAlign::new`]) and the
 //! last sample end t2 gives `C_{is0}^{n0}` (the t2 pair is the primary vector). The body
 //! attitude at t2 follows from the Earth's rotation and the integrated attitude:
-//! `C_b^n(t2) = R(u, ω_ie t2)ᵀ·C_{is0}^{n0}·C_s^{is0}(t2)·R(U, θ(t2))ᵀ`.
+//! `C_b^n(t2) = R(u, ω_ie t2)ᵀ·C_{is0}^{n0}·C_s^{is0}(t2)·R(U, θ(t2))ᵀ`; on a two-axis table
+//! ([`InertialAlign::with_outer_axis`]) the last factor is `C_s^b(β(t2), α(t2))ᵀ` of (6.14).
 //!
 //! The table rotation is inside Δθ_s and is taken out by the encoder angle at t2 (the s→b
 //! turn of [`super`]'s module doc done once, at the end). Refusals: non-finite data, bad
@@ -32,6 +33,8 @@ use crate::{Mat3, Quat, Vec3};
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct InertialAlign {
     axis_b: Vec3,
+    /// The outer axis in b on a two-axis table (then `axis_b` is the inner one).
+    outer_axis_b: Option<Vec3>,
     limits: AlignLimits,
     sin_lat: f64,
     cos_lat: f64,
@@ -44,6 +47,8 @@ pub struct InertialAlign {
     prev_dvel_m_per_s: Vec3,
     /// Encoder angle at the last sample end (rad).
     angle_end_rad: f64,
+    /// The outer encoder angle at the last sample end (rad; 0 on one axis).
+    outer_angle_end_rad: f64,
     time_s: f64,
     samples: u32,
     /// `(t1, V^{is0}(t1))` once t1 is passed.
@@ -82,6 +87,7 @@ impl InertialAlign {
         let (s, c) = (libm::sin(lat_rad), libm::cos(lat_rad));
         Ok(Self {
             axis_b,
+            outer_axis_b: None,
             limits,
             sin_lat: s,
             cos_lat: c,
@@ -92,10 +98,46 @@ impl InertialAlign {
             prev_dtheta_rad: Vec3::zeros(),
             prev_dvel_m_per_s: Vec3::zeros(),
             angle_end_rad: 0.0,
+            outer_angle_end_rad: 0.0,
             time_s: 0.0,
             samples: 0,
             snapshot: None,
         })
+    }
+
+    /// The same aligner on a two-axis table whose outer axis in b is `outer_axis_b` (unit;
+    /// the inner axis given to the constructor is then in the outer gimbal's frame,
+    /// docs/physics.md (6.14)). It takes samples by [`Self::add_dual`] only.
+    pub fn with_outer_axis(self, outer_axis_b: &Vec3) -> Result<Self, AlignError> {
+        let outer = super::check_outer_axis(&self.axis_b, outer_axis_b)?;
+        Ok(Self {
+            outer_axis_b: Some(outer),
+            ..self
+        })
+    }
+
+    /// Adds one IMU sample on a two-axis table with both encoder angles, `[inner β, outer
+    /// α]` (rad), at its start and its end. Only the end angles are used; all are checked.
+    /// [`AlignError::TableAxes`] on a single-axis aligner. On `Err` nothing changed.
+    pub fn add_dual(
+        &mut self,
+        sample: &ImuSample,
+        start_rad: [f64; 2],
+        end_rad: [f64; 2],
+    ) -> Result<(), AlignError> {
+        if self.outer_axis_b.is_none() {
+            return Err(AlignError::TableAxes {
+                configured: 1,
+                fed: 2,
+            });
+        }
+        let (th, dv) = (
+            Vec3::from(sample.dtheta_rad),
+            Vec3::from(sample.dvel_m_per_s),
+        );
+        super::check_sample_dual(&th, &dv, sample.dt_s, start_rad, end_rad)?;
+        self.integrate(&th, &dv, sample.dt_s, end_rad);
+        Ok(())
     }
 
     /// Adds one IMU sample with the encoder angles at its start and end (rad).
@@ -125,6 +167,7 @@ impl InertialAlign {
         angle_start_rad: f64,
         angle_end_rad: f64,
     ) -> Result<(), AlignError> {
+        super::check_one_axis(&self.outer_axis_b)?;
         super::check_sample(
             dtheta_s_rad,
             dvel_s_m_per_s,
@@ -132,6 +175,18 @@ impl InertialAlign {
             angle_start_rad,
             angle_end_rad,
         )?;
+        self.integrate(dtheta_s_rad, dvel_s_m_per_s, dt_s, [angle_end_rad, 0.0]);
+        Ok(())
+    }
+
+    /// One checked sample into `q_s^{is0}` and `V^{is0}`; `end_rad = [inner, outer]`.
+    fn integrate(
+        &mut self,
+        dtheta_s_rad: &Vec3,
+        dvel_s_m_per_s: &Vec3,
+        dt_s: f64,
+        end_rad: [f64; 2],
+    ) {
         let (th, dv) = (dtheta_s_rad, dvel_s_m_per_s);
         let (th0, dv0) = (&self.prev_dtheta_rad, &self.prev_dvel_m_per_s);
         let dv_sf = dv
@@ -147,13 +202,12 @@ impl InertialAlign {
         self.q_s_is0 = q;
         self.prev_dtheta_rad = *th;
         self.prev_dvel_m_per_s = *dv;
-        self.angle_end_rad = angle_end_rad;
+        [self.angle_end_rad, self.outer_angle_end_rad] = end_rad;
         self.time_s = t;
         self.samples = self.samples.saturating_add(1);
         if self.snapshot.is_none() && t >= self.t1_target_s {
             self.snapshot = Some((t, v));
         }
-        Ok(())
     }
 
     /// Time collected (s).
@@ -211,10 +265,15 @@ impl InertialAlign {
             super::double_vector(&self.v_n0(t2), &self.v_n0(t1), &self.v_is0_m_per_s, &v1_is0)?;
         let u = Vec3::new(0.0, self.cos_lat, self.sin_lat);
         let c_n_n0 = rodrigues(&u, crate::earth::WGS84_OMEGA_IE_RAD_PER_S * t2);
-        let c_bn = c_n_n0.transpose()
-            * c_is0_n0
-            * dcm_from_quat(&self.q_s_is0)
-            * rodrigues(&self.axis_b, self.angle_end_rad).transpose();
+        let c_sb = match &self.outer_axis_b {
+            None => rodrigues(&self.axis_b, self.angle_end_rad),
+            Some(outer) => super::c_sb_dual(
+                &self.axis_b,
+                outer,
+                [self.angle_end_rad, self.outer_angle_end_rad],
+            ),
+        };
+        let c_bn = c_n_n0.transpose() * c_is0_n0 * dcm_from_quat(&self.q_s_is0) * c_sb.transpose();
         Ok(super::orthonormalise(&c_bn))
     }
 }

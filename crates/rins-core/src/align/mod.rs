@@ -16,6 +16,15 @@
 //! the table out with the encoder angles at the start and at the end,
 //! `C_b^{ib0}(t) = C_s^b(θ_0)·C_s^{is0}(t)·C_b^s(θ(t))` (see [`inertial_frame`]).
 //!
+//! **Two gimbals** (`with_outer_axis`, docs/physics.md (6.14), §9.4). On a two-axis table
+//! `C_s^b = R(U_o, α)·R(U_i, β)` and each sample comes with both encoder angles at its start
+//! and its end (`add_dual`). The static aligner uses (9.8): with both gimbals at constant
+//! rates over the sample, `Δθ_s = T·M·ω_ib^b + ∫ω_bs^s dt` and `Δv_s = T·M·f^b`, M the mean
+//! of `C_b^s` over the sample and `ω_bs^s = U_i·β̇ + R(U_i, β)ᵀU_o·α̇` the gimbals' own
+//! rate; it solves for ω_ib^b and f^b with both means by Gauss–Legendre quadrature. It is
+//! exact (to 1e-18) for a static body whether one gimbal turns or both at once, and for one
+//! axis it is the rule above. The inertial aligner takes both angles at the end.
+//!
 //! Accuracy with drift ε and bias ∇ (static, table at rest; §9): level `φ_E = −∇_N/g`,
 //! `φ_N = ∇_E/g`, heading `φ_U = φ_N tanL − ε_E/(ω_ie cosL)`, where ∇, ε are the errors
 //! averaged in b over the span and then expressed in n; misalignment φ with
@@ -119,6 +128,59 @@ fn check_axis(axis_b: &Vec3) -> Result<Vec3, AlignError> {
     Ok(axis_b / n)
 }
 
+/// The outer axis of a two-axis table: a unit vector within 1e-6 (normalised), at least
+/// 1e-3 rad from the inner one (the loop's limit, [`crate::ins::InsConfig::validate_outer`]).
+fn check_outer_axis(inner_b: &Vec3, outer_b: &Vec3) -> Result<Vec3, AlignError> {
+    let outer = check_axis(outer_b).map_err(|e| match e {
+        AlignError::NonFinite { .. } => AlignError::NonFinite {
+            field: AlignField::OuterAxis,
+        },
+        _ => AlignError::OutOfRange {
+            field: AlignField::OuterAxis,
+        },
+    })?;
+    if inner_b.cross(&outer).norm() < 1e-3 {
+        return Err(AlignError::OutOfRange {
+            field: AlignField::OuterAxis,
+        });
+    }
+    Ok(outer)
+}
+
+/// One angle fed: refused by an aligner built for two gimbals.
+fn check_one_axis(outer_b: &Option<Vec3>) -> Result<(), AlignError> {
+    match outer_b {
+        None => Ok(()),
+        Some(_) => Err(AlignError::TableAxes {
+            configured: 2,
+            fed: 1,
+        }),
+    }
+}
+
+/// Checks one two-axis sample: [`check_sample`] on the inner angles, then the outer ones.
+fn check_sample_dual(
+    dtheta_s_rad: &Vec3,
+    dvel_s_m_per_s: &Vec3,
+    dt_s: f64,
+    start_rad: [f64; 2],
+    end_rad: [f64; 2],
+) -> Result<(), AlignError> {
+    check_sample(dtheta_s_rad, dvel_s_m_per_s, dt_s, start_rad[0], end_rad[0])?;
+    if !(start_rad[1].is_finite() && end_rad[1].is_finite()) {
+        return Err(AlignError::NonFinite {
+            field: AlignField::OuterAngle,
+        });
+    }
+    Ok(())
+}
+
+/// `C_s^b = R(U_o, α)·R(U_i, β)` (docs/physics.md (6.14)); `angles_rad = [β, α]`.
+fn c_sb_dual(inner_b: &Vec3, outer_b: &Vec3, angles_rad: [f64; 2]) -> Mat3 {
+    crate::attitude::rodrigues(outer_b, angles_rad[1])
+        * crate::attitude::rodrigues(inner_b, angles_rad[0])
+}
+
 /// Checks one sample's increments, period and encoder angles.
 fn check_sample(
     dtheta_s_rad: &Vec3,
@@ -179,6 +241,44 @@ fn to_body(
         unsinc(c_sb * dtheta_s_rad) - axis_b * turn,
         unsinc(c_sb * dvel_s_m_per_s),
     )
+}
+
+/// One two-axis sample's increments turned from s into b (module doc, (9.8)). With the
+/// gimbals at constant rates over the sample, β = β_A + b·τ and α = α_A + a·τ (τ ∈ [0, 1],
+/// `b`, `a` each turn the short way round), a static body senses
+/// `Δθ_s = T·M·ω_ib^b + g` and `Δv_s = T·M·f^b`, with `M` the mean of `C_b^s(τ)` and
+/// `g = ∫ω_bs^s dt = U_i·b + a·mean(R(U_i, β(τ))ᵀ)·U_o` the gimbals' own turn. Both means
+/// are taken by 3-point Gauss–Legendre: the integrands are trigonometric in τ with
+/// frequency |a| + |b|, so the error is `(|a| + |b|)⁶/720`-relative, 2e-18 at 10 °/s per
+/// gimbal and 100 Hz. Returns `(M⁻¹(Δθ_s − g), M⁻¹Δv_s)`; `None` if M is singular, which
+/// takes turns of the order of a half-turn within one sample (M is within a²/24 of a
+/// rotation).
+fn to_body_dual(
+    inner_b: &Vec3,
+    outer_b: &Vec3,
+    start_rad: [f64; 2],
+    end_rad: [f64; 2],
+    dtheta_s_rad: &Vec3,
+    dvel_s_m_per_s: &Vec3,
+) -> Option<(Vec3, Vec3)> {
+    use crate::attitude::rodrigues;
+    use crate::turntable::angle::wrap_pi;
+    // The 3-point rule on [0, 1]: nodes 1/2 ∓ √15/10 and 1/2, weights 5/18, 8/18, 5/18.
+    const NODES: [f64; 3] = [0.112_701_665_379_258_31, 0.5, 0.887_298_334_620_741_7];
+    const WEIGHTS: [f64; 3] = [5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0];
+    let b = wrap_pi(end_rad[0] - start_rad[0]);
+    let a = wrap_pi(end_rad[1] - start_rad[1]);
+    let mut m_bs = Mat3::zeros();
+    let mut r_i_mean = Mat3::zeros();
+    for (tau, w) in NODES.iter().zip(WEIGHTS) {
+        let r_i = rodrigues(inner_b, start_rad[0] + b * tau);
+        let r_o = rodrigues(outer_b, start_rad[1] + a * tau);
+        m_bs += (r_o * r_i).transpose() * w;
+        r_i_mean += r_i.transpose() * w;
+    }
+    let g = inner_b * b + r_i_mean * outer_b * a;
+    let m_inv = m_bs.try_inverse()?;
+    Some((m_inv * (dtheta_s_rad - g), m_inv * dvel_s_m_per_s))
 }
 
 /// Double vector (TRIAD): the rotation `C` with `C·b1 ∥ a1` exactly and `C·b2` in the plane

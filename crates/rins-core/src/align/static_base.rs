@@ -12,7 +12,7 @@
 //! [`AlignLimits::max_rate_rms_rad_per_s`], default 20·ω_ie) and a mean specific force off
 //! gravity by more than [`AlignLimits::max_gravity_misfit`] (default 1 %).
 
-use super::{AlignError, AlignLimits};
+use super::{AlignError, AlignField, AlignLimits};
 use crate::earth::{normal_gravity_m_per_s2, omega_ie_n};
 use crate::sensors::ImuSample;
 use crate::{Mat3, Vec3};
@@ -21,6 +21,8 @@ use crate::{Mat3, Vec3};
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StaticAlign {
     axis_b: Vec3,
+    /// The outer axis in b on a two-axis table (then `axis_b` is the inner one).
+    outer_axis_b: Option<Vec3>,
     limits: AlignLimits,
     /// `[0, 0, g]` (m/s²) and `ω_ie^n` (rad/s) at the known position.
     f_n_m_per_s2: Vec3,
@@ -54,6 +56,7 @@ impl StaticAlign {
         let (s, c) = (libm::sin(lat_rad), libm::cos(lat_rad));
         Ok(Self {
             axis_b,
+            outer_axis_b: None,
             limits,
             f_n_m_per_s2: Vec3::new(0.0, 0.0, normal_gravity_m_per_s2(s, height_m)),
             omega_ie_n_rad_per_s: omega_ie_n(s, c),
@@ -63,6 +66,17 @@ impl StaticAlign {
             samples: 0,
             rate_mean_b_rad_per_s: Vec3::zeros(),
             rate_m2_rad2_per_s2: 0.0,
+        })
+    }
+
+    /// The same aligner on a two-axis table whose outer axis in b is `outer_axis_b` (unit;
+    /// the inner axis given to the constructor is then in the outer gimbal's frame,
+    /// docs/physics.md (6.14)). It takes samples by [`Self::add_dual`] only.
+    pub fn with_outer_axis(self, outer_axis_b: &Vec3) -> Result<Self, AlignError> {
+        let outer = super::check_outer_axis(&self.axis_b, outer_axis_b)?;
+        Ok(Self {
+            outer_axis_b: Some(outer),
+            ..self
         })
     }
 
@@ -92,6 +106,7 @@ impl StaticAlign {
         angle_start_rad: f64,
         angle_end_rad: f64,
     ) -> Result<(), AlignError> {
+        super::check_one_axis(&self.outer_axis_b)?;
         super::check_sample(
             dtheta_s_rad,
             dvel_s_m_per_s,
@@ -106,6 +121,64 @@ impl StaticAlign {
             angle_start_rad,
             angle_end_rad,
         );
+        self.accumulate(&dtheta_b, &dvel_b, dt_s);
+        Ok(())
+    }
+
+    /// Adds one IMU sample on a two-axis table with both encoder angles, `[inner β, outer
+    /// α]` (rad), at its start and its end.
+    pub fn add_dual(
+        &mut self,
+        sample: &ImuSample,
+        start_rad: [f64; 2],
+        end_rad: [f64; 2],
+    ) -> Result<(), AlignError> {
+        self.add_increments_dual(
+            &Vec3::from(sample.dtheta_rad),
+            &Vec3::from(sample.dvel_m_per_s),
+            sample.dt_s,
+            start_rad,
+            end_rad,
+        )
+    }
+
+    /// [`Self::add_increments`] on a two-axis table: the increments are turned into b by the
+    /// rule of (9.8) ([`super`]'s module doc). [`AlignError::TableAxes`] on a single-axis
+    /// aligner; `OutOfRange` on [`AlignField::OuterAngle`] if the gimbals turned so far
+    /// within the sample that the mean table attitude is singular. On `Err` nothing
+    /// changed.
+    pub fn add_increments_dual(
+        &mut self,
+        dtheta_s_rad: &Vec3,
+        dvel_s_m_per_s: &Vec3,
+        dt_s: f64,
+        start_rad: [f64; 2],
+        end_rad: [f64; 2],
+    ) -> Result<(), AlignError> {
+        let Some(outer) = self.outer_axis_b else {
+            return Err(AlignError::TableAxes {
+                configured: 1,
+                fed: 2,
+            });
+        };
+        super::check_sample_dual(dtheta_s_rad, dvel_s_m_per_s, dt_s, start_rad, end_rad)?;
+        let (dtheta_b, dvel_b) = super::to_body_dual(
+            &self.axis_b,
+            &outer,
+            start_rad,
+            end_rad,
+            dtheta_s_rad,
+            dvel_s_m_per_s,
+        )
+        .ok_or(AlignError::OutOfRange {
+            field: AlignField::OuterAngle,
+        })?;
+        self.accumulate(&dtheta_b, &dvel_b, dt_s);
+        Ok(())
+    }
+
+    /// Adds one sample's increments in b (the table's turn removed) to the means.
+    fn accumulate(&mut self, dtheta_b: &Vec3, dvel_b: &Vec3, dt_s: f64) {
         self.sum_dtheta_b_rad += dtheta_b;
         self.sum_dvel_b_m_per_s += dvel_b;
         self.time_s += dt_s;
@@ -115,7 +188,6 @@ impl StaticAlign {
         let d = rate - self.rate_mean_b_rad_per_s;
         self.rate_mean_b_rad_per_s += d / f64::from(self.samples);
         self.rate_m2_rad2_per_s2 += d.dot(&(rate - self.rate_mean_b_rad_per_s));
-        Ok(())
     }
 
     /// Time collected (s).

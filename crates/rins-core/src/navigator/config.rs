@@ -39,8 +39,12 @@ pub struct NavigatorConfig {
     pub v_enu_m_per_s: [f64; 3],
     /// Attitude used before the coarse solution (any).
     pub attitude_guess: Euler,
-    /// Encoder angle at power-on (rad).
+    /// Encoder angle at power-on (rad); the inner gimbal's on a two-axis table.
     pub table_angle_rad: f64,
+    /// The outer encoder angle at power-on on a two-axis table (`ins.outer_axis_b` set;
+    /// rad; ignored on one axis). Absent from a serialised configuration: 0.
+    #[serde(default)]
+    pub outer_angle_rad: f64,
     /// Static or moored base.
     pub base: Base,
     /// Coarse alignment span (s), ≥ `align_limits.min_time_s`, ≤ 3600.
@@ -70,6 +74,7 @@ impl NavigatorConfig {
             v_enu_m_per_s: [0.0; 3],
             attitude_guess: Euler::default(),
             table_angle_rad: 0.0,
+            outer_angle_rad: 0.0,
             base: Base::Static {
                 zero_velocity_sigma_m_per_s: 1e-3,
             },
@@ -94,6 +99,7 @@ pub enum NavigatorField {
     Velocity,
     AttitudeGuess,
     TableAngle,
+    OuterAngle,
     CoarseTime,
     FineTime,
     HeadingSigmaDone,
@@ -149,6 +155,7 @@ impl NavigatorConfig {
             require(F::AttitudeGuess, a, libm::fabs(a) <= 2.0 * pi)?;
         }
         require(F::TableAngle, self.table_angle_rad, true)?;
+        require(F::OuterAngle, self.outer_angle_rad, true)?;
         require(
             F::CoarseTime,
             self.coarse_s,

@@ -12,7 +12,7 @@
 //! that found the filter busy is counted once, as `filter_lagged`).
 
 use crate::align::{InertialAlign, StaticAlign};
-use crate::attitude::{dcm_from_quat, euler_from_dcm, rodrigues};
+use crate::attitude::{dcm_from_quat, euler_from_dcm};
 use crate::filter::{FilterError, FilterField, GeoPosition, StepMeans, Update};
 use crate::ins::{InitialState, Ins};
 use crate::sensors::ImuSample;
@@ -107,17 +107,13 @@ impl Front {
             attitude_b: cfg.attitude_guess,
             table_angle_rad: cfg.table_angle_rad,
             table_rate_rad_per_s: 0.0,
-            outer_angle_rad: 0.0,
+            outer_angle_rad: if cfg.ins.outer_axis_b.is_some() {
+                cfg.outer_angle_rad
+            } else {
+                0.0
+            },
         };
         let ins = Ins::new(cfg.ins, init).map_err(NavigatorConfigError::Ins)?;
-        if cfg.ins.outer_axis_b.is_some() {
-            // Alignment and the filter see one table angle (docs/physics.md §9–§10); a bad
-            // outer axis was named by the loop first.
-            return Err(NavigatorConfigError::Ins(crate::ins::ConfigError {
-                field: crate::ins::ConfigField::OuterAxis,
-                problem: crate::ins::ConfigProblem::NotForTwoAxes,
-            }));
-        }
         let coarse = new_coarse(&cfg, &ins).map_err(NavigatorConfigError::Align)?;
         let update_s = f64::from(cfg.ins.samples_per_update) / cfg.ins.imu_rate_hz;
         let per_step = libm::round(cfg.filter_period_s / update_s).max(1.0);
@@ -154,14 +150,49 @@ impl Front {
         sample: &ImuSample,
         table_angle_rad: f64,
     ) -> Result<FrontStep, NavigatorError> {
+        self.feed_angles(sample, table_angle_rad, None)
+    }
+
+    /// Feeds one IMU sample on a two-axis table and both encoder angles at its end, inner
+    /// β and outer α (rad; docs/physics.md (6.14)). The loop refuses it on a single-axis
+    /// configuration, as it refuses [`Self::feed`] on a two-axis one
+    /// ([`crate::ins::InsError::TableAxes`]).
+    pub fn feed_dual(
+        &mut self,
+        sample: &ImuSample,
+        inner_angle_rad: f64,
+        outer_angle_rad: f64,
+    ) -> Result<FrontStep, NavigatorError> {
+        self.feed_angles(sample, inner_angle_rad, Some(outer_angle_rad))
+    }
+
+    fn feed_angles(
+        &mut self,
+        sample: &ImuSample,
+        table_angle_rad: f64,
+        outer_angle_rad: Option<f64>,
+    ) -> Result<FrontStep, NavigatorError> {
         let angle_start = self.ins.table_angle_rad();
+        let outer_start = self.ins.outer_angle_rad();
         let (_, bias_comp) = self.ins.sensor_compensation();
         let before = self.ins.status();
         let held_before = self.ins.holds_a_sample();
-        let updated = self
-            .ins
-            .feed_sample(sample, table_angle_rad)
-            .map_err(NavigatorError::Ins)?;
+        let updated = match outer_angle_rad {
+            None => self.ins.feed_sample(sample, table_angle_rad),
+            Some(outer) => self.ins.feed_sample_dual(sample, table_angle_rad, outer),
+        }
+        .map_err(NavigatorError::Ins)?;
+        // The loop took the sample, so the angles fed match the gimbals configured.
+        let add = |coarse: &mut Coarse| match (coarse, outer_angle_rad) {
+            (Coarse::Static(a), None) => a.add(sample, angle_start, table_angle_rad),
+            (Coarse::Inertial(a), None) => a.add(sample, angle_start, table_angle_rad),
+            (Coarse::Static(a), Some(outer)) => {
+                a.add_dual(sample, [angle_start, outer_start], [table_angle_rad, outer])
+            }
+            (Coarse::Inertial(a), Some(outer)) => {
+                a.add_dual(sample, [angle_start, outer_start], [table_angle_rad, outer])
+            }
+        };
         // Did the loop bridge or lose periods before this sample? Then the encoder's turn
         // since `angle_start` spans more than this one sample. The first sample after a
         // bridged gap is held (it is that sample); the one completing its bridge follows it.
@@ -179,11 +210,10 @@ impl Front {
         match self.mode {
             Mode::CoarseAlign => {
                 let added = match (&mut self.coarse, gap) {
-                    (Coarse::Static(a), false) => a.add(sample, angle_start, table_angle_rad),
+                    (c, false) => add(c),
                     // The static means need no continuity: the sample after a gap is left
                     // out (its start angle is not known).
                     (Coarse::Static(_), true) => Ok(()),
-                    (Coarse::Inertial(a), false) => a.add(sample, angle_start, table_angle_rad),
                     // The inertial frame integrates the attitude: a gap breaks it, and the
                     // span restarts from here.
                     (Coarse::Inertial(_), true) => {
@@ -545,11 +575,14 @@ impl Front {
         self.coarse_solution_b
     }
 
-    /// The body attitude `C_b^n = C_s^n·R(U, θ)ᵀ` of the loop now.
+    /// The body attitude `C_b^n = C_s^n·(C_s^b)ᵀ` of the loop now: `C_s^b = R(U, θ)`, or
+    /// (6.14) at both encoder angles on a two-axis table.
     pub fn c_bn(&self) -> Mat3 {
-        let axis = Vec3::from(self.ins.config().table_axis_b);
-        dcm_from_quat(&self.ins.nav().quat())
-            * rodrigues(&axis, self.ins.table_angle_rad()).transpose()
+        let c_sb = self
+            .ins
+            .config()
+            .c_sb(self.ins.table_angle_rad(), self.ins.outer_angle_rad());
+        dcm_from_quat(&self.ins.nav().quat()) * c_sb.transpose()
     }
 
     /// The counters.
@@ -598,21 +631,30 @@ fn count(u: &Update, accepted: &mut u32, rejected: &mut u32) {
     }
 }
 
+/// The coarse aligner of the base, with the loop's gimbals.
 fn new_coarse(cfg: &NavigatorConfig, ins: &Ins) -> Result<Coarse, crate::align::AlignError> {
     let axis = Vec3::from(ins.config().table_axis_b);
+    let outer = ins.config().outer_axis_b.map(Vec3::from);
     Ok(match cfg.base {
-        Base::Static { .. } => Coarse::Static(StaticAlign::with_limits(
-            cfg.lat_rad,
-            cfg.height_m,
-            &axis,
-            cfg.align_limits,
-        )?),
-        Base::Moored { .. } => Coarse::Inertial(InertialAlign::with_limits(
-            cfg.lat_rad,
-            cfg.height_m,
-            &axis,
-            0.5 * cfg.coarse_s,
-            cfg.align_limits,
-        )?),
+        Base::Static { .. } => {
+            let a = StaticAlign::with_limits(cfg.lat_rad, cfg.height_m, &axis, cfg.align_limits)?;
+            Coarse::Static(match outer {
+                None => a,
+                Some(o) => a.with_outer_axis(&o)?,
+            })
+        }
+        Base::Moored { .. } => {
+            let a = InertialAlign::with_limits(
+                cfg.lat_rad,
+                cfg.height_m,
+                &axis,
+                0.5 * cfg.coarse_s,
+                cfg.align_limits,
+            )?;
+            Coarse::Inertial(match outer {
+                None => a,
+                Some(o) => a.with_outer_axis(&o)?,
+            })
+        }
     })
 }

@@ -77,7 +77,27 @@ impl Navigator {
         sample: &ImuSample,
         table_angle_rad: f64,
     ) -> Result<NavigatorStep, NavigatorError> {
-        let FrontStep { mut step, job } = self.front.feed(sample, table_angle_rad)?;
+        let taken = self.front.feed(sample, table_angle_rad)?;
+        self.finish(taken)
+    }
+
+    /// [`Self::feed`] on a two-axis table: both encoder angles at the sample's end, inner
+    /// β and outer α (rad; [`Front::feed_dual`]).
+    pub fn feed_dual(
+        &mut self,
+        sample: &ImuSample,
+        inner_angle_rad: f64,
+        outer_angle_rad: f64,
+    ) -> Result<NavigatorStep, NavigatorError> {
+        let taken = self
+            .front
+            .feed_dual(sample, inner_angle_rad, outer_angle_rad)?;
+        self.finish(taken)
+    }
+
+    /// A sample the front took: its epoch's job, if any, done and applied.
+    fn finish(&mut self, taken: FrontStep) -> Result<NavigatorStep, NavigatorError> {
+        let FrontStep { mut step, job } = taken;
         if let Some(job) = job {
             let done = self.run(&job)?;
             step.filter_stepped = done.filter_stepped;
@@ -146,7 +166,7 @@ impl Navigator {
         self.front.coarse_attitude_b()
     }
 
-    /// The body attitude `C_b^n = C_s^n·R(U, θ)ᵀ` of the loop now.
+    /// The body attitude `C_b^n = C_s^n·(C_s^b)ᵀ` of the loop now ([`Front::c_bn`]).
     pub fn c_bn(&self) -> Mat3 {
         self.front.c_bn()
     }

@@ -61,6 +61,14 @@ pub struct Truth {
     /// Optional table oscillation `amp·sin(2πt/period)` added to the angle (rad, s).
     pub table_osc_amp_rad: f64,
     pub table_osc_period_s: f64,
+    /// A second, outer gimbal (docs/physics.md (6.14)): its axis in b (then `axis_b` is the
+    /// inner axis, in the outer gimbal's frame), its angle at 0, its constant rate and an
+    /// oscillation `amp·sin(2πt/period)` added to it (rad, s).
+    pub outer_axis_b: Option<Vec3>,
+    pub outer0_rad: f64,
+    pub outer_rate_rad_per_s: f64,
+    pub outer_osc_amp_rad: f64,
+    pub outer_osc_period_s: f64,
     /// Sensor errors in s: gyro drift (rad/s), accelerometer bias (m/s²).
     pub drift_s: Vec3,
     pub bias_s: Vec3,
@@ -81,6 +89,11 @@ impl Truth {
             table_rate_rad_per_s: 0.0,
             table_osc_amp_rad: 0.0,
             table_osc_period_s: 1.0,
+            outer_axis_b: None,
+            outer0_rad: 0.0,
+            outer_rate_rad_per_s: 0.0,
+            outer_osc_amp_rad: 0.0,
+            outer_osc_period_s: 1.0,
             drift_s: Vec3::zeros(),
             bias_s: Vec3::zeros(),
             dt_s: 0.01,
@@ -127,18 +140,57 @@ impl Truth {
         self.table_rate_rad_per_s + self.table_osc_amp_rad * w * (w * t).cos()
     }
 
-    /// C_s^n at t.
-    pub fn c_sn(&self, t: f64) -> Mat3 {
-        self.c_bn(t) * rodrigues(&self.axis_b, self.table_angle(t))
+    /// The outer gimbal's angle at t (0 without one).
+    pub fn outer_angle(&self, t: f64) -> f64 {
+        let w = 2.0 * PI / self.outer_osc_period_s;
+        match self.outer_axis_b {
+            None => 0.0,
+            Some(_) => {
+                self.outer0_rad
+                    + self.outer_rate_rad_per_s * t
+                    + self.outer_osc_amp_rad * (w * t).sin()
+            }
+        }
     }
 
-    /// Error-free ω_is^s and f^s at t.
+    /// The outer gimbal's rate at t.
+    pub fn outer_rate(&self, t: f64) -> f64 {
+        let w = 2.0 * PI / self.outer_osc_period_s;
+        self.outer_rate_rad_per_s + self.outer_osc_amp_rad * w * (w * t).cos()
+    }
+
+    /// C_s^b at t: R(U, θ), or R(U_o, α)·R(U_i, β) with an outer gimbal (6.14).
+    pub fn c_sb(&self, t: f64) -> Mat3 {
+        let inner = rodrigues(&self.axis_b, self.table_angle(t));
+        match self.outer_axis_b {
+            None => inner,
+            Some(o) => rodrigues(&o, self.outer_angle(t)) * inner,
+        }
+    }
+
+    /// C_s^n at t.
+    pub fn c_sn(&self, t: f64) -> Mat3 {
+        self.c_bn(t) * self.c_sb(t)
+    }
+
+    /// Error-free ω_is^s and f^s at t. The gimbals add ω_bs^s = U_i·β̇ + R(U_i, β)ᵀU_o·α̇.
     pub fn rates_s(&self, t: f64) -> (Vec3, Vec3) {
         let (c, w_nb) = self.body(t);
         let w_ib = w_nb + c.transpose() * self.omega_ie_n();
         let f_b = c.transpose() * Vec3::new(0.0, 0.0, self.gravity());
-        let c_bs = rodrigues(&self.axis_b, self.table_angle(t)).transpose();
-        (c_bs * w_ib + self.axis_b * self.table_rate(t), c_bs * f_b)
+        let c_bs = self.c_sb(t).transpose();
+        let mut w_bs = self.axis_b * self.table_rate(t);
+        if let Some(o) = self.outer_axis_b {
+            let r_i = rodrigues(&self.axis_b, self.table_angle(t));
+            w_bs += r_i.transpose() * o * self.outer_rate(t);
+        }
+        (c_bs * w_ib + w_bs, c_bs * f_b)
+    }
+
+    /// Sample k, the inner and the outer encoder angle at its end.
+    pub fn sample_dual(&self, k: u64) -> (ImuSample, f64, f64) {
+        let (s, inner) = self.sample(k);
+        (s, inner, self.outer_angle((k + 1) as f64 * self.dt_s))
     }
 
     /// A navigator told this truth's site, table axis and power-on table angle (never the
@@ -151,11 +203,18 @@ impl Truth {
         rins_core::navigator::NavigatorConfig {
             ins: rins_core::ins::InsConfig {
                 table_axis_b: self.axis_b.into(),
+                outer_axis_b: self.outer_axis_b.map(Into::into),
+                // Two axes bridge no gap (the loop refuses a fill).
+                max_gap_fill: match self.outer_axis_b {
+                    Some(_) => 0,
+                    None => rins_core::ins::InsConfig::default().max_gap_fill,
+                },
                 ..rins_core::ins::InsConfig::default()
             },
             coarse_s,
             fine_s,
             table_angle_rad: self.table0_rad,
+            outer_angle_rad: self.outer_angle(0.0),
             ..rins_core::navigator::NavigatorConfig::at(self.lat_rad, self.lon_rad, self.height_m)
         }
     }
