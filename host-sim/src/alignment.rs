@@ -186,6 +186,10 @@ pub struct AlignmentSummary {
     pub bias_estimate_ug: [f64; 3],
     /// True constant bias in s (µg).
     pub bias_true_ug: [f64; 3],
+    /// σ of ε̂ in s from P (°/h).
+    pub drift_sigma_deg_per_h: [f64; 3],
+    /// σ of ∇̂ in s from P (µg).
+    pub bias_sigma_ug: [f64; 3],
     /// Time the fine alignment ended (s).
     pub end_s: f64,
     /// σ of φ_E, φ_N from P (arcsec).
@@ -231,6 +235,8 @@ pub fn summary(
         drift_true_deg_per_h: scale((*drift_s).into(), DEG_PER_H),
         bias_estimate_ug: scale(rep.bias_s_m_per_s2, UG),
         bias_true_ug: scale((*bias_s).into(), UG),
+        drift_sigma_deg_per_h: scale(rep.sigma_drift_s_rad_per_s.unwrap_or([0.0; 3]), DEG_PER_H),
+        bias_sigma_ug: scale(rep.sigma_bias_s_m_per_s2.unwrap_or([0.0; 3]), UG),
         end_s: nav.ins().time_s(),
         level_sigma_arcsec: row.sigma_level_arcsec,
         level_error_arcsec: row.phi_level_arcsec,
@@ -356,8 +362,34 @@ impl Aligned {
         angle_rad: f64,
         is_last: bool,
     ) {
+        self.feed_angles(rec, sample, angle_rad, None, is_last);
+    }
+
+    /// [`Self::feed`] on a two-axis table: the inner and the outer encoder angle.
+    pub(crate) fn feed_dual(
+        &mut self,
+        rec: &mut crate::run::Recorder<'_>,
+        sample: &rins_core::sensors::ImuSample,
+        (inner_rad, outer_rad): (f64, f64),
+        is_last: bool,
+    ) {
+        self.feed_angles(rec, sample, inner_rad, Some(outer_rad), is_last);
+    }
+
+    fn feed_angles(
+        &mut self,
+        rec: &mut crate::run::Recorder<'_>,
+        sample: &rins_core::sensors::ImuSample,
+        angle_rad: f64,
+        outer_rad: Option<f64>,
+        is_last: bool,
+    ) {
         use rins_core::navigator::NavigatorError;
-        let step = match self.nav.feed(sample, angle_rad) {
+        let fed = match outer_rad {
+            None => self.nav.feed(sample, angle_rad),
+            Some(outer) => self.nav.feed_dual(sample, angle_rad, outer),
+        };
+        let step = match fed {
             Ok(step) => step,
             Err(NavigatorError::Ins(e)) => return rec.refused(&e),
             Err(e) => return rec.refused(&e),

@@ -13,6 +13,7 @@ use rins_core::ins::{InitialState, Ins, InsConfig, Step};
 use rins_core::sensors::ImuSensor;
 use rins_core::turntable::dual::DualSchedule;
 
+use crate::alignment::Aligned;
 use crate::errors::StaticTruth;
 use crate::imu::errors::ErrorModel;
 use crate::imu::{ConstantErrors, DualStaticImu};
@@ -94,10 +95,11 @@ pub fn run_dual_static(run: &DualRun) -> Result<StaticOutcome, RunError> {
 /// static body, the exact increments of [`DualStaticImu`] through the scenario's whole error
 /// model ([`ErrorModel`]: drift, bias, matrices, noise, quantisation, installation), the
 /// core's two-axis loop fed both encoder angles, and the recorder's rows with the body
-/// attitude it reports (docs/physics.md §6.7). What is not modelled for two
-/// axes yet is refused: a moving body, `[align]`, a lever arm, IMU delivery faults or a first
-/// sequence number, a site above height 0 (the scenario refuses the table's own single-axis
-/// keys).
+/// attitude it reports (docs/physics.md §6.7). With `[align]` the navigator aligns from
+/// the yaw guess on both gimbals' angles (coarse, then fine with the filter, docs/physics.md §9.6) and then
+/// navigates, as on one axis. What is not modelled for two axes yet is refused: a moving
+/// body, a lever arm, IMU delivery faults or a first sequence number, a site above height 0
+/// (the scenario refuses the table's own single-axis keys).
 pub fn run_scenario(
     sc: &Scenario,
     dual: &DualSchedule,
@@ -111,9 +113,6 @@ pub fn run_scenario(
     };
     if !sc.trajectory.is_static() {
         return refuse("[trajectory] moves");
-    }
-    if sc.align.is_some() {
-        return refuse("[align] is given");
     }
     if sc.lever_arm_s_m != [0.0; 3] {
         return refuse("[accel] lever_arm_m is not zero");
@@ -152,30 +151,52 @@ pub fn run_scenario(
         outer_angle_rad: alpha0,
         ..init
     };
-    let mut ins = Ins::new(dual_config(cfg, dual), init)
-        .map_err(|e| crate::run::RunError::Config(format!("{e:?}")))?;
+    let cfg = dual_config(cfg, dual);
     let mut tally = Tally::default();
     let mut rec = tally.recorder(sc, dt);
-    rec.first_row(&ins);
-    for k in 0..total {
+    let mut next = |k: u64| {
         let mut s = imu.read_sample().unwrap_or_else(|e| match e {});
         let (th, dv) = (Vec3::from(s.dtheta_rad), Vec3::from(s.dvel_m_per_s));
         (s.dtheta_rad, s.dvel_m_per_s) = errors.measure(&th, &dv, dt);
         let (alpha, beta) = imu.angles_at((k + 1) as f64 * dt);
-        rec.feed_dual(&mut ins, &s, (beta, alpha), k + 1 == total);
         if k % 65_536 == 0 {
             progress(k, total);
         }
-    }
+        (s, (beta, alpha), k + 1 == total)
+    };
+    let (status, time_s, align_rows, alignment) = match &sc.align {
+        None => {
+            let mut ins =
+                Ins::new(cfg, init).map_err(|e| crate::run::RunError::Config(format!("{e:?}")))?;
+            rec.first_row(&ins);
+            for k in 0..total {
+                let (s, angles, last) = next(k);
+                rec.feed_dual(&mut ins, &s, angles, last);
+            }
+            let _ = ins.flush();
+            (ins.solution().status, ins.time_s(), Vec::new(), None)
+        }
+        Some(a) => {
+            let mut ncfg = crate::alignment::navigator_config(sc, a, cfg, &truth0, beta0);
+            ncfg.outer_angle_rad = alpha0;
+            let mut al = Aligned::new(sc, a, ncfg).map_err(crate::run::RunError::Config)?;
+            rec.track_max = false;
+            for k in 0..total {
+                let (s, angles, last) = next(k);
+                al.feed_dual(&mut rec, &s, angles, last);
+            }
+            let (status, time_s) = (al.nav.ins().solution().status, al.nav.ins().time_s());
+            (status, time_s, al.rows, al.summary)
+        }
+    };
     progress(total, total);
-    let _ = ins.flush();
     let done = Done {
         start,
-        status: ins.solution().status,
-        time_s: ins.time_s(),
+        status,
+        time_s,
         total,
         dt,
-        alignment: None,
+        alignment,
     };
-    Ok(done.output(sc, tally, Vec::new(), Vec::new()))
+    Ok(done.output(sc, tally, align_rows, Vec::new()))
 }

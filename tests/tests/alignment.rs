@@ -181,6 +181,58 @@ fn turning_the_table_during_alignment_beats_the_limit_and_calibrates() {
     }
 }
 
+#[test]
+fn two_axes_during_alignment_calibrate_the_vertical_bias_too() {
+    // `align-dual-16-position`: the 16-position sequence (inner z, outer x) during a 30 min
+    // fine alignment, drift (0.003, 0.004, 0.005) °/h and 50 µg on every axis, the attitude
+    // not told. Against one axis indexing about z (`align-static-four-position`, the same
+    // spans): about z the vertical accelerometer's bias never leaves the vertical, where the
+    // held height absorbs it, so the filter keeps it at its prior; the second axis turns it
+    // into the horizontal, where the zero-velocity updates see it as a tilt.
+    let runs: Vec<RunOutput> = ["align-dual-16-position", "align-static-four-position"]
+        .par_iter()
+        .map(|n| go(&builtin_src(n)))
+        .collect();
+    let (two, one) = (aligned(&runs[0]), aligned(&runs[1]));
+    println!("two axes: {two:?}\none axis: {one:?}");
+    // No refusals; the run navigates on after alignment (1 h in all).
+    assert_eq!(runs[0].summary.counters.refused_samples, 0);
+    assert!((two.end_s - 1920.0).abs() < 1.0, "{}", two.end_s);
+    // Every component of ε and ∇ within 20 % (the bound of the single-axis claims above;
+    // measured within 0.1 %: the data are noise-free) and inside 3σ of the filter's own P.
+    for i in 0..3 {
+        let (d, b) = (two.drift_true_deg_per_h[i], two.bias_true_ug[i]);
+        assert!(within(two.drift_estimate_deg_per_h[i], d, 0.2), "{two:?}");
+        assert!(within(two.bias_estimate_ug[i], b, 0.2), "{two:?}");
+        assert!((two.drift_estimate_deg_per_h[i] - d).abs() <= 3.0 * two.drift_sigma_deg_per_h[i]);
+        assert!((two.bias_estimate_ug[i] - b).abs() <= 3.0 * two.bias_sigma_ug[i]);
+    }
+    // The vertical bias: one axis leaves it at its prior (σ above half the 50 µg prior,
+    // measured 66.5 µg, the estimate 27 µg, 46 % off), two axes resolve it (σ below 1 µg,
+    // measured 0.29 µg).
+    assert!(one.bias_sigma_ug[2] > 25.0, "{one:?}");
+    assert!(!within(one.bias_estimate_ug[2], 50.0, 0.2), "{one:?}");
+    assert!(two.bias_sigma_ug[2] < 1.0, "{two:?}");
+    // Heading: ≥ 10× below the non-rotating limit ε_E/(ω_ie cosL) for this attitude and
+    // drift, within 3σ, and the σ below the single axis's (measured 0.0010′ against 0.0100′).
+    let att = Euler {
+        pitch_rad: 1.0 * DEG,
+        roll_rad: -2.0 * DEG,
+        yaw_rad: 37.0 * DEG,
+    };
+    let eps_n = dcm_from_euler(&att) * Vector3::new(0.003, 0.004, 0.005) * DEG_PER_H;
+    let limit = (eps_n.x / (WGS84_OMEGA_IE_RAD_PER_S * (39.9461 * DEG).cos())).abs();
+    println!("heading limit {:.3}′", limit * RAD_TO_ARCMIN);
+    // 0.029′: x and y drifts nearly cancel in the east at yaw 37°; still 4000× the error.
+    assert!(limit * RAD_TO_ARCMIN > 0.02, "not a comparison with zero");
+    assert!(
+        two.heading_error_arcmin.abs() < 0.1 * limit * RAD_TO_ARCMIN,
+        "{two:?}"
+    );
+    assert!(two.heading_error_arcmin.abs() <= 3.0 * two.heading_sigma_arcmin);
+    assert!(two.heading_sigma_arcmin < one.heading_sigma_arcmin);
+}
+
 /// Wilson–Hilferty: the `z`-quantile of χ² with `k` degrees of freedom.
 fn chi2_quantile(k: f64, z: f64) -> f64 {
     let a = 2.0 / (9.0 * k);

@@ -1,4 +1,4 @@
-//! Alignment and the filter on a two-axis table (docs/physics.md §9.4, (6.14)): the static
+//! Alignment and the filter on a two-axis table (docs/physics.md §9.6, (6.14)): the static
 //! aligner's turn into b is exact while either gimbal turns, drift and bias give §9's closed
 //! form through the span-averaged `C_s^b`, the inertial aligner takes both end angles, every
 //! wrong input is typed and changes nothing, and the navigator on two swinging gimbals
@@ -76,13 +76,13 @@ fn perfect_sensors_give_the_truth_while_either_gimbal_turns() {
             phi.norm(),
             a.rate_rms_rad_per_s()
         );
-        // 1e-9 rad, as for one axis (align_static.rs): with one gimbal turning at a constant
-        // rate, the s frame turns about one fixed axis and the rule (9.8) is exact; what is
-        // left is the rounding of 12 000 sums and of K's rotation vector (1e-16 rad per
+        // 1e-9 rad, as for one axis (align_static.rs): at constant gimbal rates (9.11) is
+        // exact but for its quadrature (2e-18 relative); what is left is the rounding of
+        // 12 000 sums and of removing a 1.7e-3 rad gimbal turn from each Δθ (1e-16 rad per
         // sample against the Earth's 7e-7 rad).
         assert!(phi.norm() < 1e-9, "{name}: φ = {phi:?}");
-        // The gimbals' turn is removed: the body looks static to rounding. Turning with
-        // (U_i·β̇) alone, the outer gimbal's rate would show as 0.17 rad/s here.
+        // The gimbals' turn is removed: the body looks static to rounding (an outer turn
+        // left in would show as 0.17 rad/s here).
         assert!(a.rate_rms_rad_per_s() < 1e-9, "{name}");
     }
 }
@@ -92,7 +92,7 @@ fn both_gimbals_turning_at_once_are_taken_out_exactly() {
     // Both gimbals turn in every sample: the s frame's turn over a sample is not about one
     // fixed axis, and removing the rotation vector of C_s^b(A)ᵀC_s^b(E) instead of ∫ω_bs^s dt
     // (tried once) leaves 75″ of heading, the commutator a_i·a_o/2 ≈ 1.5e-6 rad per sample
-    // being twice the Earth's rate per sample. (9.8) integrates ω_bs^s itself: the same
+    // being twice the Earth's rate per sample. (9.11) integrates ω_bs^s itself: the same
     // 1e-9 rad as one gimbal.
     let t = two_axis(10.0 * DEG, -7.0 * DEG);
     let (a, c) = align(&t, 120.0);

@@ -44,6 +44,10 @@ pub const BUILTINS: &[(&str, &str)] = &[
         include_str!("../../scenarios/align-static-four-position.toml"),
     ),
     (
+        "align-dual-16-position",
+        include_str!("../../scenarios/align-dual-16-position.toml"),
+    ),
+    (
         "align-moored",
         include_str!("../../scenarios/align-moored.toml"),
     ),

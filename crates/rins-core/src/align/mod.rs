@@ -16,9 +16,9 @@
 //! the table out with the encoder angles at the start and at the end,
 //! `C_b^{ib0}(t) = C_s^b(θ_0)·C_s^{is0}(t)·C_b^s(θ(t))` (see [`inertial_frame`]).
 //!
-//! **Two gimbals** (`with_outer_axis`, docs/physics.md (6.14), §9.4). On a two-axis table
+//! **Two gimbals** (`with_outer_axis`, docs/physics.md (6.14), §9.6). On a two-axis table
 //! `C_s^b = R(U_o, α)·R(U_i, β)` and each sample comes with both encoder angles at its start
-//! and its end (`add_dual`). The static aligner uses (9.8): with both gimbals at constant
+//! and its end (`add_dual`). The static aligner uses (9.11): with both gimbals at constant
 //! rates over the sample, `Δθ_s = T·M·ω_ib^b + ∫ω_bs^s dt` and `Δv_s = T·M·f^b`, M the mean
 //! of `C_b^s` over the sample and `ω_bs^s = U_i·β̇ + R(U_i, β)ᵀU_o·α̇` the gimbals' own
 //! rate; it solves for ω_ib^b and f^b with both means by Gauss–Legendre quadrature. It is
@@ -243,7 +243,7 @@ fn to_body(
     )
 }
 
-/// One two-axis sample's increments turned from s into b (module doc, (9.8)). With the
+/// One two-axis sample's increments turned from s into b (module doc, (9.11)). With the
 /// gimbals at constant rates over the sample, β = β_A + b·τ and α = α_A + a·τ (τ ∈ [0, 1],
 /// `b`, `a` each turn the short way round), a static body senses
 /// `Δθ_s = T·M·ω_ib^b + g` and `Δv_s = T·M·f^b`, with `M` the mean of `C_b^s(τ)` and

@@ -143,7 +143,7 @@ impl StaticAlign {
     }
 
     /// [`Self::add_increments`] on a two-axis table: the increments are turned into b by the
-    /// rule of (9.8) ([`super`]'s module doc). [`AlignError::TableAxes`] on a single-axis
+    /// rule of (9.11) ([`super`]'s module doc). [`AlignError::TableAxes`] on a single-axis
     /// aligner; `OutOfRange` on [`AlignField::OuterAngle`] if the gimbals turned so far
     /// within the sample that the mean table attitude is singular. On `Err` nothing
     /// changed.
