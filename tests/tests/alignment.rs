@@ -240,13 +240,15 @@ fn chi2_quantile(k: f64, z: f64) -> f64 {
 }
 
 #[test]
-fn the_filter_sigma_is_honest_over_fifty_seeds() {
+fn the_filter_sigma_is_honest_over_two_hundred_seeds() {
     // ARW 0.001 °/√h and VRW 10 µg/√Hz, and each seed's constant drift and bias drawn from the
     // filter's own priors (σ 0.005 °/h, 50 µg per axis), so that truth and model agree. The
     // attitude NEES φᵀP⁻¹φ at the end of fine alignment, averaged over n runs, must lie in
     // the 95 % band of χ²(3n)/n. Static base with the table at rest (the unobservable split
-    // is then the priors' honesty) and with four-position indexing (the calibration's).
-    const N: u64 = 50;
+    // is then the priors' honesty), with four-position indexing (the calibration's) and on
+    // two axes (every component calibrated). 200 seeds: over the first 50 alone the
+    // two-axis mean was 2.40, inside that smaller test's wider band [2.36, 3.72] by a hair.
+    const N: u64 = 200;
     let draw = |seed: u64, k: u64| {
         // A small deterministic normal generator (Box–Muller on a splitmix64 stream), so the
         // test needs no RNG crate of its own.
@@ -262,25 +264,35 @@ fn the_filter_sigma_is_honest_over_fifty_seeds() {
         let (u1, u2) = (next().max(1e-300), next());
         (-2.0 * u1.ln()).sqrt() * (2.0 * core::f64::consts::PI * u2).cos()
     };
-    for name in ["align-static", "align-static-four-position"] {
+    // Each line of `src` that starts with `key` replaced by `line`.
+    let set = |src: String, key: &str, line: &str| -> String {
+        src.lines()
+            .map(|l| if l.starts_with(key) { line } else { l })
+            .collect::<Vec<_>>()
+            .join("\n")
+            + "\n"
+    };
+    for name in [
+        "align-static",
+        "align-static-four-position",
+        "align-dual-16-position",
+    ] {
         let nees: Vec<f64> = (1..=N)
             .into_par_iter()
             .map(|seed| {
                 let d: Vec<f64> = (0..3).map(|k| 0.005 * draw(seed, k)).collect();
                 let b: Vec<f64> = (3..6).map(|k| 50.0 * draw(seed, k)).collect();
-                let src = builtin_src(name)
-                    .replace("seed = 1", &format!("seed = {seed}"))
-                    .replace(
-                        "drift_deg_per_h = [0.005, 0.005, 0.005]",
-                        &format!(
-                            "drift_deg_per_h = {d:?}\narw_deg_per_sqrt_h = [0.001, 0.001, 0.001]"
-                        ),
-                    )
-                    .replace(
-                        "bias_ug = [50.0, 50.0, 50.0]",
-                        &format!("bias_ug = {b:?}\nvrw_ug_per_sqrt_hz = [10.0, 10.0, 10.0]"),
-                    )
-                    + "drift_sigma_deg_per_h = 0.005\nbias_sigma_ug = 50.0\n";
+                let src = set(builtin_src(name), "seed =", &format!("seed = {seed}"));
+                let src = set(
+                    src,
+                    "drift_deg_per_h =",
+                    &format!("drift_deg_per_h = {d:?}\narw_deg_per_sqrt_h = [0.001, 0.001, 0.001]"),
+                );
+                let src = set(
+                    src,
+                    "bias_ug =",
+                    &format!("bias_ug = {b:?}\nvrw_ug_per_sqrt_hz = [10.0, 10.0, 10.0]"),
+                ) + "drift_sigma_deg_per_h = 0.005\nbias_sigma_ug = 50.0\n";
                 let o = go(&src);
                 aligned(&o).attitude_nees.unwrap()
             })
