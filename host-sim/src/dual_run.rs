@@ -14,12 +14,19 @@ use rins_core::sensors::ImuSensor;
 use rins_core::turntable::dual::DualSchedule;
 
 use crate::alignment::Aligned;
+use crate::dual_rig::DualRig;
 use crate::errors::StaticTruth;
 use crate::imu::errors::ErrorModel;
 use crate::imu::{ConstantErrors, DualStaticImu};
+use crate::run::Sink;
 use crate::run::{setup, Done, RunOutput, Setup, Tally};
 use crate::scenario::Scenario;
 use crate::static_run::{RunError, StaticOutcome};
+use crate::table::{SimTable, TableParams};
+use rins_core::motor::MotorDriver;
+use rins_core::sensors::ImuSample;
+use rins_core::turntable::controller::ControllerConfig;
+use rins_core::turntable::dual_controller::DualTableController;
 
 type Vec3 = Vector3<f64>;
 
@@ -99,7 +106,10 @@ pub fn run_dual_static(run: &DualRun) -> Result<StaticOutcome, RunError> {
 /// the yaw guess on both gimbals' angles (coarse, then fine with the filter, docs/physics.md §9.6) and then
 /// navigates, as on one axis. What is not modelled for two axes yet is refused: a moving
 /// body, a lever arm, IMU delivery faults or a first sequence number, a site above height 0
-/// (the scenario refuses the table's own single-axis keys).
+/// (the scenario refuses the single-axis keys a two-axis table does not model). With
+/// `control_rate_hz` given both gimbals are servo-driven by the two-axis controller
+/// ([`DualRig`], [`DualTableController`]) and the loop takes both encoders' readings;
+/// without it the table follows its profile exactly ([`DualStaticImu`]).
 pub fn run_scenario(
     sc: &Scenario,
     dual: &DualSchedule,
@@ -107,8 +117,8 @@ pub fn run_scenario(
 ) -> Result<RunOutput, crate::run::RunError> {
     let refuse = |what: &str| {
         Err(crate::run::RunError::Config(format!(
-            "a two-axis table runs on a static body with the IMU at its centre, from a \
-             perfect start and without delivery faults, so far: {what}"
+            "a two-axis table runs on a static body with the IMU at its centre and without \
+             delivery faults, so far: {what}"
         )))
     };
     if !sc.trajectory.is_static() {
@@ -128,7 +138,6 @@ pub fn run_scenario(
         return refuse("[site] height_m is not 0");
     }
     let start = Instant::now();
-    let f = &sc.file;
     let Setup {
         dt,
         total,
@@ -137,15 +146,8 @@ pub fn run_scenario(
         cfg,
         ..
     } = setup(sc)?;
-    let mut imu = DualStaticImu::new(
-        sc.lat_rad,
-        truth0.attitude,
-        dual,
-        ConstantErrors::default(),
-        dt,
-    );
-    let mut errors = ErrorModel::new(sc.errors, f.seed);
-    let (alpha0, beta0) = imu.angles_at(0.0);
+    let mut source = Source::new(sc, dual, &truth0, dt)?;
+    let (beta0, alpha0) = source.angles();
     let init = InitialState {
         table_angle_rad: beta0,
         outer_angle_rad: alpha0,
@@ -154,15 +156,12 @@ pub fn run_scenario(
     let cfg = dual_config(cfg, dual);
     let mut tally = Tally::default();
     let mut rec = tally.recorder(sc, dt);
-    let mut next = |k: u64| {
-        let mut s = imu.read_sample().unwrap_or_else(|e| match e {});
-        let (th, dv) = (Vec3::from(s.dtheta_rad), Vec3::from(s.dvel_m_per_s));
-        (s.dtheta_rad, s.dvel_m_per_s) = errors.measure(&th, &dv, dt);
-        let (alpha, beta) = imu.angles_at((k + 1) as f64 * dt);
+    let mut next = |k: u64, rec: &mut crate::run::Recorder<'_>| {
         if k % 65_536 == 0 {
             progress(k, total);
         }
-        (s, (beta, alpha), k + 1 == total)
+        let (s, angles) = source.next(rec);
+        (s, angles, k + 1 == total)
     };
     let (status, time_s, align_rows, alignment) = match &sc.align {
         None => {
@@ -170,7 +169,7 @@ pub fn run_scenario(
                 Ins::new(cfg, init).map_err(|e| crate::run::RunError::Config(format!("{e:?}")))?;
             rec.first_row(&ins);
             for k in 0..total {
-                let (s, angles, last) = next(k);
+                let (s, angles, last) = next(k, &mut rec);
                 rec.feed_dual(&mut ins, &s, angles, last);
             }
             let _ = ins.flush();
@@ -182,13 +181,14 @@ pub fn run_scenario(
             let mut al = Aligned::new(sc, a, ncfg).map_err(crate::run::RunError::Config)?;
             rec.track_max = false;
             for k in 0..total {
-                let (s, angles, last) = next(k);
+                let (s, angles, last) = next(k, &mut rec);
                 al.feed_dual(&mut rec, &s, angles, last);
             }
             let (status, time_s) = (al.nav.ins().solution().status, al.nav.ins().time_s());
             (status, time_s, al.rows, al.summary)
         }
     };
+    tally.counters.final_table_mode = source.final_mode();
     progress(total, total);
     let done = Done {
         start,
@@ -199,4 +199,159 @@ pub fn run_scenario(
         alignment,
     };
     Ok(done.output(sc, tally, align_rows, Vec::new()))
+}
+
+/// Where a two-axis run's samples and encoder angles come from: the exact profile
+/// ([`DualStaticImu`]), or both gimbals servo-driven by the two-axis controller
+/// ([`DualRig`], `control_rate_hz` given).
+// One per run: the variants' sizes do not matter.
+#[allow(clippy::large_enum_variant)]
+enum Source {
+    Exact {
+        imu: DualStaticImu,
+        errors: ErrorModel,
+        dt: f64,
+        k: u64,
+    },
+    Servo {
+        rig: Box<DualRig>,
+        ctl: Box<DualTableController>,
+        /// The last encoder angles read (β, α): a failed read keeps them, as on one axis.
+        angles: (f64, f64),
+    },
+}
+
+impl Source {
+    fn new(
+        sc: &Scenario,
+        dual: &DualSchedule,
+        truth0: &crate::truth::BodyTruth,
+        dt: f64,
+    ) -> Result<Self, crate::run::RunError> {
+        let f = &sc.file;
+        let errors = ErrorModel::new(sc.errors, f.seed);
+        let ts = &sc.table;
+        if !ts.dual_servo {
+            let imu = DualStaticImu::new(
+                sc.lat_rad,
+                truth0.attitude,
+                dual,
+                ConstantErrors::default(),
+                dt,
+            );
+            return Ok(Self::Exact {
+                imu,
+                errors,
+                dt,
+                k: 0,
+            });
+        }
+        let table = |faults: &[crate::table::ScriptedFault]| {
+            SimTable::new(
+                TableParams {
+                    dt_s: 1.0 / ts.control_rate_hz,
+                    max_rate_rad_per_s: ts.max_rate_rad_per_s,
+                    max_accel_rad_per_s2: ts.max_accel_rad_per_s2,
+                    bandwidth_hz: ts.bandwidth_hz,
+                    encoder_bits: ts.encoder_bits,
+                    encoder_error_rad: ts.encoder_error_rad,
+                    start_angle_rad: 0.0,
+                },
+                faults.to_vec(),
+            )
+        };
+        let mut rig = Box::new(DualRig::new(
+            sc.lat_rad,
+            truth0.attitude,
+            (table(&ts.faults), table(&ts.outer_faults)),
+            (dual.inner_axis_g(), dual.outer_axis_b()),
+            errors,
+            dt,
+            ts.samples_per_tick,
+        ));
+        let ctl = Box::new(
+            DualTableController::new(
+                dual,
+                ControllerConfig {
+                    control_rate_hz: ts.control_rate_hz,
+                    ..ControllerConfig::default()
+                },
+            )
+            .map_err(|e| crate::run::RunError::Config(format!("{e:?}")))?,
+        );
+        let (i, o) = rig.tables_mut();
+        let angles = (
+            i.encoder_angle_rad().unwrap_or(0.0),
+            o.encoder_angle_rad().unwrap_or(0.0),
+        );
+        Ok(Self::Servo { rig, ctl, angles })
+    }
+
+    /// The encoder angles (β inner, α outer) now.
+    fn angles(&self) -> (f64, f64) {
+        match self {
+            Self::Exact { imu, dt, k, .. } => {
+                let (alpha, beta) = imu.angles_at(*k as f64 * dt);
+                (beta, alpha)
+            }
+            Self::Servo { angles, .. } => *angles,
+        }
+    }
+
+    /// The next sample and the encoder angles (β, α) at its end; the controller ticks first
+    /// at a tick's start, and the faults it latches go to `rec`.
+    fn next(&mut self, rec: &mut crate::run::Recorder<'_>) -> (ImuSample, (f64, f64)) {
+        match self {
+            Self::Exact { imu, errors, dt, k } => {
+                let mut s = imu.read_sample().unwrap_or_else(|e| match e {});
+                let (th, dv) = (Vec3::from(s.dtheta_rad), Vec3::from(s.dvel_m_per_s));
+                (s.dtheta_rad, s.dvel_m_per_s) = errors.measure(&th, &dv, *dt);
+                *k += 1;
+                let (alpha, beta) = imu.angles_at(*k as f64 * *dt);
+                (s, (beta, alpha))
+            }
+            Self::Servo { rig, ctl, angles } => {
+                if rig.at_tick_start() {
+                    let t = rig.time_s();
+                    let (i, o) = rig.tables_mut();
+                    let rep = ctl.tick(i, o);
+                    // The fault that latched both first, then the partner's.
+                    let (first, second) = match rep.latched_by {
+                        Some((rins_core::turntable::dual::Gimbal::Outer, _)) => {
+                            (rep.outer.new_fault, rep.inner.new_fault)
+                        }
+                        _ => (rep.inner.new_fault, rep.outer.new_fault),
+                    };
+                    for fault in [first, second].into_iter().flatten() {
+                        rec.table_fault(t, fault);
+                    }
+                }
+                let s = *rig.next_sample();
+                let (i, o) = rig.tables_mut();
+                if let Ok(b) = i.encoder_angle_rad() {
+                    angles.0 = b;
+                }
+                if let Ok(a) = o.encoder_angle_rad() {
+                    angles.1 = a;
+                }
+                (s, *angles)
+            }
+        }
+    }
+
+    /// The table controller's mode at the end: that of the gimbal whose fault latched both
+    /// (the other's is `Safe(Partner)`), else the inner one's (`None` for the exact profile,
+    /// which has no controller).
+    fn final_mode(&self) -> Option<rins_core::turntable::TableMode> {
+        use rins_core::turntable::{TableFault, TableMode};
+        match self {
+            Self::Exact { .. } => None,
+            Self::Servo { ctl, .. } => {
+                let (i, o) = (ctl.inner().mode(), ctl.outer().mode());
+                let by_outer = i == TableMode::Safe(TableFault::Partner)
+                    || (i == TableMode::Running && o != TableMode::Running);
+                Some(if by_outer { o } else { i })
+            }
+        }
+    }
 }

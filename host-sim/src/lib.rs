@@ -13,6 +13,7 @@ pub mod calibration;
 pub mod campaign;
 pub mod delivery;
 pub mod design;
+pub mod dual_rig;
 pub mod dual_run;
 pub mod errors;
 pub mod export;

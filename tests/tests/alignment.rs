@@ -186,9 +186,9 @@ fn two_axes_during_alignment_calibrate_the_vertical_bias_too() {
     // `align-dual-16-position`: the 16-position sequence (inner z, outer x) during a 30 min
     // fine alignment, drift (0.003, 0.004, 0.005) °/h and 50 µg on every axis, the attitude
     // not told. Against one axis indexing about z (`align-static-four-position`, the same
-    // spans): about z the vertical accelerometer's bias never leaves the vertical, where the
-    // held height absorbs it, so the filter keeps it at its prior; the second axis turns it
-    // into the horizontal, where the zero-velocity updates see it as a tilt.
+    // spans): about z the vertical accelerometer's bias never leaves the vertical, where only
+    // the held height's coupling sees it, weakly; the second axis turns it into the
+    // horizontal, where the zero-velocity updates see it as a tilt.
     let runs: Vec<RunOutput> = ["align-dual-16-position", "align-static-four-position"]
         .par_iter()
         .map(|n| go(&builtin_src(n)))
@@ -207,10 +207,10 @@ fn two_axes_during_alignment_calibrate_the_vertical_bias_too() {
         assert!((two.drift_estimate_deg_per_h[i] - d).abs() <= 3.0 * two.drift_sigma_deg_per_h[i]);
         assert!((two.bias_estimate_ug[i] - b).abs() <= 3.0 * two.bias_sigma_ug[i]);
     }
-    // The vertical bias: one axis leaves it at its prior (σ above half the 50 µg prior,
-    // measured 66.5 µg, the estimate 27 µg, 46 % off), two axes resolve it (σ below 1 µg,
-    // measured 0.29 µg).
-    assert!(one.bias_sigma_ug[2] > 25.0, "{one:?}");
+    // The vertical bias: one axis barely resolves it (σ above half the 100 µg prior,
+    // measured 66.5 µg, the estimate 27 µg, 46 % off), two axes do (σ below 1 µg, measured
+    // 0.29 µg).
+    assert!(one.bias_sigma_ug[2] > 50.0, "{one:?}");
     assert!(!within(one.bias_estimate_ug[2], 50.0, 0.2), "{one:?}");
     assert!(two.bias_sigma_ug[2] < 1.0, "{two:?}");
     // Heading: ≥ 10× below the non-rotating limit ε_E/(ω_ie cosL) for this attitude and

@@ -233,8 +233,9 @@ fn zero_error_floor_of_a_two_axis_scenario() {
 #[test]
 fn bad_two_axis_tables_are_refused_at_their_key() {
     // Parallel axes, a non-unit axis, a missing axis, `axis` beside the two, single-axis
-    // table keys the two-axis table does not model, and a two-axis key on a single-axis
-    // scheme: each refused with the file, line and key named.
+    // table keys the two-axis table does not model, servo keys without `control_rate_hz`, a
+    // bad outer fault, and a two-axis key on a single-axis scheme: each refused with the
+    // file, line and key named.
     let base = rins_sim::scenario::builtin::source("dual-16-position").unwrap();
     let cases: &[(&str, &str, &str, &str)] = &[
         (
@@ -265,7 +266,19 @@ fn bad_two_axis_tables_are_refused_at_their_key() {
             "dwell_s = 60.0",
             "dwell_s = 60.0\nencoder_bits = 16",
             "table.encoder_bits",
-            "not modelled",
+            "needs `control_rate_hz`",
+        ),
+        (
+            "dwell_s = 60.0",
+            "dwell_s = 60.0\n[[table.outer_faults]]\nkind = \"stall\"\nat_s = 10.0",
+            "table.outer_faults",
+            "needs `control_rate_hz`",
+        ),
+        (
+            "dwell_s = 60.0",
+            "dwell_s = 60.0\ncontrol_rate_hz = 50.0\n[[table.outer_faults]]\nkind = \"stall\"\nat_s = -1.0",
+            "table.outer_faults",
+            "fault 1: at_s",
         ),
         ("dwell_s = 60.0", "dwell_s = -1.0", "table.dwell_s", "≥ 0"),
         (
@@ -276,9 +289,15 @@ fn bad_two_axis_tables_are_refused_at_their_key() {
         ),
         (
             "dwell_s = 60.0",
-            "dwell_s = 60.0\ncontrol_rate_hz = 50.0",
-            "table.control_rate_hz",
+            "dwell_s = 60.0\nstart_angle_deg = 10.0",
+            "table.start_angle_deg",
             "not modelled",
+        ),
+        (
+            "dwell_s = 60.0",
+            "dwell_s = 60.0\ncontrol_rate_hz = 30.0",
+            "table.control_rate_hz",
+            "must divide",
         ),
         (
             "rate_deg_per_s = 10.0",
@@ -296,6 +315,17 @@ fn bad_two_axis_tables_are_refused_at_their_key() {
         assert!(msg.contains(why) && msg.starts_with("dual.toml:"), "{msg}");
         assert!(e.line > 0, "{msg}");
     }
+    // The outer gimbal's faults on a single-axis table.
+    let one = rins_sim::scenario::builtin::source("align-static")
+        .unwrap()
+        .replacen(
+            "rate_deg_per_s = 0.0",
+            "rate_deg_per_s = 0.0\n[[table.outer_faults]]\nkind = \"stall\"\nat_s = 10.0",
+            1,
+        );
+    let e = rins_sim::scenario::parse(&one, "one.toml").unwrap_err();
+    assert_eq!(e.key, "table.outer_faults", "{e}");
+    assert!(e.to_string().contains("is for a two-axis table"), "{e}");
     // A campaign of a two-axis base is refused at `base` (its prediction is single-axis).
     let c = "base = \"dual-16-position\"\nruns = 2\nseed = 1\n[sigma]\n\
              drift_deg_per_h = [0.0, 0.0, 0.0]\nbias_ug = [0.0, 0.0, 0.0]\n";
@@ -467,4 +497,109 @@ fn a_lost_stretch_longer_than_half_a_turn_is_resolved_by_both_gimbal_rates() {
         "{gappy:?} vs {clean:?}"
     );
     assert!(gappy.max_attitude_arcsec < 1e-4, "{gappy:?}");
+}
+
+/// `dual-16-position` for `hours`, and with `servo` its gimbals servo-driven by the two-axis
+/// controller at 50 Hz (`control_rate_hz` given), with `extra` TOML after the `[table]` keys
+/// (`[[table.faults]]` entries fit there: `[nav]` follows).
+fn dual_scenario(hours: f64, servo: bool, extra: &str) -> rins_sim::run::RunOutput {
+    let base = rins_sim::scenario::builtin::source("dual-16-position").unwrap();
+    let mut table = String::from("dwell_s = 60.0");
+    if servo {
+        table.push_str("\ncontrol_rate_hz = 50.0");
+    }
+    table.push_str(extra);
+    let text = base
+        .replacen("duration_h = 72.0", &format!("duration_h = {hours}"), 1)
+        .replacen("dwell_s = 60.0", &table, 1);
+    let sc = rins_sim::scenario::parse(&text, "dual.toml").unwrap_or_else(|e| panic!("{e}"));
+    rins_sim::run::run(&sc, &mut |_, _| {}).unwrap()
+}
+
+#[test]
+fn a_servo_driven_two_axis_table_navigates_as_the_exact_profile_does() {
+    // Both gimbals through the servo model (50 Hz ticks, 5 Hz bandwidth, rate feed-forward)
+    // and the two-axis controller, the loop fed both encoders: the gimbals lag their profile
+    // by the servo's tracking error, but the loop takes the angles the encoders read, so the
+    // navigation is that of the exact profile. 6 h, the issue's drift and bias: final
+    // position within 1 % + 0.5 m of the exact run (measured at 72 h: 17.7819 m against
+    // 17.7822 m), rows' body attitude within 5″ (the exact run's bound above).
+    let (exact, servo) = rayon::join(
+        || dual_scenario(6.0, false, ""),
+        || dual_scenario(6.0, true, "\nencoder_bits = 24"),
+    );
+    let (e, s) = (&exact.summary, &servo.summary);
+    println!(
+        "6 h, exact profile {:.3} m (max {:.3} m); servo-driven {:.3} m (max {:.3} m)",
+        e.final_.dpos_m, e.max_abs.dpos_m, s.final_.dpos_m, s.max_abs.dpos_m
+    );
+    assert!(
+        e.final_.dpos_m > 1.0,
+        "not a comparison of zeros: {:?}",
+        e.final_
+    );
+    assert!((s.final_.dpos_m - e.final_.dpos_m).abs() < 0.01 * e.final_.dpos_m + 0.5);
+    assert_eq!(s.counters.refused_samples, 0);
+    assert!(
+        s.counters.table_faults.is_empty(),
+        "{:?}",
+        s.counters.table_faults
+    );
+    assert_eq!(
+        s.counters.final_table_mode,
+        Some(rins_core::turntable::TableMode::Running)
+    );
+    assert_eq!(e.counters.final_table_mode, None);
+    let (_, att) = worst_rows(&servo);
+    assert!(att < 5.0, "body attitude error {att}″");
+}
+
+#[test]
+fn an_outer_gimbal_stalled_mid_move_latches_both_and_navigation_goes_on() {
+    // Issue 15's bad input: one axis stalled while the other turns. The outer gimbal jams
+    // half-way through its first half-turn, at 10 °/s. Its controller sees the setpoint run
+    // away from the encoder (the tracking check trips before the stall window ends:
+    // measured 0.2 s after the jam, `Tracking`) and latches both: the outer axis in its
+    // fault, the inner `Safe(Partner)`, in the same tick. The loop goes on with the encoders' angles: no sample is refused and the rows'
+    // body attitude stays right (a loop that took the scheduled angles would be off by the
+    // remaining 90° of the move).
+    use rins_core::turntable::{TableFault, TableMode};
+    let outer_move = sixteen()
+        .timed_steps()
+        .find(|ts| {
+            ts.step.gimbal == Gimbal::Outer && matches!(ts.step.segment, Segment::Rotate { .. })
+        })
+        .unwrap();
+    let stall_s = outer_move.start_s + 0.5 * outer_move.profile.cycle_s();
+    let extra = format!("\n[[table.outer_faults]]\nkind = \"stall\"\nat_s = {stall_s}");
+    let out = dual_scenario(2.0, true, &extra);
+    let c = &out.summary.counters;
+    println!(
+        "stalled at {stall_s:.2} s: {:?}, final {:?}",
+        c.table_faults, c.final_table_mode
+    );
+    let faults: Vec<TableFault> = c.table_faults.iter().map(|(_, f)| *f).collect();
+    assert_eq!(faults.len(), 2, "{faults:?}");
+    let own = faults[0];
+    assert!(
+        matches!(own, TableFault::Stall | TableFault::Tracking),
+        "{faults:?}"
+    );
+    assert_eq!(faults[1], TableFault::Partner);
+    // Latched together, within a second of the jam (the stall window is a few ticks).
+    let (t0, t1) = (c.table_faults[0].0, c.table_faults[1].0);
+    assert_eq!(t0, t1);
+    assert!(t0 >= stall_s && t0 < stall_s + 1.0, "{t0} vs {stall_s}");
+    assert_eq!(c.final_table_mode, Some(TableMode::Safe(own)));
+    assert_eq!(c.refused_samples, 0);
+    // Both gimbals then hold, so nothing modulates the errors any more: the bias tilts the
+    // level by ∇/g ≈ 10″ and the drift, |ε| = 0.0071 °/h, turns the attitude by at most
+    // |ε|·t = 51″ in 2 h. Bound their sum, 61″, over every row (measured 21.8″).
+    let eps = (0.003f64.powi(2) + 0.004f64.powi(2) + 0.005f64.powi(2)).sqrt();
+    // 50 µg over g is 5e-5 rad.
+    let bound = eps * 2.0 * 3600.0 + 50e-6 * 180.0 / PI * 3600.0;
+    let (_, att) = worst_rows(&out);
+    println!("worst body attitude error {att:.2}″ (bound {bound:.1}″)");
+    assert!(att < bound, "body attitude error {att}″");
+    assert_eq!(out.summary.steps, out.summary.steps_expected);
 }

@@ -81,8 +81,15 @@ fn perfect_sensors_give_the_truth_while_either_gimbal_turns() {
         // 12 000 sums and of removing a 1.7e-3 rad gimbal turn from each Δθ (1e-16 rad per
         // sample against the Earth's 7e-7 rad).
         assert!(phi.norm() < 1e-9, "{name}: φ = {phi:?}");
-        // The gimbals' turn is removed: the body looks static to rounding (an outer turn
-        // left in would show as 0.17 rad/s here).
+        // The gimbals' turn is removed: the mean body rate is the Earth's (a turn left in,
+        // constant in b at a constant gimbal rate, would add 0.17 rad/s to it; the RMS would
+        // not show it), and the per-sample rate scatters about it only by rounding.
+        let (_, w_b) = a.means_b();
+        let w_true = t.c_bn(0.0).transpose() * t.omega_ie_n();
+        assert!(
+            (w_b - w_true).norm() < 1e-12,
+            "{name}: {w_b:?} vs {w_true:?}"
+        );
         assert!(a.rate_rms_rad_per_s() < 1e-9, "{name}");
     }
 }
@@ -226,8 +233,24 @@ fn wrong_inputs_are_typed_and_change_nothing() {
     );
     let near = Vec3::new(0.9e-3, 0.0, 1.0).normalize();
     assert_eq!(with(near).unwrap_err(), out(AlignField::OuterAxis));
-    let at_limit = Vec3::new(1.1e-3, 0.0, 1.0).normalize();
+    // |U_o × U_i| = 1e-3 exactly (z × (1e-3, 0, c) = (0, 1e-3, 0), unit to the last bit):
+    // "at least 1e-3 rad" includes the limit.
+    let at_limit = Vec3::new(1e-3, 0.0, (1.0f64 - 1e-6).sqrt());
+    assert_eq!(z.cross(&at_limit).norm(), 1e-3);
     assert!(with(at_limit).is_ok());
+    // The outer axis is given before any sample, never to an aligner that holds one.
+    let mut used = StaticAlign::new(lat, h, &z).unwrap();
+    used.add(&s, 0.7, 0.7).unwrap();
+    assert_eq!(
+        used.with_outer_axis(&outer_axis()).unwrap_err(),
+        out(AlignField::OuterAxis)
+    );
+    let mut used = InertialAlign::new(lat, h, &z, 60.0).unwrap();
+    used.add(&s, 0.7, 0.7).unwrap();
+    assert_eq!(
+        used.with_outer_axis(&outer_axis()).unwrap_err(),
+        out(AlignField::OuterAxis)
+    );
     let ia = |o: Vec3| {
         InertialAlign::new(lat, h, &z, 60.0)
             .unwrap()
@@ -254,6 +277,18 @@ fn wrong_inputs_are_typed_and_change_nothing() {
             field: AlignField::TableAngle
         })
     );
+    // Both gimbals turning by more than MAX_TURN_PER_SAMPLE_RAD together in one sample.
+    let far = rins_core::align::MAX_TURN_PER_SAMPLE_RAD;
+    assert_eq!(
+        two.add_dual(&s, [0.7, 1.9], [0.7 + 0.5 * far, 1.9 - 0.51 * far]),
+        Err(AlignError::OutOfRange {
+            field: AlignField::OuterAngle
+        })
+    );
+    assert!(two
+        .clone()
+        .add_dual(&s, [0.7, 1.9], [0.7 + 0.5 * far, 1.9 - 0.49 * far])
+        .is_ok());
     assert_eq!(two, before);
     let mut one = StaticAlign::new(lat, h, &z).unwrap();
     let one_before = one.clone();
@@ -326,11 +361,44 @@ fn the_navigator_aligns_on_two_axes_from_an_identity_guess() {
     };
     let (phi, nav) = navigate(&t, t.navigator_config(120.0, 600.0));
     let r = nav.report();
-    println!("perfect, two axes swinging: φ = {:?} ″", phi / ARCSEC);
+    let coarse = misalignment(&nav.coarse_attitude_b().unwrap(), &t.c_bn(0.0));
+    println!(
+        "perfect, two axes swinging: coarse φ = {:?} ″, at the end of fine alignment {:?} ″",
+        coarse / ARCSEC,
+        phi / ARCSEC
+    );
     assert_eq!(r.mode, Mode::Navigate);
-    // 1e-7 rad, navigator.rs's bound for perfect data on one axis; the coarse solution,
-    // off by the second-order term above while both gimbals turn, is corrected by the
-    // zero-velocity updates.
+    // The coarse solution through the navigator's angle plumbing equals the static aligner
+    // fed the truth's own angles over the same samples (its first left out, 1 … 11 999 to the
+    // update at 120 s) to rounding: a start or end angle off by one sample would move it by
+    // 1.6e-3 rad.
+    let direct = |t: &Truth| {
+        let mut a = static_aligner(t);
+        let mut start = [t.table_angle(0.0), t.outer_angle(0.0)];
+        for k in 0..12_000 {
+            let (s, inner, outer) = t.sample_dual(k);
+            if k > 0 {
+                a.add_dual(&s, start, [inner, outer]).unwrap();
+            }
+            start = [inner, outer];
+        }
+        misalignment(&a.solve().unwrap(), &t.c_bn(0.0))
+    };
+    assert!((coarse - direct(&t)).norm() < 1e-12, "{coarse:?}");
+    // What it leaves is physics: (9.11) takes each gimbal's rate as constant within a
+    // sample, and this swing changes it by up to 1e-3 of itself per sample (θ̇ ≤ 9.4 °/s,
+    // θ̈ ≤ 0.49 rad/s²). Measured 2.1″ of heading (1.0e-5 rad); bound 2e-5 rad. The same
+    // swing 10× slower leaves 0.0017″ (8e-9 rad; the term falls as the period cubed): bound
+    // 1e-7 rad.
+    assert!(coarse.norm() < 2e-5, "{coarse:?}");
+    let slow = Truth {
+        table_osc_period_s: 10.0 * t.table_osc_period_s,
+        outer_osc_period_s: 10.0 * t.outer_osc_period_s,
+        ..t
+    };
+    assert!(direct(&slow).norm() < 1e-7, "{:?}", direct(&slow));
+    // 1e-7 rad, navigator.rs's bound for perfect data on one axis: the zero-velocity updates
+    // correct what the coarse solution left.
     assert!(phi.norm() < 1e-7, "{phi:?}");
     // The reported body attitude uses both encoder angles.
     let body = misalignment(&nav.c_bn(), &t.c_bn(nav.ins().time_s()));

@@ -1,9 +1,12 @@
 //! A two-axis table in a scenario (docs/physics.md §6.7): `scheme = "dual-16-position"` with
 //! `inner_axis` (in the outer gimbal frame) and `outer_axis` (in b) instead of `axis`, at
-//! `rate_deg_per_s`, `accel_deg_per_s2` and `dwell_s`. The table follows its profile exactly:
-//! the servo model, the encoders' errors and the scripted table faults are single-axis only,
-//! so their keys are refused here rather than ignored (`servo_bandwidth_hz` when it is not
-//! its default, which a file cannot be told apart from).
+//! `rate_deg_per_s`, `accel_deg_per_s2` and `dwell_s`. Without `control_rate_hz` the table
+//! follows its profile exactly. With it both gimbals are servo-driven by the two-axis
+//! controller at that rate (`crate::dual_rig`), each with the servo and encoder keys of a
+//! single-axis table (`servo_bandwidth_hz`, `encoder_bits`, `encoder_error_arcsec`) and its
+//! own scripted faults: `faults` for the inner gimbal, `outer_faults` for the outer. Those
+//! keys are refused without `control_rate_hz` rather than ignored (`servo_bandwidth_hz` when
+//! it is not its default, which a file cannot be told apart from).
 
 use rins_core::turntable::dual::{DualSchedule, DualScheduleError, Gimbal};
 use rins_core::turntable::ScheduleProblem;
@@ -27,20 +30,35 @@ pub(super) fn dual_schedule(f: &ScenarioFile, ctx: &Ctx) -> Result<DualSchedule,
     }
     let single_only = [
         ("sequence", !t.sequence.is_empty()),
-        ("faults", !t.faults.is_empty()),
-        ("encoder_bits", t.encoder_bits != 0),
-        ("encoder_error_arcsec", t.encoder_error_arcsec != 0.0),
         ("start_angle_deg", t.start_angle_deg != 0.0),
-        ("control_rate_hz", t.control_rate_hz.is_some()),
-        ("servo_bandwidth_hz", t.servo_bandwidth_hz != 5.0),
     ];
     for (key, given) in single_only {
         if given {
             return Err(ctx.err(
                 tb,
                 key,
-                "is not modelled for a two-axis table yet (it follows its profile exactly)".into(),
+                "is not modelled for a two-axis table (both gimbals start at 0)".into(),
             ));
+        }
+    }
+    let servo_only = [
+        ("faults", !t.faults.is_empty()),
+        ("outer_faults", !t.outer_faults.is_empty()),
+        ("encoder_bits", t.encoder_bits != 0),
+        ("encoder_error_arcsec", t.encoder_error_arcsec != 0.0),
+        ("servo_bandwidth_hz", t.servo_bandwidth_hz != 5.0),
+    ];
+    if t.control_rate_hz.is_none() {
+        for (key, given) in servo_only {
+            if given {
+                return Err(ctx.err(
+                    tb,
+                    key,
+                    "needs `control_rate_hz`: without it the two-axis table follows its profile \
+                     exactly, with no servo, encoder or fault model"
+                        .into(),
+                ));
+            }
         }
     }
     let axis = |key: &str, v: Option<[f64; 3]>| {

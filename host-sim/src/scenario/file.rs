@@ -356,9 +356,13 @@ pub struct Table {
     /// Table angle at power-on (deg).
     #[serde(default)]
     pub start_angle_deg: f64,
-    /// Scripted faults.
+    /// Scripted faults (on a two-axis table: of the inner gimbal).
     #[serde(default)]
     pub faults: Vec<ScriptedFault>,
+    /// A two-axis table's scripted faults of the outer gimbal (`[[table.outer_faults]]`,
+    /// the same keys as `faults`).
+    #[serde(default)]
+    pub outer_faults: Vec<ScriptedFault>,
 }
 
 fn default_accel() -> f64 {

@@ -39,6 +39,11 @@ pub struct TableSetup {
     pub faults: Vec<ScriptedFault>,
     /// A two-axis table's schedule (`schedule` is then at rest about its outer axis).
     pub dual: Option<DualSchedule>,
+    /// A two-axis table with `control_rate_hz` given: both gimbals servo-driven by the
+    /// two-axis controller (`crate::dual_rig`), `faults` the inner one's.
+    pub dual_servo: bool,
+    /// The outer gimbal's scripted faults (two-axis tables only).
+    pub outer_faults: Vec<ScriptedFault>,
 }
 
 /// A validated scenario.
@@ -534,7 +539,20 @@ pub(crate) fn resolve(f: ScenarioFile, src: &str, file: &str) -> Result<Scenario
     ctx.check(t.encoder_bits <= 31, tb, "encoder_bits", "must be 0 … 31")?;
     ctx.finite(&[t.encoder_error_arcsec], tb, "encoder_error_arcsec")?;
     ctx.finite(&[t.start_angle_deg], tb, "start_angle_deg")?;
-    for (i, fault) in t.faults.iter().enumerate() {
+    ctx.check(
+        dual.is_some() || t.outer_faults.is_empty(),
+        tb,
+        "outer_faults",
+        "is for a two-axis table (`scheme = \"dual-16-position\"`)",
+    )?;
+    let all_faults = t.faults.iter().map(|f| ("faults", f));
+    let all_faults = all_faults.chain(t.outer_faults.iter().map(|f| ("outer_faults", f)));
+    for (i, (key, fault)) in all_faults.enumerate() {
+        let i = if key == "faults" {
+            i
+        } else {
+            i - t.faults.len()
+        };
         use crate::table::ScriptedFault as S;
         let (at, extra) = match *fault {
             S::Stall { at_s } | S::DriverFault { at_s } | S::DeadEncoder { at_s } => (at_s, None),
@@ -547,14 +565,14 @@ pub(crate) fn resolve(f: ScenarioFile, src: &str, file: &str) -> Result<Scenario
         ctx.check(
             at.is_finite() && at >= 0.0,
             tb,
-            "faults",
+            key,
             &format!("fault {}: at_s must be finite and ≥ 0", i + 1),
         )?;
         if let Some((name, v, max)) = extra {
             ctx.check(
                 v.is_finite() && v.abs() <= max,
                 tb,
-                "faults",
+                key,
                 &format!("fault {}: {name} must be finite and within ±{max}", i + 1),
             )?;
         }
@@ -604,7 +622,8 @@ pub(crate) fn resolve(f: ScenarioFile, src: &str, file: &str) -> Result<Scenario
     };
     let warnings = plausibility(&ctx, &f, max_rate)?;
     let table = TableSetup {
-        max_rate_rad_per_s: (2.0 * schedule.max_rate_rad_per_s()).max(10.0 * DEG),
+        // A two-axis table's own `schedule` is at rest: its moves' rate is `max_rate`.
+        max_rate_rad_per_s: (2.0 * max_rate).max(10.0 * DEG),
         max_accel_rad_per_s2: (4.0 * t.accel_deg_per_s2 * DEG).max(10.0 * DEG),
         schedule,
         control_rate_hz: control,
@@ -614,6 +633,8 @@ pub(crate) fn resolve(f: ScenarioFile, src: &str, file: &str) -> Result<Scenario
         encoder_error_rad: t.encoder_error_arcsec * ARCSEC,
         start_angle_rad: t.start_angle_deg * DEG,
         faults: t.faults.clone(),
+        dual_servo: dual.is_some() && t.control_rate_hz.is_some(),
+        outer_faults: t.outer_faults.clone(),
         dual,
     };
     Ok(Scenario {

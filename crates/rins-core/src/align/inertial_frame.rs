@@ -107,9 +107,10 @@ impl InertialAlign {
 
     /// The same aligner on a two-axis table whose outer axis in b is `outer_axis_b` (unit;
     /// the inner axis given to the constructor is then in the outer gimbal's frame,
-    /// docs/physics.md (6.14)). It takes samples by [`Self::add_dual`] only.
+    /// docs/physics.md (6.14)). It takes samples by [`Self::add_dual`] only. Refused
+    /// (`OutOfRange` on [`AlignField::OuterAxis`]) once it holds a sample.
     pub fn with_outer_axis(self, outer_axis_b: &Vec3) -> Result<Self, AlignError> {
-        let outer = super::check_outer_axis(&self.axis_b, outer_axis_b)?;
+        let outer = super::check_outer_axis(&self.axis_b, outer_axis_b, self.samples)?;
         Ok(Self {
             outer_axis_b: Some(outer),
             ..self

@@ -129,8 +129,14 @@ fn check_axis(axis_b: &Vec3) -> Result<Vec3, AlignError> {
 }
 
 /// The outer axis of a two-axis table: a unit vector within 1e-6 (normalised), at least
-/// 1e-3 rad from the inner one (the loop's limit, [`crate::ins::InsConfig::validate_outer`]).
-fn check_outer_axis(inner_b: &Vec3, outer_b: &Vec3) -> Result<Vec3, AlignError> {
+/// 1e-3 rad from the inner one (the loop's limit, [`crate::ins::InsConfig::validate_outer`]),
+/// given to an aligner that holds no sample yet (`samples`).
+fn check_outer_axis(inner_b: &Vec3, outer_b: &Vec3, samples: u32) -> Result<Vec3, AlignError> {
+    if samples != 0 {
+        return Err(AlignError::OutOfRange {
+            field: AlignField::OuterAxis,
+        });
+    }
     let outer = check_axis(outer_b).map_err(|e| match e {
         AlignError::NonFinite { .. } => AlignError::NonFinite {
             field: AlignField::OuterAxis,
@@ -243,16 +249,22 @@ fn to_body(
     )
 }
 
+/// The largest |a| + |b| (rad) of both gimbals' turns over one sample that
+/// [`to_body_dual`] takes: 0.5 rad is 50 rad/s at 100 Hz, far beyond any table, and keeps the
+/// quadrature within 1e-8.
+pub const MAX_TURN_PER_SAMPLE_RAD: f64 = 0.5;
+
 /// One two-axis sample's increments turned from s into b (module doc, (9.11)). With the
 /// gimbals at constant rates over the sample, β = β_A + b·τ and α = α_A + a·τ (τ ∈ [0, 1],
 /// `b`, `a` each turn the short way round), a static body senses
 /// `Δθ_s = T·M·ω_ib^b + g` and `Δv_s = T·M·f^b`, with `M` the mean of `C_b^s(τ)` and
 /// `g = ∫ω_bs^s dt = U_i·b + a·mean(R(U_i, β(τ))ᵀ)·U_o` the gimbals' own turn. Both means
 /// are taken by 3-point Gauss–Legendre: the integrands are trigonometric in τ with
-/// frequency |a| + |b|, so the error is `(|a| + |b|)⁶/720`-relative, 2e-18 at 10 °/s per
-/// gimbal and 100 Hz. Returns `(M⁻¹(Δθ_s − g), M⁻¹Δv_s)`; `None` if M is singular, which
-/// takes turns of the order of a half-turn within one sample (M is within a²/24 of a
-/// rotation).
+/// frequency at most |a| + |b|, and the rule's error on [0, 1] is `f⁽⁶⁾/2016000`, so at most
+/// `(|a| + |b|)⁶/2016000` relative: 1e-21 at 10 °/s per gimbal and 100 Hz, 1e-8 at the
+/// [`MAX_TURN_PER_SAMPLE_RAD`] refused beyond. Returns `(M⁻¹(Δθ_s − g), M⁻¹Δv_s)`; `None`
+/// beyond that turn (or if M were singular, which it is not there: M is within
+/// (|a| + |b|)²/24 of a rotation).
 fn to_body_dual(
     inner_b: &Vec3,
     outer_b: &Vec3,
@@ -268,6 +280,9 @@ fn to_body_dual(
     const WEIGHTS: [f64; 3] = [5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0];
     let b = wrap_pi(end_rad[0] - start_rad[0]);
     let a = wrap_pi(end_rad[1] - start_rad[1]);
+    if libm::fabs(a) + libm::fabs(b) > MAX_TURN_PER_SAMPLE_RAD {
+        return None;
+    }
     let mut m_bs = Mat3::zeros();
     let mut r_i_mean = Mat3::zeros();
     for (tau, w) in NODES.iter().zip(WEIGHTS) {

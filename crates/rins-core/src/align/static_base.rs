@@ -71,9 +71,10 @@ impl StaticAlign {
 
     /// The same aligner on a two-axis table whose outer axis in b is `outer_axis_b` (unit;
     /// the inner axis given to the constructor is then in the outer gimbal's frame,
-    /// docs/physics.md (6.14)). It takes samples by [`Self::add_dual`] only.
+    /// docs/physics.md (6.14)). It takes samples by [`Self::add_dual`] only. Refused
+    /// (`OutOfRange` on [`AlignField::OuterAxis`]) once it holds a sample.
     pub fn with_outer_axis(self, outer_axis_b: &Vec3) -> Result<Self, AlignError> {
-        let outer = super::check_outer_axis(&self.axis_b, outer_axis_b)?;
+        let outer = super::check_outer_axis(&self.axis_b, outer_axis_b, self.samples)?;
         Ok(Self {
             outer_axis_b: Some(outer),
             ..self
@@ -144,8 +145,8 @@ impl StaticAlign {
 
     /// [`Self::add_increments`] on a two-axis table: the increments are turned into b by the
     /// rule of (9.11) ([`super`]'s module doc). [`AlignError::TableAxes`] on a single-axis
-    /// aligner; `OutOfRange` on [`AlignField::OuterAngle`] if the gimbals turned so far
-    /// within the sample that the mean table attitude is singular. On `Err` nothing
+    /// aligner; `OutOfRange` on [`AlignField::OuterAngle`] if the gimbals turned by more than
+    /// [`super::MAX_TURN_PER_SAMPLE_RAD`] together within the sample. On `Err` nothing
     /// changed.
     pub fn add_increments_dual(
         &mut self,

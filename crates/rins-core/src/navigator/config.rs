@@ -39,10 +39,13 @@ pub struct NavigatorConfig {
     pub v_enu_m_per_s: [f64; 3],
     /// Attitude used before the coarse solution (any).
     pub attitude_guess: Euler,
-    /// Encoder angle at power-on (rad); the inner gimbal's on a two-axis table.
+    /// Encoder angle at power-on (rad); the inner gimbal's on a two-axis table. The
+    /// navigator's first sample is left out of the coarse alignment, so an error here does
+    /// not reach it.
     pub table_angle_rad: f64,
     /// The outer encoder angle at power-on on a two-axis table (`ins.outer_axis_b` set;
-    /// rad; ignored on one axis). Absent from a serialised configuration: 0.
+    /// rad). Not used on one axis, but still checked finite. Absent from a configuration in
+    /// a self-describing format (JSON, TOML): 0.
     #[serde(default)]
     pub outer_angle_rad: f64,
     /// Static or moored base.

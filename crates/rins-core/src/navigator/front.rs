@@ -93,6 +93,9 @@ pub struct Front {
     /// The loop's gap variance ([`crate::ins::GapReport::attitude_var_rad2`]) already handed
     /// to the filter.
     gap_var_given_rad2: f64,
+    /// A sample has been taken: the loop's last angles are readings (false: the
+    /// configuration's power-on angles).
+    angles_read: bool,
 }
 
 impl Front {
@@ -141,6 +144,7 @@ impl Front {
             applied_last: false,
             lag_counted: false,
             gap_var_given_rad2: 0.0,
+            angles_read: false,
         })
     }
 
@@ -200,6 +204,10 @@ impl Front {
         let gap = self.ins.holds_a_sample()
             || after.lost_samples != before.lost_samples
             || (after.filled_samples != before.filled_samples && !held_before);
+        // The first sample's start angles are the configured power-on angles, not a reading:
+        // an error δ in them would bias the static heading by δ/(T·ω_ie·cosL), 0.85° for
+        // 1e-4 rad over 120 s. It is left out like the sample after a gap.
+        let gap = gap || !core::mem::replace(&mut self.angles_read, true);
         let mut step = NavigatorStep {
             mode: self.mode,
             nav_updated: updated,
@@ -575,14 +583,11 @@ impl Front {
         self.coarse_solution_b
     }
 
-    /// The body attitude `C_b^n = C_s^n·(C_s^b)ᵀ` of the loop now: `C_s^b = R(U, θ)`, or
-    /// (6.14) at both encoder angles on a two-axis table.
+    /// The body attitude `C_b^n = C_s^n·(C_s^b)ᵀ` of the loop at its last update: `C_s^b =
+    /// R(U, θ)`, or (6.14) on a two-axis table, at the encoder angles of that update (not
+    /// those of a sample fed since, which would add up to one sample's turn of the table).
     pub fn c_bn(&self) -> Mat3 {
-        let c_sb = self
-            .ins
-            .config()
-            .c_sb(self.ins.table_angle_rad(), self.ins.outer_angle_rad());
-        dcm_from_quat(&self.ins.nav().quat()) * c_sb.transpose()
+        dcm_from_quat(&self.ins.solution().q_bn())
     }
 
     /// The counters.

@@ -2,8 +2,8 @@
 //! (docs/physics.md §9, §10).
 //!
 //! [`Navigator`] owns an [`Ins`], the coarse aligner, the filter and its accumulators.
-//! Every sample goes to [`Ins::feed_sample`] (the one validation path); a sample the loop
-//! refuses is used nowhere.
+//! Every sample goes to [`Ins::feed_sample`], or [`Ins::feed_sample_dual`] on a two-axis
+//! table (the loop's validation); a sample the loop refuses is used nowhere.
 //!
 //! - **CoarseAlign**: the sample also goes to the coarse aligner ([`StaticAlign`] on a
 //!   static base, [`InertialAlign`] on a moored one) with the encoder angles at its start
@@ -166,7 +166,8 @@ impl Navigator {
         self.front.coarse_attitude_b()
     }
 
-    /// The body attitude `C_b^n = C_s^n·(C_s^b)ᵀ` of the loop now ([`Front::c_bn`]).
+    /// The body attitude `C_b^n = C_s^n·(C_s^b)ᵀ` of the loop at its last update
+    /// ([`Front::c_bn`]).
     pub fn c_bn(&self) -> Mat3 {
         self.front.c_bn()
     }

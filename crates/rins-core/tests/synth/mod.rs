@@ -4,7 +4,8 @@
 //! (docs/physics.md §1), each angle `a0 + A·sin(2πt/P + ϕ)`, on a table turning at a constant
 //! rate (θ = θ0 + θ̇t). ω_ib^b = ω_nb^b(Euler rates) + C_n^b ω_ie^n, f^b = C_n^b·[0, 0, g]
 //! (zero lever arm: the IMU stays on the spot), ω_is^s = C_b^s ω_ib^b + θ̇U, f^s = C_b^s f^b
-//! (§5). Increments are the plain integrals over each sample by 5-point Gauss–Legendre:
+//! (§5); with an outer gimbal (6.14), C_s^b = R(U_o, α)R(U_i, β) and the gimbals add
+//! ω_bs^s = β̇U_i + α̇R(U_i, β)ᵀU_o (§9.6). Increments are the plain integrals over each sample by 5-point Gauss–Legendre:
 //! for these smooth signals (periods ≥ 5 s, table ≤ 10 °/s, samples of 10 ms) the
 //! quadrature error is below f64 rounding ((ω·dt)^10 ≈ 1e-30).
 #![allow(dead_code)]
