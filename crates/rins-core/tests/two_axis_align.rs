@@ -285,9 +285,10 @@ fn wrong_inputs_are_typed_and_change_nothing() {
             field: AlignField::OuterAngle
         })
     );
+    // Exactly at the limit is taken (|a| + |b| = 0.5 rad to the bit).
     assert!(two
         .clone()
-        .add_dual(&s, [0.7, 1.9], [0.7 + 0.5 * far, 1.9 - 0.49 * far])
+        .add_dual(&s, [0.0, 0.0], [0.5 * far, -0.5 * far])
         .is_ok());
     assert_eq!(two, before);
     let mut one = StaticAlign::new(lat, h, &z).unwrap();
@@ -400,9 +401,11 @@ fn the_navigator_aligns_on_two_axes_from_an_identity_guess() {
     // 1e-7 rad, navigator.rs's bound for perfect data on one axis: the zero-velocity updates
     // correct what the coarse solution left.
     assert!(phi.norm() < 1e-7, "{phi:?}");
-    // The reported body attitude uses both encoder angles.
-    let body = misalignment(&nav.c_bn(), &t.c_bn(nav.ins().time_s()));
-    assert!(body.norm() < 1e-7, "{body:?}");
+    // The reported body attitude uses both encoder angles (compared entry by entry: the
+    // misalignment of a zero matrix would read as 0).
+    let c_bn = nav.c_bn();
+    let off = (c_bn - t.c_bn(nav.ins().time_s())).abs().max();
+    assert!(off < 1e-7, "{c_bn}");
     assert_eq!(r.counters.zero_velocity_rejected, 0);
     // Fed one angle, the two-axis navigator refuses the sample (the loop's TableAxes).
     let mut nav = nav;
@@ -488,4 +491,33 @@ fn two_axes_make_every_drift_and_bias_component_observable() {
         "one axis ε̂z {d1:?}"
     );
     assert!(b1.z.abs() < 0.2 * t2.bias_s.z, "one axis ∇̂z {b1:?}");
+}
+
+#[test]
+fn a_moored_base_aligns_on_two_axes_through_the_inertial_frame() {
+    // The navigator's inertial-frame coarse alignment (first vector at half the coarse
+    // span) on two axes, the outer gimbal turning at 10 °/s and the inner at −7 °/s, a
+    // static body (the method needs no sway). Its coarse solution: 1e-7 rad, the inertial
+    // aligner's own bound for perfect data (align_inertial.rs; measured below). Known-
+    // position updates then hold it.
+    let t = Truth {
+        pitch: synth::Angle::fixed(1.0 * DEG),
+        roll: synth::Angle::fixed(-2.0 * DEG),
+        yaw: synth::Angle::fixed(37.0 * DEG),
+        ..two_axis(-7.0 * DEG, 10.0 * DEG)
+    };
+    let mut cfg = t.navigator_config(120.0, 300.0);
+    cfg.base = Base::Moored {
+        position_sigma_m: 1.0,
+    };
+    let (phi, nav) = navigate(&t, cfg);
+    let coarse = misalignment(&nav.coarse_attitude_b().unwrap(), &t.c_bn(0.0));
+    println!(
+        "moored, two axes: coarse φ = {:?} ″, at the end of fine alignment {:?} ″",
+        coarse / ARCSEC,
+        phi / ARCSEC
+    );
+    assert!(coarse.norm() < 1e-7, "{coarse:?}");
+    assert_eq!(nav.counters().coarse_refused, 0);
+    assert_eq!(nav.mode(), Mode::Navigate);
 }
