@@ -98,3 +98,41 @@ fn lever_arm_through_acceleration_phases() {
     assert!(c < 0.01, "compensated {c} m");
     assert!(r > 0.1, "raw {r} m");
 }
+
+#[test]
+fn the_two_axis_scheme_through_both_servo_loops() {
+    // `dual-16-position` with `control_rate_hz`: both gimbals servo-driven by the two-axis
+    // controller, the loop fed both encoders, perfect sensors, one hour, the static body
+    // (the two-axis table has no ship motion yet). The bounds of the single-axis schemes
+    // above: 1 cm (the exact profile's 72 h floor is 7.8e-4 m) and 0.1″ of body attitude.
+    let base = include_str!("../../host-sim/scenarios/zero-error-dual-16-position.toml");
+    let src = base
+        .replace("duration_h = 72.0", "duration_h = 1.0")
+        .replacen(
+            "dwell_s = 60.0",
+            "dwell_s = 60.0\ncontrol_rate_hz = 50.0",
+            1,
+        );
+    assert_ne!(src, base);
+    let sc = parse(&src, "hil-dual.toml").unwrap_or_else(|e| panic!("{e}"));
+    let o = run(&sc, &mut |_, _| {}).unwrap();
+    let c = &o.summary.counters;
+    println!("two axes: max δp {:.2e} m", o.summary.max_abs.dpos_m);
+    assert!(c.table_faults.is_empty(), "{c:?}");
+    assert_eq!(c.refused_samples, 0, "{c:?}");
+    assert_eq!(o.summary.steps, 180_000);
+    assert!(
+        o.summary.max_abs.dpos_m < 0.01,
+        "{}",
+        o.summary.max_abs.dpos_m
+    );
+    let att = rins_tests::max_body_attitude_arcsec(&o.rows);
+    println!("two axes: max body attitude error {att:.2e}″");
+    assert!(att < 0.1, "{att}″");
+    // Both gimbals turned: the rows carry the inner angle, the controller both modes.
+    assert!(o.rows.iter().any(|r| r.table_angle_deg.abs() > 1.0));
+    assert_eq!(
+        c.final_table_mode,
+        Some(rins_core::turntable::TableMode::Running)
+    );
+}
