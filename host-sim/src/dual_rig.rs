@@ -15,7 +15,7 @@
 //! the rule's error is `O((θ̇h)^10)`, below f64 rounding at table rates. The increments then
 //! go through the scenario's [`ErrorModel`].
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 use rins_core::attitude::{dcm_from_euler, rodrigues, Euler};
 use rins_core::earth::{normal_gravity_m_per_s2, omega_ie_n};
 use rins_core::modulation::average::GL5;
@@ -104,12 +104,6 @@ impl DualRig {
     /// The next sample is the first of a servo tick.
     pub fn at_tick_start(&self) -> bool {
         self.j == 0
-    }
-
-    /// The true `C_s^b` now (the gimbals' true angles, not the encoders').
-    pub fn c_sb(&self) -> Matrix3<f64> {
-        let (b, a) = (self.inner.state().0, self.outer.state().0);
-        rodrigues(&self.outer_axis_b, a) * rodrigues(&self.inner_axis_g, b)
     }
 
     /// `∫ω_is^s dt`, `∫f^s dt` over one sample whose gimbals start with `mi`, `mo`.

@@ -3,7 +3,8 @@
 //! encoder angles with `Ins::feed_dual`), and the position and attitude errors against the
 //! truth (the same outcome as `static_run`'s). The mechanisation runs in s and needs no table
 //! angle; the loop's body attitude is `C_s^n·(C_s^b)ᵀ` with (6.14) at the two encoder
-//! angles, which read the profile exactly here.
+//! angles. [`run_dual_static`] reads them from the profile exactly; [`run_scenario`] does so
+//! too, or, with `control_rate_hz`, from the encoders of the servo-driven gimbals.
 
 use std::time::Instant;
 
@@ -216,6 +217,8 @@ enum Source {
     Servo {
         rig: Box<DualRig>,
         ctl: Box<DualTableController>,
+        /// The gimbal whose fault latched both, at the first such tick.
+        latched_by: Option<rins_core::turntable::dual::Gimbal>,
         /// The last encoder angles read (β, α): a failed read keeps them, as on one axis.
         angles: (f64, f64),
     },
@@ -284,7 +287,12 @@ impl Source {
             i.encoder_angle_rad().unwrap_or(0.0),
             o.encoder_angle_rad().unwrap_or(0.0),
         );
-        Ok(Self::Servo { rig, ctl, angles })
+        Ok(Self::Servo {
+            rig,
+            ctl,
+            latched_by: None,
+            angles,
+        })
     }
 
     /// The encoder angles (β inner, α outer) now.
@@ -310,11 +318,19 @@ impl Source {
                 let (alpha, beta) = imu.angles_at(*k as f64 * *dt);
                 (s, (beta, alpha))
             }
-            Self::Servo { rig, ctl, angles } => {
+            Self::Servo {
+                rig,
+                ctl,
+                latched_by,
+                angles,
+            } => {
                 if rig.at_tick_start() {
                     let t = rig.time_s();
                     let (i, o) = rig.tables_mut();
                     let rep = ctl.tick(i, o);
+                    if latched_by.is_none() {
+                        *latched_by = rep.latched_by.map(|(g, _)| g);
+                    }
                     // The fault that latched both first, then the partner's.
                     let (first, second) = match rep.latched_by {
                         Some((rins_core::turntable::dual::Gimbal::Outer, _)) => {
@@ -339,19 +355,19 @@ impl Source {
         }
     }
 
-    /// The table controller's mode at the end: that of the gimbal whose fault latched both
-    /// (the other's is `Safe(Partner)`), else the inner one's (`None` for the exact profile,
-    /// which has no controller).
+    /// The table controller's mode at the end: that of the gimbal whose fault first latched
+    /// both (the other's is `Safe(Partner)` unless it faulted itself later), else the inner
+    /// one's (`None` for the exact profile, which has no controller).
     fn final_mode(&self) -> Option<rins_core::turntable::TableMode> {
-        use rins_core::turntable::{TableFault, TableMode};
+        use rins_core::turntable::dual::Gimbal;
         match self {
             Self::Exact { .. } => None,
-            Self::Servo { ctl, .. } => {
-                let (i, o) = (ctl.inner().mode(), ctl.outer().mode());
-                let by_outer = i == TableMode::Safe(TableFault::Partner)
-                    || (i == TableMode::Running && o != TableMode::Running);
-                Some(if by_outer { o } else { i })
-            }
+            Self::Servo {
+                ctl, latched_by, ..
+            } => Some(match latched_by {
+                Some(Gimbal::Outer) => ctl.outer().mode(),
+                _ => ctl.inner().mode(),
+            }),
         }
     }
 }

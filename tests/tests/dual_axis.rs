@@ -276,9 +276,27 @@ fn bad_two_axis_tables_are_refused_at_their_key() {
         ),
         (
             "dwell_s = 60.0",
-            "dwell_s = 60.0\ncontrol_rate_hz = 50.0\n[[table.outer_faults]]\nkind = \"stall\"\nat_s = -1.0",
+            "dwell_s = 60.0\ncontrol_rate_hz = 50.0\n[[table.faults]]\nkind = \"stall\"\nat_s = 5.0\n[[table.outer_faults]]\nkind = \"stall\"\nat_s = -1.0",
             "table.outer_faults",
             "fault 1: at_s",
+        ),
+        (
+            "dwell_s = 60.0",
+            "dwell_s = 60.0\n[[table.faults]]\nkind = \"stall\"\nat_s = 5.0",
+            "table.faults",
+            "needs `control_rate_hz`",
+        ),
+        (
+            "dwell_s = 60.0",
+            "dwell_s = 60.0\nencoder_error_arcsec = 3.0",
+            "table.encoder_error_arcsec",
+            "needs `control_rate_hz`",
+        ),
+        (
+            "dwell_s = 60.0",
+            "dwell_s = 60.0\nservo_bandwidth_hz = 2.0",
+            "table.servo_bandwidth_hz",
+            "needs `control_rate_hz`",
         ),
         ("dwell_s = 60.0", "dwell_s = -1.0", "table.dwell_s", "≥ 0"),
         (
@@ -522,8 +540,8 @@ fn a_servo_driven_two_axis_table_navigates_as_the_exact_profile_does() {
     // and the two-axis controller, the loop fed both encoders: the gimbals lag their profile
     // by the servo's tracking error, but the loop takes the angles the encoders read, so the
     // navigation is that of the exact profile. 6 h, the drift and bias: final
-    // position within 1 % + 0.5 m of the exact run (measured at 72 h: 17.7819 m against
-    // 17.7822 m), rows' body attitude within 5″ (the exact run's bound above).
+    // position within 1 cm of the exact run's 27 m (printed; at 72 h 17.7819 m against
+    // 17.7822 m, 3e-4 m apart), rows' body attitude within 5″ (the exact run's bound above).
     let (exact, servo) = rayon::join(
         || dual_scenario(6.0, false, ""),
         || dual_scenario(6.0, true, "\nencoder_bits = 24"),
@@ -538,7 +556,8 @@ fn a_servo_driven_two_axis_table_navigates_as_the_exact_profile_does() {
         "not a comparison of zeros: {:?}",
         e.final_
     );
-    assert!((s.final_.dpos_m - e.final_.dpos_m).abs() < 0.01 * e.final_.dpos_m + 0.5);
+    println!("difference {:.2e} m", s.final_.dpos_m - e.final_.dpos_m);
+    assert!((s.final_.dpos_m - e.final_.dpos_m).abs() < 0.01);
     assert_eq!(s.counters.refused_samples, 0);
     assert!(
         s.counters.table_faults.is_empty(),

@@ -27,7 +27,10 @@ pub const CHECKPOINT_PAYLOAD_BYTES: usize = 6144;
 pub const SLOT_MAGIC: u32 = 0x5249_4E43;
 
 /// The slot layout version; a slot with another version is refused ([`Refusal::Version`]).
-pub const FORMAT_VERSION: u32 = 1;
+/// Bumped with every change to what a payload encodes (2: the core's two-axis loop and the
+/// navigator's first-sample flag, 2026-12-22), since postcard need not consume every byte
+/// of an old one.
+pub const FORMAT_VERSION: u32 = 2;
 
 /// The magic word of a written plant record ("RINP").
 pub const PLANT_MAGIC: u32 = 0x5249_4E50;

@@ -37,7 +37,9 @@ pub(super) fn dual_schedule(f: &ScenarioFile, ctx: &Ctx) -> Result<DualSchedule,
             return Err(ctx.err(
                 tb,
                 key,
-                "is not modelled for a two-axis table (both gimbals start at 0)".into(),
+                "is not modelled for a two-axis table (its sequence is `dual-16-position`'s \
+                 and both gimbals start at 0)"
+                    .into(),
             ));
         }
     }

@@ -206,8 +206,9 @@ impl Front {
             || (after.filled_samples != before.filled_samples && !held_before);
         // The first sample's start angles are the configured power-on angles, not a reading:
         // an error δ in them would bias the static heading by δ/(T·ω_ie·cosL), 0.85° for
-        // 1e-4 rad over 120 s. It is left out like the sample after a gap.
-        let gap = gap || !core::mem::replace(&mut self.angles_read, true);
+        // 1e-4 rad over 120 s. It is left out of the coarse aligner, which holds nothing yet
+        // (no restart: the span still counts from 0).
+        let first = !core::mem::replace(&mut self.angles_read, true);
         let mut step = NavigatorStep {
             mode: self.mode,
             nav_updated: updated,
@@ -218,6 +219,7 @@ impl Front {
         match self.mode {
             Mode::CoarseAlign => {
                 let added = match (&mut self.coarse, gap) {
+                    _ if first => Ok(()),
                     (c, false) => add(c),
                     // The static means need no continuity: the sample after a gap is left
                     // out (its start angle is not known).
