@@ -23,7 +23,7 @@ use crate::run::Sink;
 use crate::run::{setup, Done, RunOutput, Setup, Tally};
 use crate::scenario::Scenario;
 use crate::static_run::{RunError, StaticOutcome};
-use crate::table::{SimTable, TableParams};
+use crate::table::SimTable;
 use rins_core::motor::MotorDriver;
 use rins_core::sensors::ImuSample;
 use rins_core::turntable::controller::ControllerConfig;
@@ -249,20 +249,8 @@ impl Source {
                 k: 0,
             });
         }
-        let table = |faults: &[crate::table::ScriptedFault]| {
-            SimTable::new(
-                TableParams {
-                    dt_s: 1.0 / ts.control_rate_hz,
-                    max_rate_rad_per_s: ts.max_rate_rad_per_s,
-                    max_accel_rad_per_s2: ts.max_accel_rad_per_s2,
-                    bandwidth_hz: ts.bandwidth_hz,
-                    encoder_bits: ts.encoder_bits,
-                    encoder_error_rad: ts.encoder_error_rad,
-                    start_angle_rad: 0.0,
-                },
-                faults.to_vec(),
-            )
-        };
+        let table =
+            |faults: &[crate::table::ScriptedFault]| SimTable::new(ts.params(0.0), faults.to_vec());
         let mut rig = Box::new(DualRig::new(
             sc.lat_rad,
             truth0.attitude,

@@ -19,7 +19,7 @@ use crate::errors::{RAD_TO_ARCMIN, RAD_TO_ARCSEC};
 use crate::imu::{ErrorModel, Synth};
 use crate::rig::Rig;
 use crate::scenario::Scenario;
-use crate::table::{SimTable, TableParams};
+use crate::table::SimTable;
 use crate::truth::BodyTruth;
 
 /// One row of `errors.csv`.
@@ -411,18 +411,7 @@ pub(crate) fn setup(sc: &Scenario) -> Result<Setup, RunError> {
     let dt = 1.0 / f.imu_rate_hz;
     let total = (sc.duration_s * f.imu_rate_hz).round() as u64;
     let ts = &sc.table;
-    let mut table = SimTable::new(
-        TableParams {
-            dt_s: 1.0 / ts.control_rate_hz,
-            max_rate_rad_per_s: ts.max_rate_rad_per_s,
-            max_accel_rad_per_s2: ts.max_accel_rad_per_s2,
-            bandwidth_hz: ts.bandwidth_hz,
-            encoder_bits: ts.encoder_bits,
-            encoder_error_rad: ts.encoder_error_rad,
-            start_angle_rad: ts.start_angle_rad,
-        },
-        ts.faults.clone(),
-    );
+    let mut table = SimTable::new(ts.params(ts.start_angle_rad), ts.faults.clone());
     let axis = ts.schedule.axis_b();
     let truth0 = sc.trajectory.at(0.0);
     let angle = table.encoder_angle_rad().unwrap_or(0.0);

@@ -69,36 +69,6 @@ fn perfect_sensors_give_the_truth_with_the_table_at_rest_or_turning() {
     }
 }
 
-/// The §9 closed forms with the errors as seen in b (`eps_b`, `bias_b`, averaged over the
-/// span) expressed in n: level `φ_E = −∇_N/g`, `φ_N = ∇_E/g`, heading
-/// `φ_U = φ_N tanL − ε_E/(ω_ie cosL)`.
-fn predicted(t: &Truth, eps_b: &Vec3, bias_b: &Vec3) -> Vec3 {
-    let c = t.c_bn(0.0);
-    let (e, b) = (c * eps_b, c * bias_b);
-    let g = t.gravity();
-    let phi_n = b.x / g;
-    Vec3::new(
-        -b.y / g,
-        phi_n,
-        phi_n * LAT.tan() - e.x / (WGS84_OMEGA_IE_RAD_PER_S * LAT.cos()),
-    )
-}
-
-/// `(1/T)∫₀ᵀ R(U, θ0 + θ̇t) dt`, the exact span average of C_s^b.
-fn mean_c_sb(axis: &Vec3, theta0: f64, rate: f64, span_s: f64) -> Mat3 {
-    let uu = axis * axis.transpose();
-    let (ic, is) = if rate == 0.0 {
-        (theta0.cos() * span_s, theta0.sin() * span_s)
-    } else {
-        let t1 = theta0 + rate * span_s;
-        (
-            (t1.sin() - theta0.sin()) / rate,
-            (theta0.cos() - t1.cos()) / rate,
-        )
-    };
-    (uu * span_s + (Mat3::identity() - uu) * ic + rins_core::attitude::skew(axis) * is) / span_s
-}
-
 #[test]
 fn drift_and_bias_give_the_closed_form_errors() {
     let eps_s = Vec3::new(0.004, -0.006, 0.005) * DEG_PER_H;
@@ -114,8 +84,8 @@ fn drift_and_bias_give_the_closed_form_errors() {
         let span = 120.0;
         let (_, c) = align(&t, span);
         let phi = misalignment(&c.unwrap(), &t.c_bn(0.0));
-        let m = mean_c_sb(&axis, 0.0, rate, span);
-        let want = predicted(&t, &(m * eps_s), &(m * bias_s));
+        let m = synth::mean_rotation(&axis, 0.0, rate, span);
+        let want = t.coarse_closed_form(&(m * eps_s), &(m * bias_s));
         println!(
             "{name}: φ = {:?} ″, closed form {:?} ″",
             phi / (DEG / 3600.0),
@@ -139,7 +109,7 @@ fn drift_and_bias_give_the_closed_form_errors() {
         bias_s,
         ..truth()
     };
-    let want = predicted(&t, &eps_s, &bias_s);
+    let want = t.coarse_closed_form(&eps_s, &bias_s);
     assert!(
         want.z.abs() > 1e-4 && want.x.abs() > 1e-5 && want.y.abs() > 1e-5,
         "{want:?}"

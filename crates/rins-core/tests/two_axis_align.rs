@@ -7,7 +7,6 @@
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use rins_core::align::{AlignError, AlignField, InertialAlign, StaticAlign};
-use rins_core::attitude::rodrigues;
 use rins_core::earth::WGS84_OMEGA_IE_RAD_PER_S;
 use rins_core::navigator::{Base, Mode, Navigator, NavigatorConfig, NavigatorError};
 use rins_core::{Mat3, Vec3};
@@ -113,34 +112,6 @@ fn both_gimbals_turning_at_once_are_taken_out_exactly() {
     assert!(a.rate_rms_rad_per_s() < 1e-9);
 }
 
-/// §9's closed forms (align_static.rs) with the errors averaged in b: level
-/// `φ_E = −∇_N/g`, `φ_N = ∇_E/g`, heading `φ_U = φ_N tanL − ε_E/(ω_ie cosL)`.
-fn predicted(t: &Truth, eps_b: &Vec3, bias_b: &Vec3) -> Vec3 {
-    let c = t.c_bn(0.0);
-    let (e, b) = (c * eps_b, c * bias_b);
-    let g = t.gravity();
-    let phi_n = b.x / g;
-    Vec3::new(
-        -b.y / g,
-        phi_n,
-        phi_n * LAT.tan() - e.x / (WGS84_OMEGA_IE_RAD_PER_S * LAT.cos()),
-    )
-}
-
-/// `(1/T)∫₀ᵀ R(U, θ0 + θ̇t) dt`, the exact span average of one gimbal's rotation.
-fn mean_rotation(axis: &Vec3, theta0: f64, rate: f64, span_s: f64) -> Mat3 {
-    if rate == 0.0 {
-        return rodrigues(axis, theta0);
-    }
-    let uu = axis * axis.transpose();
-    let t1 = theta0 + rate * span_s;
-    let (ic, is) = (
-        (t1.sin() - theta0.sin()) / rate,
-        (theta0.cos() - t1.cos()) / rate,
-    );
-    (uu * span_s + (Mat3::identity() - uu) * ic + rins_core::attitude::skew(axis) * is) / span_s
-}
-
 #[test]
 fn drift_and_bias_give_the_closed_form_through_the_mean_table_attitude() {
     let eps_s = Vec3::new(0.004, -0.006, 0.005) * DEG_PER_H;
@@ -161,9 +132,9 @@ fn drift_and_bias_give_the_closed_form_through_the_mean_table_attitude() {
         let phi = misalignment(&c.unwrap(), &t.c_bn(0.0));
         // One gimbal turns at a time: the mean of R(U_o, α)·R(U_i, β) is the turning one's
         // mean times the other's fixed rotation.
-        let m = mean_rotation(&outer_axis(), 1.9, outer, span)
-            * mean_rotation(&t.axis_b, 0.7, inner, span);
-        let want = predicted(&t, &(m * eps_s), &(m * bias_s));
+        let m = synth::mean_rotation(&outer_axis(), 1.9, outer, span)
+            * synth::mean_rotation(&t.axis_b, 0.7, inner, span);
+        let want = t.coarse_closed_form(&(m * eps_s), &(m * bias_s));
         println!(
             "{name}: φ = {:?} ″, closed form {:?} ″",
             phi / ARCSEC,

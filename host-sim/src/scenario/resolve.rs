@@ -46,6 +46,22 @@ pub struct TableSetup {
     pub outer_faults: Vec<ScriptedFault>,
 }
 
+impl TableSetup {
+    /// The simulated drive's parameters (`crate::table::SimTable`), starting at
+    /// `start_angle_rad`: a single-axis table's own, each gimbal of a two-axis one 0.
+    pub fn params(&self, start_angle_rad: f64) -> crate::table::TableParams {
+        crate::table::TableParams {
+            dt_s: 1.0 / self.control_rate_hz,
+            max_rate_rad_per_s: self.max_rate_rad_per_s,
+            max_accel_rad_per_s2: self.max_accel_rad_per_s2,
+            bandwidth_hz: self.bandwidth_hz,
+            encoder_bits: self.encoder_bits,
+            encoder_error_rad: self.encoder_error_rad,
+            start_angle_rad,
+        }
+    }
+}
+
 /// A validated scenario.
 #[derive(Clone, Debug)]
 pub struct Scenario {

@@ -259,6 +259,39 @@ impl Truth {
     }
 }
 
+/// `(1/T)∫₀ᵀ R(U, θ0 + θ̇t) dt`, the exact span average of one table rotation.
+pub fn mean_rotation(axis: &Vec3, theta0: f64, rate: f64, span_s: f64) -> Mat3 {
+    if rate == 0.0 {
+        return rodrigues(axis, theta0);
+    }
+    let uu = axis * axis.transpose();
+    let t1 = theta0 + rate * span_s;
+    let (ic, is) = (
+        (t1.sin() - theta0.sin()) / rate,
+        (theta0.cos() - t1.cos()) / rate,
+    );
+    (uu * span_s + (Mat3::identity() - uu) * ic + rins_core::attitude::skew(axis) * is) / span_s
+}
+
+impl Truth {
+    /// §9's closed forms of a static coarse alignment (docs/physics.md (9.7)–(9.8)) with the
+    /// errors as seen in b (`eps_b`, `bias_b`, averaged over the span) expressed in n by the
+    /// attitude at 0: level `φ_E = −∇_N/g`, `φ_N = ∇_E/g`, heading
+    /// `φ_U = φ_N tanL − ε_E/(ω_ie cosL)`.
+    pub fn coarse_closed_form(&self, eps_b: &Vec3, bias_b: &Vec3) -> Vec3 {
+        let c = self.c_bn(0.0);
+        let (e, b) = (c * eps_b, c * bias_b);
+        let g = self.gravity();
+        let phi_n = b.x / g;
+        let w = rins_core::earth::WGS84_OMEGA_IE_RAD_PER_S;
+        Vec3::new(
+            -b.y / g,
+            phi_n,
+            phi_n * self.lat_rad.tan() - e.x / (w * self.lat_rad.cos()),
+        )
+    }
+}
+
 /// φ (rad, n) of a computed C̃ against the true C: C̃ = (I − [φ×])C ⇒ φ = −rotvec(C̃Cᵀ).
 pub fn misalignment(c_computed: &Mat3, c_true: &Mat3) -> Vec3 {
     let q = rins_core::attitude::quat_from_dcm(&(c_computed * c_true.transpose()));
