@@ -331,7 +331,12 @@ fn bad_two_axis_tables_are_refused_at_their_key() {
         let msg = e.to_string();
         assert_eq!(e.key, key, "{msg}");
         assert!(msg.contains(why) && msg.starts_with("dual.toml:"), "{msg}");
-        assert!(e.line > 0, "{msg}");
+        // The line named is the key's own (`key = …` or its `[[table.key]]` entry), except
+        // for a missing key, which has none: then the `[table]` header.
+        let line = text.lines().nth(e.line - 1).unwrap_or("");
+        let name = key.rsplit('.').next().unwrap_or(key);
+        let want = if why == "missing" { "[table]" } else { name };
+        assert!(line.contains(want), "{msg}: line {} is {line:?}", e.line);
     }
     // The outer gimbal's faults on a single-axis table.
     let one = rins_sim::scenario::builtin::source("align-static")

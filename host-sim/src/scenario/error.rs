@@ -58,15 +58,21 @@ pub fn key_on_line(src: &str, line: usize) -> Option<String> {
     (!k.is_empty() && !k.starts_with('[')).then(|| k.trim_matches('"').to_string())
 }
 
-/// The line where `key` is assigned under header `table` (None: top level); else the
-/// header's line; else 1.
+/// The line where `key` is assigned under header `table` (None: top level); else that of
+/// the first `[[table.key]]` entry (an array of tables, such as `[[table.faults]]`); else
+/// the header's line; else 1.
 pub fn line_of_key(src: &str, table: Option<&str>, key: &str) -> usize {
     let mut current: Option<String> = None;
     let mut header_line = None;
+    let mut entry_line = None;
+    let entry = table.map_or_else(|| key.to_string(), |t| format!("{t}.{key}"));
     for (i, l) in src.lines().enumerate() {
         if let Some(h) = header(l) {
             if Some(h.as_str()) == table && header_line.is_none() {
                 header_line = Some(i + 1);
+            }
+            if h == entry && entry_line.is_none() {
+                entry_line = Some(i + 1);
             }
             current = Some(h);
             continue;
@@ -79,7 +85,17 @@ pub fn line_of_key(src: &str, table: Option<&str>, key: &str) -> usize {
             }
         }
     }
-    header_line.unwrap_or(1)
+    entry_line.or(header_line).unwrap_or(1)
+}
+
+/// The line of the `n`-th (from 0) `[[table.key]]` entry; else [`line_of_key`].
+pub fn line_of_entry(src: &str, table: Option<&str>, key: &str, n: usize) -> usize {
+    let entry = table.map_or_else(|| key.to_string(), |t| format!("{t}.{key}"));
+    src.lines()
+        .enumerate()
+        .filter(|(_, l)| l.trim_start().starts_with("[[") && header(l).as_deref() == Some(&entry))
+        .nth(n)
+        .map_or_else(|| line_of_key(src, table, key), |(i, _)| i + 1)
 }
 
 /// Levenshtein distance of two short strings (for "did you mean").
@@ -95,4 +111,26 @@ pub fn edit_distance(a: &str, b: &str) -> usize {
         prev = cur;
     }
     prev[b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SRC: &str = "[table]\nscheme = \"x\"\n\n[[table.faults]]\nkind = \"stall\"\nat_s = 1.0\n\n[[table.faults]]\nkind = \"stall\"\nat_s = -1.0\n\n[[imu.faults]]\nat_s = 2.0\n";
+
+    #[test]
+    fn an_array_of_tables_key_is_found_at_its_entries() {
+        // A key assigned under the table is found where it is assigned.
+        assert_eq!(line_of_key(SRC, Some("table"), "scheme"), 2);
+        // An array of tables has no `key =` line: the first entry's header.
+        assert_eq!(line_of_key(SRC, Some("table"), "faults"), 4);
+        assert_eq!(line_of_key(SRC, Some("imu"), "faults"), 12);
+        // Entry n of it: its own header.
+        assert_eq!(line_of_entry(SRC, Some("table"), "faults", 0), 4);
+        assert_eq!(line_of_entry(SRC, Some("table"), "faults", 1), 8);
+        // Past the last entry, or a key that is nowhere: as line_of_key.
+        assert_eq!(line_of_entry(SRC, Some("table"), "faults", 2), 4);
+        assert_eq!(line_of_key(SRC, Some("table"), "outer_faults"), 1);
+    }
 }

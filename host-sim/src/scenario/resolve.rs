@@ -6,7 +6,7 @@ use rins_core::strapdown::Vertical;
 use rins_core::turntable::dual::DualSchedule;
 use rins_core::turntable::{Schedule, ScheduleError, ScheduleField, Segment};
 
-use super::error::{line_of_key, ScenarioError};
+use super::error::{line_of_entry, line_of_key, ScenarioError};
 use super::file::{Gyro, ScenarioFile, SchemeName, Sine, TrajectoryKind, VerticalName};
 use crate::imu::{ImuErrors, TriadErrors};
 use crate::table::ScriptedFault;
@@ -133,6 +133,30 @@ impl Ctx<'_> {
             line: line_of_key(self.src, table, key),
             key: table.map_or_else(|| key.to_string(), |t| format!("{t}.{key}")),
             message,
+        }
+    }
+
+    /// [`Self::err`] at the `n`-th (from 0) `[[table.key]]` entry's line.
+    fn err_entry(&self, table: &str, key: &str, n: usize, message: String) -> ScenarioError {
+        ScenarioError {
+            line: line_of_entry(self.src, Some(table), key, n),
+            ..self.err(Some(table), key, message)
+        }
+    }
+
+    /// [`Self::check`] of the `n`-th (from 0) `[[table.key]]` entry.
+    fn check_entry(
+        &self,
+        ok: bool,
+        table: &str,
+        key: &str,
+        n: usize,
+        why: &str,
+    ) -> Result<(), ScenarioError> {
+        if ok {
+            Ok(())
+        } else {
+            Err(self.err_entry(table, key, n, why.to_string()))
         }
     }
 
@@ -578,17 +602,19 @@ pub(crate) fn resolve(f: ScenarioFile, src: &str, file: &str) -> Result<Scenario
                 rate_deg_per_s,
             } => (at_s, Some(("rate_deg_per_s", rate_deg_per_s, 1000.0))),
         };
-        ctx.check(
+        ctx.check_entry(
             at.is_finite() && at >= 0.0,
-            tb,
+            "table",
             key,
+            i,
             &format!("fault {}: at_s must be finite and ≥ 0", i + 1),
         )?;
         if let Some((name, v, max)) = extra {
-            ctx.check(
+            ctx.check_entry(
                 v.is_finite() && v.abs() <= max,
-                tb,
+                "table",
                 key,
+                i,
                 &format!("fault {}: {name} must be finite and within ±{max}", i + 1),
             )?;
         }
@@ -601,16 +627,18 @@ pub(crate) fn resolve(f: ScenarioFile, src: &str, file: &str) -> Result<Scenario
         "must be 0 … 100",
     )?;
     for (i, fault) in f.imu.faults.iter().enumerate() {
-        ctx.check(
+        ctx.check_entry(
             fault.at_s.is_finite() && fault.at_s >= 0.0 && fault.samples >= 1,
-            Some("imu"),
+            "imu",
             "faults",
+            i,
             &format!("fault {}: at_s must be ≥ 0 and samples ≥ 1", i + 1),
         )?;
-        ctx.check(
+        ctx.check_entry(
             fault.bit <= 31,
-            Some("imu"),
+            "imu",
             "faults",
+            i,
             &format!("fault {}: bit must be 0 … 31", i + 1),
         )?;
     }
