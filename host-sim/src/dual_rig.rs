@@ -16,11 +16,12 @@
 //! go through the scenario's [`ErrorModel`].
 
 use nalgebra::Vector3;
-use rins_core::attitude::{dcm_from_euler, rodrigues, Euler};
+use rins_core::attitude::{dcm_from_euler, Euler};
 use rins_core::earth::{normal_gravity_m_per_s2, omega_ie_n};
 use rins_core::modulation::average::GL5;
 use rins_core::sensors::{ImuSample, ImuStatus};
 
+use crate::imu::sensed_s;
 use crate::imu::ErrorModel;
 use crate::table::{SimTable, TickMotion};
 
@@ -113,11 +114,10 @@ impl DualRig {
         for (x, wt) in GL5 {
             let s = half * (1.0 + x);
             let ((b, db), (a, da)) = (at(mi, s), at(mo, s));
-            let r_i = rodrigues(&self.inner_axis_g, b);
-            let c_bs = (rodrigues(&self.outer_axis_b, a) * r_i).transpose();
-            let w_bs = self.inner_axis_g * db + r_i.transpose() * self.outer_axis_b * da;
-            w += (c_bs * self.omega_ib_b + w_bs) * wt;
-            f += (c_bs * self.f_b) * wt;
+            let axes = (&self.inner_axis_g, &self.outer_axis_b);
+            let (dw, df) = sensed_s(axes, &self.omega_ib_b, &self.f_b, (a, b), (da, db));
+            w += dw * wt;
+            f += df * wt;
         }
         (w * half, f * half)
     }

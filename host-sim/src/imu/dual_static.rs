@@ -164,14 +164,29 @@ impl DualStaticImu {
         let (mut w, mut f) = (Vec3::zeros(), Vec3::zeros());
         for (x, wt) in GL5 {
             let (a, b, da, db) = self.state(i, mid + half * x);
-            let r_i = rodrigues(&self.inner, b);
-            let c_bs = (rodrigues(&self.outer, a) * r_i).transpose();
-            let w_bs = self.inner * db + r_i.transpose() * self.outer * da;
-            w += (c_bs * self.omega_ib_b + w_bs) * wt;
-            f += (c_bs * self.f_b) * wt;
+            let axes = (&self.inner, &self.outer);
+            let (dw, df) = sensed_s(axes, &self.omega_ib_b, &self.f_b, (a, b), (da, db));
+            w += dw * wt;
+            f += df * wt;
         }
         (w * half, f * half)
     }
+}
+
+/// What the IMU senses on a two-axis table carrying a static body (module doc):
+/// `(ω_is^s, f^s)` from the body's `ω_ib^b`, `f^b`, the gimbals' axes `(U_i, U_o)`, angles
+/// `(α, β)` and rates `(α̇, β̇)`, with `ω_bs^s = β̇·U_i + α̇·R(U_i, β)ᵀU_o`.
+pub(crate) fn sensed_s(
+    (inner, outer): (&Vec3, &Vec3),
+    omega_ib_b: &Vec3,
+    f_b: &Vec3,
+    (a, b): (f64, f64),
+    (da, db): (f64, f64),
+) -> (Vec3, Vec3) {
+    let r_i = rodrigues(inner, b);
+    let c_bs = (rodrigues(outer, a) * r_i).transpose();
+    let w_bs = inner * db + r_i.transpose() * outer * da;
+    (c_bs * omega_ib_b + w_bs, c_bs * f_b)
 }
 
 impl ImuSensor for DualStaticImu {

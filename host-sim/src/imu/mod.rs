@@ -10,6 +10,7 @@ pub mod errors;
 mod static_spin;
 pub mod synth;
 
+pub(crate) use dual_static::sensed_s;
 pub use dual_static::{ConstantErrors, DualStaticImu};
 pub use errors::{ErrorModel, ImuErrors, TriadErrors};
 pub use static_spin::StaticSpinImu;

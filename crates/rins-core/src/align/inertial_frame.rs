@@ -126,12 +126,7 @@ impl InertialAlign {
         start_rad: [f64; 2],
         end_rad: [f64; 2],
     ) -> Result<(), AlignError> {
-        if self.outer_axis_b.is_none() {
-            return Err(AlignError::TableAxes {
-                configured: 1,
-                fed: 2,
-            });
-        }
+        super::two_axes(&self.outer_axis_b)?;
         let (th, dv) = (
             Vec3::from(sample.dtheta_rad),
             Vec3::from(sample.dvel_m_per_s),

@@ -164,6 +164,14 @@ fn check_one_axis(outer_b: &Option<Vec3>) -> Result<(), AlignError> {
     }
 }
 
+/// Two angles fed: the outer axis, or refused by an aligner built for one gimbal.
+fn two_axes(outer_b: &Option<Vec3>) -> Result<Vec3, AlignError> {
+    outer_b.ok_or(AlignError::TableAxes {
+        configured: 1,
+        fed: 2,
+    })
+}
+
 /// Checks one two-axis sample: [`check_sample`] on the inner angles, then the outer ones.
 fn check_sample_dual(
     dtheta_s_rad: &Vec3,

@@ -156,12 +156,7 @@ impl StaticAlign {
         start_rad: [f64; 2],
         end_rad: [f64; 2],
     ) -> Result<(), AlignError> {
-        let Some(outer) = self.outer_axis_b else {
-            return Err(AlignError::TableAxes {
-                configured: 1,
-                fed: 2,
-            });
-        };
+        let outer = super::two_axes(&self.outer_axis_b)?;
         super::check_sample_dual(dtheta_s_rad, dvel_s_m_per_s, dt_s, start_rad, end_rad)?;
         let (dtheta_b, dvel_b) = super::to_body_dual(
             &self.axis_b,
